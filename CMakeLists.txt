@@ -1,0 +1,100 @@
+# glint: an offline path tracer for glTF 2.0 assets.
+# One static library (glint_lib, alias glint::lib), one executable (glint), tests per layer.
+cmake_minimum_required(VERSION 3.20)
+project(glint VERSION 0.1.0 LANGUAGES CXX)
+
+option(GLINT_BUILD_TESTS "Build the unit, render and CLI tests" ON)
+option(GLINT_BUILD_BENCH "Build the Google Benchmark programs in bench/" ON)
+option(GLINT_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
+set(GLINT_SANITIZE "" CACHE STRING
+    "Semicolon-separated sanitizers for the whole build, e.g. address;undefined")
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# --- Dependencies: Debian 12 packages, found through their CMake configs -----------------
+find_package(Threads REQUIRED)
+find_package(embree 3 CONFIG REQUIRED)
+find_package(OpenImageIO CONFIG REQUIRED)
+find_package(TinyGLTF CONFIG REQUIRED)
+find_package(glm CONFIG REQUIRED)
+find_package(TBB CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(fmt CONFIG REQUIRED)
+find_package(nlohmann_json CONFIG REQUIRED)
+find_package(draco CONFIG REQUIRED)
+find_package(meshoptimizer CONFIG REQUIRED)
+
+# Debian's OpenImageIO config names /usr/include/opencv4 as an include directory although
+# nothing of OpenCV is needed by its headers; drop it so libopencv-dev is not required.
+foreach(_oiio_target OpenImageIO::OpenImageIO OpenImageIO::OpenImageIO_Util)
+  if(TARGET ${_oiio_target})
+    foreach(_prop INTERFACE_INCLUDE_DIRECTORIES INTERFACE_SYSTEM_INCLUDE_DIRECTORIES)
+      get_target_property(_dirs ${_oiio_target} ${_prop})
+      if(_dirs)
+        list(FILTER _dirs EXCLUDE REGEX "opencv4")
+        set_target_properties(${_oiio_target} PROPERTIES ${_prop} "${_dirs}")
+      endif()
+    endforeach()
+  endif()
+endforeach()
+
+# --- Warnings and sanitizers (our targets only) -------------------------------------------
+add_library(glint_warnings INTERFACE)
+if(MSVC)
+  target_compile_options(glint_warnings INTERFACE /W4)
+else()
+  target_compile_options(glint_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                         -Wconversion -Wno-sign-conversion)
+  if(GLINT_WERROR)
+    target_compile_options(glint_warnings INTERFACE -Werror)
+  endif()
+endif()
+
+if(GLINT_SANITIZE)
+  string(REPLACE ";" "," _san "${GLINT_SANITIZE}")
+  add_compile_options(-fsanitize=${_san} -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${_san})
+  add_compile_definitions(GLINT_SANITIZED=1)
+endif()
+
+# --- The library -------------------------------------------------------------------------
+file(GLOB_RECURSE GLINT_LIB_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
+list(FILTER GLINT_LIB_SOURCES EXCLUDE REGEX "/src/apps/")
+add_library(glint_lib STATIC ${GLINT_LIB_SOURCES})
+add_library(glint::lib ALIAS glint_lib)
+target_include_directories(glint_lib
+  PUBLIC ${PROJECT_SOURCE_DIR}/include
+  PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_include_directories(glint_lib SYSTEM PRIVATE /usr/include/stb)
+target_compile_definitions(glint_lib PRIVATE GLINT_VERSION="${PROJECT_VERSION}")
+target_link_libraries(glint_lib
+  PUBLIC glm::glm
+  PRIVATE glint_warnings embree OpenImageIO::OpenImageIO TinyGLTF::TinyGLTF TBB::tbb
+          fmt::fmt nlohmann_json::nlohmann_json draco::draco
+          meshoptimizer::meshoptimizer Threads::Threads)
+
+# --- The executable ----------------------------------------------------------------------
+file(GLOB GLINT_APP_SOURCES CONFIGURE_DEPENDS
+     ${PROJECT_SOURCE_DIR}/src/apps/*.cpp ${PROJECT_SOURCE_DIR}/src/apps/common/*.cpp)
+add_executable(glint ${GLINT_APP_SOURCES})
+target_include_directories(glint PRIVATE ${PROJECT_SOURCE_DIR}/src/apps)
+target_compile_definitions(glint PRIVATE GLINT_VERSION="${PROJECT_VERSION}")
+target_link_libraries(glint PRIVATE glint_lib glint_warnings CLI11::CLI11 fmt::fmt
+                      nlohmann_json::nlohmann_json TBB::tbb)
+
+if(GLINT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(GLINT_BUILD_BENCH)
+  find_package(benchmark CONFIG)
+  if(benchmark_FOUND AND EXISTS ${PROJECT_SOURCE_DIR}/bench/CMakeLists.txt)
+    add_subdirectory(bench)
+  endif()
+endif()

@@ -1,0 +1,46 @@
+// The glTF 2.0 importer: reads .gltf (with external or data: resources) and .glb into
+// glint's Scene. Every read is bounds-checked; problems become Diagnostics warnings in
+// glint's message format ("<asset>: <json path>: <problem>; <consequence>") or, when the
+// asset cannot be used at all, a Result error.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "glint/scene.h"
+#include "glint/status.h"
+
+namespace glint {
+
+// Resource limits, checked before memory is committed. Defaults suit a thumbnail
+// service on a machine with a few GiB per worker.
+struct ImportLimits {
+    uint64_t max_file_bytes = 1ull << 30;          // the .gltf/.glb itself: 1 GiB
+    uint64_t max_total_buffer_bytes = 2ull << 30;  // all buffers together: 2 GiB
+    uint64_t max_triangles = 50'000'000;           // over all primitives
+    uint64_t max_texture_pixels = 8192ull * 8192;  // per image, from its header
+    uint64_t max_total_texture_pixels = 512ull << 20;  // all images together
+    int max_json_depth = 64;                       // nesting of JSON arrays/objects
+};
+
+struct ImportOptions {
+    ImportLimits limits;
+    // Read image bytes (files, data: URIs, bufferViews) into Image::encoded. Decoding
+    // into pixels is a separate step: decode_images() in image_io.h.
+    bool load_images = true;
+};
+
+// Imports the asset at `path`. On success the Scene is complete and self-consistent:
+// every index it holds is in range, every vertex attribute has positions.size() entries,
+// every index value is below the vertex count, every float is finite. Problems that
+// leave part of the asset usable are warnings in `diagnostics`; the error is returned
+// only when nothing sensible can be rendered (unreadable file, bad GLB container,
+// invalid JSON, unsupported extensionsRequired, a limit exceeded).
+Result<Scene> import_gltf(const std::string& path, const ImportOptions& options,
+                          Diagnostics& diagnostics);
+
+// Triangles the scene `scene_index` draws at rest: every node instance and GPU instance
+// counted, degenerate triangles included.
+uint64_t count_scene_triangles(const Scene& scene, int32_t scene_index);
+
+}  // namespace glint

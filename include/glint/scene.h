@@ -1,0 +1,278 @@
+// glint's scene model: plain structs filled by the glTF importer and read by every later
+// stage (pose, geometry, Embree, shading). It knows nothing of glTF JSON, tinygltf,
+// Embree or files. Cross-references are int32_t indices; kInvalidIndex means "none".
+// Units and spaces follow glTF 2.0: metres, radians, +Y up, right-handed, linear colour
+// unless a name says otherwise.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "glint/math.h"
+
+namespace glint {
+
+constexpr int32_t kInvalidIndex = -1;
+
+// ---------------------------------------------------------------------------------------
+// Textures, images, samplers (glTF 2.0 section 3.8)
+
+enum class WrapMode { Repeat, ClampToEdge, MirroredRepeat };
+enum class FilterMode { Unset, Nearest, Linear };
+
+// glTF 2.0, 5.26 "sampler": filters are hints; mipmapped minification filters are
+// recorded as `min_mipmaps` so the renderer may build mip levels.
+struct Sampler {
+    std::string name;
+    FilterMode mag_filter = FilterMode::Unset;
+    FilterMode min_filter = FilterMode::Unset;
+    bool min_mipmaps = false;
+    WrapMode wrap_s = WrapMode::Repeat;
+    WrapMode wrap_t = WrapMode::Repeat;
+};
+
+// An image as stored in the asset and, after decode_images(), as pixels.
+// Decoded pixels are always 8-bit RGBA, row 0 at the top (glTF UV (0,0) is the image's
+// top-left corner, glTF 2.0 section 3.8.1). Colour space is decided by use, not here.
+struct Image {
+    std::string name;
+    std::string source;     // "file.png", "data: URI", or "bufferView 3" (for messages)
+    std::string mime_type;  // as declared, or sniffed from the bytes when undeclared
+    std::vector<uint8_t> encoded;  // bytes as read; released by decode_images()
+    int width = 0;
+    int height = 0;
+    int source_channels = 0;        // channels in the file (before RGBA expansion)
+    std::vector<uint8_t> pixels;    // width * height * 4 bytes once decoded
+    bool decode_failed = false;     // true when the image is unusable (a warning says why)
+
+    bool decoded() const { return !pixels.empty(); }
+};
+
+struct Texture {
+    std::string name;
+    int32_t image = kInvalidIndex;    // kInvalidIndex: no usable source, use the factor
+    int32_t sampler = kInvalidIndex;  // kInvalidIndex: the spec's default sampler
+    bool basisu_only = false;         // source given only through KHR_texture_basisu
+};
+
+// KHR_texture_transform: uv' = T * R * S * uv, rotation counter-clockwise in UV space.
+struct TextureTransform {
+    vec2 offset{0.0f};
+    float rotation = 0.0f;  // radians
+    vec2 scale{1.0f};
+    bool present = false;
+};
+
+// A textureInfo / normalTextureInfo / occlusionTextureInfo.
+struct TextureRef {
+    int32_t texture = kInvalidIndex;
+    int32_t tex_coord = 0;    // TEXCOORD_n set, after KHR_texture_transform's override
+    float scale = 1.0f;       // normalTexture.scale or occlusionTexture.strength
+    TextureTransform transform;
+
+    bool valid() const { return texture != kInvalidIndex; }
+};
+
+// ---------------------------------------------------------------------------------------
+// Materials (glTF 2.0 section 3.9 and Appendix B)
+
+enum class AlphaMode { Opaque, Mask, Blend };
+
+struct Material {
+    std::string name;
+    // pbrMetallicRoughness
+    vec4 base_color_factor{1.0f};        // linear RGBA
+    TextureRef base_color_texture;       // sRGB-encoded RGB, linear alpha
+    float metallic_factor = 1.0f;
+    float roughness_factor = 1.0f;       // perceptual roughness; alpha = roughness^2
+    TextureRef metallic_roughness_texture;  // G = roughness, B = metalness (linear)
+    TextureRef normal_texture;           // tangent space, scale in .scale
+    TextureRef occlusion_texture;        // R channel, strength in .scale (unused by the
+                                         // path tracer, which computes occlusion)
+    vec3 emissive_factor{0.0f};          // linear
+    TextureRef emissive_texture;         // sRGB
+    float emissive_strength = 1.0f;      // KHR_materials_emissive_strength
+    AlphaMode alpha_mode = AlphaMode::Opaque;
+    float alpha_cutoff = 0.5f;
+    bool double_sided = false;
+    bool unlit = false;                  // KHR_materials_unlit
+    // Material extensions present on this material that glint does not render; the
+    // core material is used instead and a warning names them.
+    std::vector<std::string> unsupported_extensions;
+};
+
+// ---------------------------------------------------------------------------------------
+// Meshes (glTF 2.0 section 3.7)
+
+enum class PrimitiveMode : int {
+    Points = 0, Lines = 1, LineLoop = 2, LineStrip = 3,
+    Triangles = 4, TriangleStrip = 5, TriangleFan = 6
+};
+
+// Morph target deltas; an absent attribute is an empty vector.
+struct MorphTarget {
+    std::vector<vec3> positions;
+    std::vector<vec3> normals;
+    std::vector<vec3> tangents;  // xyz deltas; the base handedness w is kept
+};
+
+// One drawable primitive, always as a triangle list in object space. Strips and fans
+// are converted at import; points and lines never reach this struct.
+struct Primitive {
+    std::vector<vec3> positions;
+    std::vector<vec3> normals;                  // empty: flat normals (glTF 2.0 3.7.2.1)
+    std::vector<vec4> tangents;                 // xyz + handedness w (+1 or -1)
+    std::vector<std::vector<vec2>> texcoords;   // TEXCOORD_0, TEXCOORD_1, ...
+    std::vector<std::vector<vec4>> colors;      // COLOR_0, ... as linear RGBA (vec3 -> a=1)
+    std::vector<std::vector<uvec4>> joints;     // JOINTS_0, JOINTS_1, ...
+    std::vector<std::vector<vec4>> weights;     // WEIGHTS_0, WEIGHTS_1, ...
+    std::vector<uint32_t> indices;              // 3 per triangle, each < positions.size()
+    std::vector<MorphTarget> targets;
+    int32_t material = kInvalidIndex;           // kInvalidIndex: the spec's default material
+    PrimitiveMode source_mode = PrimitiveMode::Triangles;
+
+    size_t vertex_count() const { return positions.size(); }
+    size_t triangle_count() const { return indices.size() / 3; }
+};
+
+struct Mesh {
+    std::string name;
+    std::vector<Primitive> primitives;
+    std::vector<float> weights;  // default morph weights; may be empty
+    size_t skipped_primitives = 0;  // points/lines or invalid primitives left out
+};
+
+// ---------------------------------------------------------------------------------------
+// Nodes, scenes, cameras, lights, skins (glTF 2.0 sections 3.5, 3.10, 3.7.3)
+
+struct Node {
+    std::string name;
+    int32_t parent = kInvalidIndex;
+    std::vector<int32_t> children;
+    // Local transform: matrix when has_matrix, else T * R * S.
+    bool has_matrix = false;
+    mat4 matrix{1.0f};
+    vec3 translation{0.0f};
+    quat rotation{1.0f, 0.0f, 0.0f, 0.0f};  // glm order (w, x, y, z)
+    vec3 scale{1.0f};
+    int32_t mesh = kInvalidIndex;
+    int32_t skin = kInvalidIndex;
+    int32_t camera = kInvalidIndex;
+    int32_t light = kInvalidIndex;  // KHR_lights_punctual
+    std::vector<float> weights;     // morph weights overriding the mesh's
+    // EXT_mesh_gpu_instancing: one local transform per instance (applied before the
+    // node's world transform). Empty: the node is drawn once.
+    std::vector<mat4> instances;
+};
+
+struct SceneRoot {
+    std::string name;
+    std::vector<int32_t> nodes;
+};
+
+enum class CameraType { Perspective, Orthographic };
+
+struct Camera {
+    std::string name;
+    CameraType type = CameraType::Perspective;
+    float yfov_rad = 0.8f;
+    float aspect_ratio = 0.0f;  // 0: use the image's aspect
+    float znear = 0.01f;
+    float zfar = 0.0f;          // 0: infinite
+    float xmag = 1.0f;          // orthographic half-extents
+    float ymag = 1.0f;
+};
+
+enum class LightType { Directional, Point, Spot };
+
+// KHR_lights_punctual. Intensity: candela for point and spot, lux for directional.
+// Lights shine along the node's local -Z.
+struct Light {
+    std::string name;
+    LightType type = LightType::Point;
+    vec3 color{1.0f};
+    float intensity = 1.0f;
+    float range = 0.0f;  // 0: infinite
+    float inner_cone_angle = 0.0f;
+    float outer_cone_angle = kPi / 4.0f;
+};
+
+struct Skin {
+    std::string name;
+    std::vector<int32_t> joints;
+    std::vector<mat4> inverse_bind_matrices;  // one per joint (identity when absent)
+    int32_t skeleton = kInvalidIndex;
+};
+
+// ---------------------------------------------------------------------------------------
+// Animations (glTF 2.0 section 3.11)
+
+enum class Interpolation { Step, Linear, CubicSpline };
+enum class AnimationPath { Translation, Rotation, Scale, Weights };
+
+struct AnimationSampler {
+    std::vector<float> times;   // seconds, strictly increasing after validation
+    std::vector<float> values;  // flat; per key: components (x3 for CUBICSPLINE:
+                                // in-tangent, value, out-tangent)
+    Interpolation interpolation = Interpolation::Linear;
+    int components = 0;         // 3 T/S, 4 R, morph target count for weights
+};
+
+struct AnimationChannel {
+    int32_t sampler = kInvalidIndex;
+    int32_t node = kInvalidIndex;
+    AnimationPath path = AnimationPath::Translation;
+};
+
+struct Animation {
+    std::string name;
+    std::vector<AnimationSampler> samplers;
+    std::vector<AnimationChannel> channels;  // only valid channels are kept
+    float start_s = 0.0f;     // earliest key time over the kept channels
+    float duration_s = 0.0f;  // latest key time (glTF clips start at time 0)
+};
+
+// ---------------------------------------------------------------------------------------
+// Extensions
+
+struct ExtensionUse {
+    std::string name;
+    bool required = false;
+    bool supported = false;
+    std::string note;  // what glint does with it
+};
+
+// The whole asset. Owned by value; later stages take const references.
+struct Scene {
+    std::string source_path;  // as given to the importer
+    std::string generator;
+    std::vector<Mesh> meshes;
+    std::vector<Material> materials;
+    std::vector<Texture> textures;
+    std::vector<Image> images;
+    std::vector<Sampler> samplers;
+    std::vector<Node> nodes;
+    std::vector<SceneRoot> scenes;
+    int32_t default_scene = kInvalidIndex;  // `scene`, else 0, else none
+    std::vector<Camera> cameras;
+    std::vector<Light> lights;
+    std::vector<Skin> skins;
+    std::vector<Animation> animations;
+    std::vector<ExtensionUse> extensions;  // extensionsUsed, with support status
+
+    // The scene index to render when the caller has no preference.
+    int32_t render_scene() const {
+        if (default_scene >= 0 && default_scene < static_cast<int32_t>(scenes.size()))
+            return default_scene;
+        return scenes.empty() ? kInvalidIndex : 0;
+    }
+};
+
+// The material used when a primitive names none (glTF 2.0, 3.9.6 "default material").
+inline const Material& default_material() {
+    static const Material m;
+    return m;
+}
+
+}  // namespace glint

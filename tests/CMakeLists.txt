@@ -1,0 +1,38 @@
+# glint tests: one gtest executable per unit file (labels unit / render), plus CLI runs.
+find_package(GTest CONFIG REQUIRED)
+include(GoogleTest)
+
+# Real third-party assets live beside the project in ../shared/assets. When that folder
+# is absent, tests that need it report themselves skipped (GTEST_SKIP / exit code 77).
+get_filename_component(GLINT_SHARED_ASSETS "${PROJECT_SOURCE_DIR}/../shared/assets" ABSOLUTE)
+
+function(glint_gtest_dir dir label)
+  file(GLOB _tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/*_test.cpp)
+  foreach(_src ${_tests})
+    get_filename_component(_name ${_src} NAME_WE)
+    set(_target glint_${label}_${_name})
+    add_executable(${_target} ${_src})
+    target_include_directories(${_target} PRIVATE ${PROJECT_SOURCE_DIR}/src
+                               ${CMAKE_CURRENT_SOURCE_DIR})
+    target_compile_definitions(${_target} PRIVATE
+      GLINT_SHARED_ASSETS="${GLINT_SHARED_ASSETS}"
+      GLINT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+      GLINT_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output"
+      GLINT_EXE="$<TARGET_FILE:glint>")
+    target_link_libraries(${_target} PRIVATE glint_lib glint_warnings GTest::gtest
+                          GTest::gtest_main nlohmann_json::nlohmann_json TBB::tbb)
+    add_dependencies(${_target} glint)
+    gtest_discover_tests(${_target} PROPERTIES LABELS ${label}
+                         DISCOVERY_TIMEOUT 60)
+  endforeach()
+endfunction()
+
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/output)
+glint_gtest_dir(unit unit)
+glint_gtest_dir(render render)
+
+# End-to-end runs of the glint executable.
+include(${CMAKE_CURRENT_SOURCE_DIR}/cli/glint_cli_test.cmake)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_tests.cmake)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_tests.cmake)
+endif()
