@@ -33,6 +33,7 @@ glint_gtest_dir(render render)
 
 # End-to-end runs of the glint executable.
 include(${CMAKE_CURRENT_SOURCE_DIR}/cli/glint_cli_test.cmake)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_tests.cmake)
-  include(${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_tests.cmake)
-endif()
+file(GLOB _cli_suites CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*_tests.cmake)
+foreach(_suite ${_cli_suites})
+  include(${_suite})
+endforeach()
