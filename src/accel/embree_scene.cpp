@@ -1,0 +1,577 @@
+// Embree 3 adapter: builds the two-level acceleration structure of a FlatScene (one
+// Embree scene per rigid prototype, instanced per RenderInstance; baked meshes directly
+// in the top-level scene) and answers glint's ray queries with glint's own Hit record.
+// The only translation unit that calls Embree.
+#include "accel/embree_scene.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cstring>
+#include <limits>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "accel/embree_handle.h"
+#include "accel/hit.h"
+#include "core/check.h"
+
+namespace glint {
+
+namespace {
+
+// Collects messages from Embree's device error callback, which may run on any of the
+// builder's worker threads.
+struct ErrorSink {
+    std::mutex mutex;
+    std::vector<std::string> messages;
+
+    void add(std::string message) {
+        std::lock_guard<std::mutex> lock(mutex);
+        messages.push_back(std::move(message));
+    }
+    std::vector<std::string> take() {
+        std::lock_guard<std::mutex> lock(mutex);
+        return std::exchange(messages, {});
+    }
+};
+
+const char* error_name(RTCError code) {
+    switch (code) {
+        case RTC_ERROR_NONE: return "none";
+        case RTC_ERROR_UNKNOWN: return "unknown error";
+        case RTC_ERROR_INVALID_ARGUMENT: return "invalid argument";
+        case RTC_ERROR_INVALID_OPERATION: return "invalid operation";
+        case RTC_ERROR_OUT_OF_MEMORY: return "out of memory";
+        case RTC_ERROR_UNSUPPORTED_CPU: return "unsupported CPU";
+        case RTC_ERROR_CANCELLED: return "cancelled";
+    }
+    return "unrecognised error";
+}
+
+void on_embree_error(void* user, RTCError code, const char* message) {
+    static_cast<ErrorSink*>(user)->add(std::string("embree: ") + error_name(code) + ": " +
+                                       (message ? message : ""));
+}
+
+RTCBuildQuality to_embree(BuildQuality quality) {
+    switch (quality) {
+        case BuildQuality::Low: return RTC_BUILD_QUALITY_LOW;
+        case BuildQuality::Medium: return RTC_BUILD_QUALITY_MEDIUM;
+        case BuildQuality::High:
+        case BuildQuality::Auto: break;
+    }
+    return RTC_BUILD_QUALITY_HIGH;
+}
+
+}  // namespace
+
+// What Embree hands back as geometryUserPtr: enough to call the renderer's coverage test
+// and to hash the candidate's identity.
+struct GeometryRecord {
+    const RenderMesh* mesh = nullptr;
+    const AlphaTest* alpha = nullptr;
+    uint32_t geom_id = 0;  // Embree id within its own (prototype or top-level) scene
+};
+
+struct PrototypeData {
+    SceneHandle scene;                    // empty when the prototype has no triangles
+    std::vector<GeometryRecord> records;  // indexed by primitive (= Embree geomID)
+};
+
+struct AccelData {
+    std::unique_ptr<ErrorSink> errors = std::make_unique<ErrorSink>();
+    DeviceHandle device;
+    AlphaTest alpha;
+    std::vector<PrototypeData> prototypes;  // FlatScene::prototypes order
+    std::vector<AccelInstance> instances;   // top-level geomID 0 .. instances.size()-1
+    std::vector<int32_t> slot_of_flat;      // FlatScene instance -> slot, -1 if skipped
+    std::vector<GeometryRecord> baked;      // top-level geomID instances.size() + i
+    SceneHandle top;
+    AccelStats stats;
+    Bounds3 bounds;
+};
+
+// ---------------------------------------------------------------------------------------
+// AccelScene
+
+AccelScene::AccelScene() : data_(std::make_unique<AccelData>()) {}
+AccelScene::~AccelScene() = default;
+AccelScene::AccelScene(AccelScene&&) noexcept = default;
+AccelScene& AccelScene::operator=(AccelScene&&) noexcept = default;
+
+const AccelStats& AccelScene::stats() const { return data_->stats; }
+Bounds3 AccelScene::bounds() const { return data_->bounds; }
+
+RTCScene native_scene(const AccelScene& scene) { return scene.data()->top.get(); }
+
+const char* to_string(BuildQuality quality) {
+    switch (quality) {
+        case BuildQuality::Auto: return "auto";
+        case BuildQuality::Low: return "low";
+        case BuildQuality::Medium: return "medium";
+        case BuildQuality::High: return "high";
+    }
+    return "?";
+}
+
+// ---------------------------------------------------------------------------------------
+// Alpha filter
+
+namespace {
+
+// 32-bit avalanche mixer ("lowbias32", constants from C. Wellons' hash prospector):
+// every input bit flips each output bit with probability close to 1/2, so neighbouring
+// seeds and triangle ids give independent-looking coverage decisions.
+inline uint32_t mix_bits(uint32_t x) {
+    x ^= x >> 16;
+    x *= 0x7feb352du;
+    x ^= x >> 15;
+    x *= 0x846ca68bu;
+    x ^= x >> 16;
+    return x;
+}
+
+// xi in [0, 1) for one (ray, candidate triangle) pair. Hashing the triangle's identity,
+// not a hit counter, keeps the decision independent of the order in which Embree visits
+// candidates and identical when a triangle is tested twice (spatial-split leaves).
+inline float coverage_xi(uint32_t seed, uint32_t instance, uint32_t geom, uint32_t prim) {
+    uint32_t h = mix_bits(seed ^ 0x9e3779b9u);
+    h = mix_bits(h ^ instance);
+    h = mix_bits(h ^ (geom * 0x85ebca6bu));
+    h = mix_bits(h ^ prim);
+    return static_cast<float>(h >> 8) * (1.0f / 16777216.0f);  // 24 bits: exact in float
+}
+
+// Shared by the intersection and occlusion filters: rejecting a candidate (valid = 0)
+// lets the ray continue through it, so alpha-cut and transparent surfaces neither stop
+// camera/indirect rays nor cast shadows. NaN coverage counts as transparent.
+void alpha_filter(const RTCFilterFunctionNArguments* args) {
+    const auto* record = static_cast<const GeometryRecord*>(args->geometryUserPtr);
+    const AlphaTest& alpha = *record->alpha;
+    const unsigned n = args->N;
+    for (unsigned i = 0; i < n; ++i) {
+        if (args->valid[i] != -1) continue;
+        const uint32_t prim = RTCHitN_primID(args->hit, n, i);
+        const float u = RTCHitN_u(args->hit, n, i);
+        const float v = RTCHitN_v(args->hit, n, i);
+        const float coverage = alpha.coverage(alpha.user, *record->mesh, prim, u, v);
+        if (coverage >= 1.0f) continue;  // fully covered: keep without hashing
+        const uint32_t instance = RTCHitN_instID(args->hit, n, i, 0);
+        const uint32_t seed = RTCRayN_id(args->ray, n, i);
+        if (!(coverage_xi(seed, instance, record->geom_id, prim) < coverage))
+            args->valid[i] = 0;
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// Build helpers
+
+struct Builder {
+    const FlatScene& flat;
+    const AccelOptions& options;
+    Diagnostics& diagnostics;
+    AccelData& data;
+    RTCBuildQuality quality = RTC_BUILD_QUALITY_HIGH;
+
+    // Message of the first pending Embree error, or empty.
+    std::string pending_error() {
+        std::vector<std::string> messages = data.errors->take();
+        if (messages.empty()) return {};
+        for (size_t i = 1; i < messages.size(); ++i) diagnostics.warn(messages[i]);
+        return messages.front();
+    }
+
+    // Validates a mesh's indices before Embree reads them: flatten_scene guarantees
+    // them, but an out-of-range index would make Embree read past the vertex buffer.
+    bool mesh_is_valid(const RenderMesh& mesh, const std::string& where) {
+        if (mesh.indices.size() % 3 != 0) {
+            diagnostics.warn(where + ": index count " +
+                             std::to_string(mesh.indices.size()) +
+                             " is not a multiple of 3; mesh skipped");
+            return false;
+        }
+        const size_t vertex_count = mesh.positions.size();
+        for (uint32_t index : mesh.indices) {
+            if (index >= vertex_count) {
+                diagnostics.warn(where + ": index " + std::to_string(index) +
+                                 " is out of range for " + std::to_string(vertex_count) +
+                                 " vertices; mesh skipped");
+                return false;
+            }
+        }
+        return true;
+    }
+
+    // One triangle geometry sharing the mesh's index buffer, and its vertex buffer when
+    // the vector's spare capacity provides the padding Embree needs (it reads 16 bytes
+    // per float3 vertex, so the last one must be followed by 4 readable bytes).
+    GeometryHandle make_triangles(const RenderMesh& mesh, GeometryRecord& record) {
+        GeometryHandle geometry(
+            rtcNewGeometry(data.device.get(), RTC_GEOMETRY_TYPE_TRIANGLE));
+        if (!geometry) return geometry;
+        const size_t vertex_count = mesh.positions.size();
+        if (mesh.positions.capacity() > vertex_count) {
+            rtcSetSharedGeometryBuffer(geometry.get(), RTC_BUFFER_TYPE_VERTEX, 0,
+                                       RTC_FORMAT_FLOAT3, mesh.positions.data(), 0,
+                                       sizeof(vec3), vertex_count);
+            ++data.stats.shared_vertex_buffers;
+        } else {
+            // Embree's own buffers are allocated with the padding.
+            void* vertices =
+                rtcSetNewGeometryBuffer(geometry.get(), RTC_BUFFER_TYPE_VERTEX, 0,
+                                        RTC_FORMAT_FLOAT3, sizeof(vec3), vertex_count);
+            if (vertices)
+                std::memcpy(vertices, mesh.positions.data(), vertex_count * sizeof(vec3));
+            ++data.stats.copied_vertex_buffers;
+        }
+        rtcSetSharedGeometryBuffer(geometry.get(), RTC_BUFFER_TYPE_INDEX, 0,
+                                   RTC_FORMAT_UINT3, mesh.indices.data(), 0,
+                                   3 * sizeof(uint32_t), mesh.triangle_count());
+        rtcSetGeometryBuildQuality(geometry.get(), quality);
+
+        record.mesh = &mesh;
+        record.alpha = &data.alpha;
+        if (data.alpha.enabled() && data.alpha.needs_test(data.alpha.user, mesh)) {
+            rtcSetGeometryUserData(geometry.get(), &record);
+            rtcSetGeometryIntersectFilterFunction(geometry.get(), alpha_filter);
+            rtcSetGeometryOccludedFilterFunction(geometry.get(), alpha_filter);
+            ++data.stats.alpha_tested_geometries;
+        }
+        rtcCommitGeometry(geometry.get());
+        return geometry;
+    }
+
+    SceneHandle make_scene() {
+        SceneHandle scene(rtcNewScene(data.device.get()));
+        if (!scene) return scene;
+        rtcSetSceneFlags(scene.get(),
+                         options.robust ? RTC_SCENE_FLAG_ROBUST : RTC_SCENE_FLAG_NONE);
+        rtcSetSceneBuildQuality(scene.get(), quality);
+        return scene;
+    }
+};
+
+// Upper 3x3 inverse transpose, or false when the transform is singular or non-finite
+// (a node animated to scale 0 is a legitimate way to hide it).
+bool normal_matrix(const mat4& world_from_object, mat3& out) {
+    const mat3 linear(world_from_object);
+    const float det = glm::determinant(linear);
+    if (!is_finite(det) || det == 0.0f) return false;
+    out = glm::transpose(glm::inverse(linear));
+    return is_finite(out[0]) && is_finite(out[1]) && is_finite(out[2]);
+}
+
+}  // namespace
+
+Result<AccelScene> build_accel(const FlatScene& flat, const AccelOptions& options,
+                               Diagnostics& diagnostics) {
+    const auto start = std::chrono::steady_clock::now();
+    AccelScene result;
+    AccelData& data = *result.data();
+    data.alpha = options.alpha;
+
+    // Device, with the error callback registered before anything else can fail.
+    data.device = DeviceHandle(rtcNewDevice(options.device_config.c_str()));
+    if (!data.device) {
+        return Error{std::string("embree: cannot create device: ") +
+                     error_name(rtcGetDeviceError(nullptr))};
+    }
+    rtcSetDeviceErrorFunction(data.device.get(), on_embree_error, data.errors.get());
+
+    // Quality: decided once from the unique triangles the builder will see.
+    uint64_t unique_triangles = 0;
+    for (const RenderPrototype& prototype : flat.prototypes)
+        for (const RenderMesh& mesh : prototype.primitives)
+            unique_triangles += mesh.triangle_count();
+    for (const RenderMesh& mesh : flat.baked) unique_triangles += mesh.triangle_count();
+    BuildQuality quality = options.quality;
+    if (quality == BuildQuality::Auto) {
+        quality = unique_triangles < options.auto_high_max_triangles
+                      ? BuildQuality::High
+                      : BuildQuality::Medium;
+    }
+    data.stats.quality = quality;
+    Builder builder{flat, options, diagnostics, data, to_embree(quality)};
+
+    // Prototypes: one Embree scene each, committed before any instance refers to it.
+    data.prototypes.resize(flat.prototypes.size());
+    for (size_t p = 0; p < flat.prototypes.size(); ++p) {
+        const RenderPrototype& prototype = flat.prototypes[p];
+        PrototypeData& proto = data.prototypes[p];
+        proto.records.resize(prototype.primitives.size());
+        bool any = false;
+        for (size_t k = 0; k < prototype.primitives.size(); ++k) {
+            const RenderMesh& mesh = prototype.primitives[k];
+            if (mesh.triangle_count() == 0) continue;
+            const std::string where = "prototypes[" + std::to_string(p) +
+                                      "].primitives[" + std::to_string(k) + "] (mesh " +
+                                      std::to_string(mesh.mesh) + ")";
+            if (!builder.mesh_is_valid(mesh, where)) continue;
+            if (!proto.scene) proto.scene = builder.make_scene();
+            if (!proto.scene) break;
+            GeometryRecord& record = proto.records[k];
+            record.geom_id = static_cast<uint32_t>(k);
+            GeometryHandle geometry = builder.make_triangles(mesh, record);
+            if (!geometry) break;
+            rtcAttachGeometryByID(proto.scene.get(), geometry.get(), record.geom_id);
+            data.stats.built_triangles += mesh.triangle_count();
+            ++data.stats.prototype_geometries;
+            any = true;
+        }
+        if (std::string error = builder.pending_error(); !error.empty())
+            return Error{error};
+        if (any)
+            rtcCommitScene(proto.scene.get());
+        else
+            proto.scene.reset();
+        if (std::string error = builder.pending_error(); !error.empty())
+            return Error{error};
+    }
+
+    // Top level: instances first (geomID = slot), then baked meshes.
+    data.top = builder.make_scene();
+    if (!data.top) {
+        std::string error = builder.pending_error();
+        return Error{error.empty() ? "embree: cannot create scene" : error};
+    }
+    data.instances.reserve(flat.instances.size());
+    data.slot_of_flat.assign(flat.instances.size(), kInvalidIndex);
+    for (size_t i = 0; i < flat.instances.size(); ++i) {
+        const RenderInstance& instance = flat.instances[i];
+        const bool in_range =
+            instance.prototype >= 0 &&
+            instance.prototype < static_cast<int32_t>(flat.prototypes.size());
+        if (!in_range) {
+            diagnostics.warn("instances[" + std::to_string(i) + "]: prototype " +
+                             std::to_string(instance.prototype) +
+                             " is out of range; instance skipped");
+            ++data.stats.skipped_instances;
+            continue;
+        }
+        const PrototypeData& proto =
+            data.prototypes[static_cast<size_t>(instance.prototype)];
+        if (!proto.scene) {  // nothing to draw
+            ++data.stats.skipped_instances;
+            continue;
+        }
+        AccelInstance placed;
+        placed.meshes =
+            flat.prototypes[static_cast<size_t>(instance.prototype)].primitives.data();
+        placed.flat_instance = static_cast<int32_t>(i);
+        placed.world_from_object = instance.world_from_object;
+        if (!is_finite(instance.world_from_object)) {
+            diagnostics.warn("instances[" + std::to_string(i) + "] (node " +
+                             std::to_string(instance.node) +
+                             "): non-finite transform; instance skipped");
+            ++data.stats.skipped_instances;
+            continue;
+        }
+        if (!normal_matrix(instance.world_from_object, placed.normal_world_from_object)) {
+            ++data.stats.skipped_instances;  // singular: draws nothing
+            continue;
+        }
+        GeometryHandle geometry(
+            rtcNewGeometry(data.device.get(), RTC_GEOMETRY_TYPE_INSTANCE));
+        if (!geometry) break;
+        rtcSetGeometryInstancedScene(geometry.get(), proto.scene.get());
+        rtcSetGeometryTransform(geometry.get(), 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR,
+                                &instance.world_from_object[0][0]);
+        rtcCommitGeometry(geometry.get());
+        const auto slot = static_cast<uint32_t>(data.instances.size());
+        rtcAttachGeometryByID(data.top.get(), geometry.get(), slot);
+        data.slot_of_flat[i] = static_cast<int32_t>(slot);
+        data.instances.push_back(placed);
+        for (size_t k = 0;
+             k <
+             flat.prototypes[static_cast<size_t>(instance.prototype)].primitives.size();
+             ++k) {
+            if (proto.records[k].mesh)
+                data.stats.instanced_triangles += proto.records[k].mesh->triangle_count();
+        }
+    }
+    data.stats.instances = static_cast<uint32_t>(data.instances.size());
+
+    data.baked.resize(flat.baked.size());
+    const auto first_baked = static_cast<uint32_t>(data.instances.size());
+    for (size_t b = 0; b < flat.baked.size(); ++b) {
+        const RenderMesh& mesh = flat.baked[b];
+        if (mesh.triangle_count() == 0) continue;
+        const std::string where = "baked[" + std::to_string(b) + "] (mesh " +
+                                  std::to_string(mesh.mesh) + ", primitive " +
+                                  std::to_string(mesh.primitive) + ")";
+        if (!builder.mesh_is_valid(mesh, where)) continue;
+        GeometryRecord& record = data.baked[b];
+        record.geom_id = first_baked + static_cast<uint32_t>(b);
+        GeometryHandle geometry = builder.make_triangles(mesh, record);
+        if (!geometry) break;
+        rtcAttachGeometryByID(data.top.get(), geometry.get(), record.geom_id);
+        data.stats.built_triangles += mesh.triangle_count();
+        ++data.stats.baked_geometries;
+    }
+    if (std::string error = builder.pending_error(); !error.empty()) return Error{error};
+
+    rtcCommitScene(data.top.get());
+    if (std::string error = builder.pending_error(); !error.empty()) return Error{error};
+
+    RTCBounds bounds;
+    rtcGetSceneBounds(data.top.get(), &bounds);
+    if (bounds.lower_x <= bounds.upper_x) {
+        data.bounds.extend(vec3(bounds.lower_x, bounds.lower_y, bounds.lower_z));
+        data.bounds.extend(vec3(bounds.upper_x, bounds.upper_y, bounds.upper_z));
+    }
+    data.stats.build_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return result;
+}
+
+// ---------------------------------------------------------------------------------------
+// Ray queries
+
+namespace {
+
+inline RTCRay to_embree(const Ray& ray) {
+    RTCRay r;
+    r.org_x = ray.origin.x;
+    r.org_y = ray.origin.y;
+    r.org_z = ray.origin.z;
+    r.tnear = ray.t_min;
+    r.dir_x = ray.direction.x;
+    r.dir_y = ray.direction.y;
+    r.dir_z = ray.direction.z;
+    r.time = 0.0f;
+    r.tfar = ray.t_max;
+    r.mask = 0xffffffffu;
+    r.id = ray.seed;
+    r.flags = 0;
+    return r;
+}
+
+// Fills glint's hit from Embree's ids. Embree reports Ng in the object space of the
+// instanced geometry, as cross(p1 - p0, p2 - p0) for glTF's counter-clockwise front.
+inline void fill_hit(const AccelData& data, float t, float u, float v, vec3 ng,
+                     uint32_t prim, uint32_t geom, uint32_t inst, Hit& hit) {
+    hit.t = t;
+    hit.u = u;
+    hit.v = v;
+    hit.triangle = prim;
+    hit.primitive = static_cast<int32_t>(geom);
+    if (inst != RTC_INVALID_GEOMETRY_ID) {
+        const AccelInstance& instance = data.instances[inst];
+        hit.mesh = instance.meshes + geom;
+        hit.instance = instance.flat_instance;
+        hit.ng = instance.normal_world_from_object * ng;
+    } else {
+        const uint32_t baked = geom - static_cast<uint32_t>(data.instances.size());
+        hit.mesh = data.baked[baked].mesh;
+        hit.instance = kInvalidIndex;
+        hit.primitive = static_cast<int32_t>(baked);
+        hit.ng = ng;
+    }
+}
+
+const mat4 kIdentity4{1.0f};
+const mat3 kIdentity3{1.0f};
+
+}  // namespace
+
+bool intersect(const AccelScene& scene, const Ray& ray, Hit& hit) {
+    const AccelData& data = *scene.data();
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    RTCRayHit rayhit;
+    rayhit.ray = to_embree(ray);
+    rayhit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rayhit.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(data.top.get(), &context, &rayhit);
+    if (rayhit.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
+    fill_hit(data, rayhit.ray.tfar, rayhit.hit.u, rayhit.hit.v,
+             vec3(rayhit.hit.Ng_x, rayhit.hit.Ng_y, rayhit.hit.Ng_z), rayhit.hit.primID,
+             rayhit.hit.geomID, rayhit.hit.instID[0], hit);
+    return true;
+}
+
+bool occluded(const AccelScene& scene, const Ray& ray) {
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    RTCRay r = to_embree(ray);
+    rtcOccluded1(scene.data()->top.get(), &context, &r);
+    // Embree sets tfar to -inf when the ray is occluded.
+    return r.tfar == -std::numeric_limits<float>::infinity();
+}
+
+uint32_t intersect_packet16(const AccelScene& scene, const Ray* rays, uint32_t count,
+                            Hit* hits) {
+    GLINT_CHECK_LE(count, kPacketSize);
+    const AccelData& data = *scene.data();
+    alignas(64) int valid[kPacketSize];
+    alignas(64) RTCRayHit16 packet;
+    for (uint32_t i = 0; i < kPacketSize; ++i) {
+        const Ray& ray = rays[i < count ? i : 0];
+        valid[i] = i < count ? -1 : 0;
+        packet.ray.org_x[i] = ray.origin.x;
+        packet.ray.org_y[i] = ray.origin.y;
+        packet.ray.org_z[i] = ray.origin.z;
+        packet.ray.tnear[i] = ray.t_min;
+        packet.ray.dir_x[i] = ray.direction.x;
+        packet.ray.dir_y[i] = ray.direction.y;
+        packet.ray.dir_z[i] = ray.direction.z;
+        packet.ray.time[i] = 0.0f;
+        packet.ray.tfar[i] = ray.t_max;
+        packet.ray.mask[i] = 0xffffffffu;
+        packet.ray.id[i] = ray.seed;
+        packet.ray.flags[i] = 0;
+        packet.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+        packet.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+    }
+    if (count == 0) return 0;
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    rtcIntersect16(valid, data.top.get(), &context, &packet);
+    uint32_t mask = 0;
+    for (uint32_t i = 0; i < count; ++i) {
+        if (packet.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) continue;
+        mask |= 1u << i;
+        fill_hit(data, packet.ray.tfar[i], packet.hit.u[i], packet.hit.v[i],
+                 vec3(packet.hit.Ng_x[i], packet.hit.Ng_y[i], packet.hit.Ng_z[i]),
+                 packet.hit.primID[i], packet.hit.geomID[i], packet.hit.instID[0][i],
+                 hits[i]);
+    }
+    return mask;
+}
+
+namespace {
+
+const AccelInstance* find_instance(const AccelScene& scene, const Hit& hit) {
+    const AccelData& data = *scene.data();
+    if (hit.instance < 0 ||
+        hit.instance >= static_cast<int32_t>(data.slot_of_flat.size()))
+        return nullptr;
+    const int32_t slot = data.slot_of_flat[static_cast<size_t>(hit.instance)];
+    return slot < 0 ? nullptr : &data.instances[static_cast<size_t>(slot)];
+}
+
+}  // namespace
+
+const mat4& world_from_object(const AccelScene& scene, const Hit& hit) {
+    const AccelInstance* instance = find_instance(scene, hit);
+    return instance ? instance->world_from_object : kIdentity4;
+}
+
+const mat3& normal_world_from_object(const AccelScene& scene, const Hit& hit) {
+    const AccelInstance* instance = find_instance(scene, hit);
+    return instance ? instance->normal_world_from_object : kIdentity3;
+}
+
+vec3 hit_position(const AccelScene& scene, const Hit& hit) {
+    const RenderMesh& mesh = *hit.mesh;
+    const uint32_t* tri = &mesh.indices[3 * static_cast<size_t>(hit.triangle)];
+    const vec3 p = (1.0f - hit.u - hit.v) * mesh.positions[tri[0]] +
+                   hit.u * mesh.positions[tri[1]] + hit.v * mesh.positions[tri[2]];
+    return hit.instance == kInvalidIndex
+               ? p
+               : transform_point(world_from_object(scene, hit), p);
+}
+
+}  // namespace glint

@@ -1,0 +1,109 @@
+// Builds the Embree 3 acceleration structure of a posed, flattened scene (pipeline step
+// "Embree build", after flatten and before lights/integration): one triangle geometry per
+// RenderMesh, rigid prototypes committed once and instanced, deformed meshes baked in
+// the top-level scene. The trace calls are in hit.h.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "geom/render_mesh.h"
+#include "glint/status.h"
+
+namespace glint {
+
+// BVH build quality (Embree's RTC_BUILD_QUALITY_*). Embree's medium build is 3.6-7.5x
+// faster than its high build (spatial splits) and traces 0-10% slower.
+enum class BuildQuality { Auto, Low, Medium, High };
+
+// Coverage test supplied by the renderer, which knows materials and textures; accel stays
+// free of material code. Both functions must be thread-safe and pure (no state changes):
+// Embree may call them several times for the same triangle (spatial splits put one
+// triangle in several leaves) and in any order.
+struct AlphaTest {
+    const void* user = nullptr;  // passed back unchanged; must outlive the AccelScene
+    // True when the mesh's material is not OPAQUE (glTF 2.0, 3.9.3 "alphaMode": MASK or
+    // BLEND). Meshes for which it returns false get no filter function (fast path).
+    bool (*needs_test)(const void* user, const RenderMesh& mesh) = nullptr;
+    // Coverage in [0, 1] at barycentrics (u, v) of `triangle` (Embree's convention:
+    // p = (1-u-v) p0 + u p1 + v p2). For MASK return 0 or 1 (alpha >= cutoff); for BLEND
+    // return alpha. A candidate hit is kept when xi < coverage, where xi in [0, 1) is
+    // hashed from Ray::seed and the triangle's identity (instance, mesh, triangle).
+    float (*coverage)(const void* user, const RenderMesh& mesh, uint32_t triangle,
+                      float u, float v) = nullptr;
+
+    bool enabled() const { return needs_test != nullptr && coverage != nullptr; }
+};
+
+struct AccelOptions {
+    // Auto: High while the scene has fewer than `auto_high_max_triangles` unique
+    // (built) triangles, Medium above: the high build's extra time stops paying off for
+    // a preview renderer once it exceeds the render's tracing gain.
+    BuildQuality quality = BuildQuality::Auto;
+    uint64_t auto_high_max_triangles = 300'000;
+    // RTC_SCENE_FLAG_ROBUST: watertight-style traversal that never lets a ray slip
+    // between two triangles sharing an edge (a light leak in a path tracer), for a few
+    // percent of trace speed. On by default.
+    bool robust = true;
+    AlphaTest alpha;
+    // Embree device configuration string ("" = defaults, e.g. "verbose=1").
+    std::string device_config;
+};
+
+struct AccelStats {
+    BuildQuality quality = BuildQuality::Auto;  // the quality actually used
+    uint64_t built_triangles = 0;               // unique triangles handed to Embree
+    uint64_t instanced_triangles = 0;           // triangles drawn through instances
+    uint32_t prototype_geometries = 0;
+    uint32_t baked_geometries = 0;
+    uint32_t instances = 0;
+    uint32_t skipped_instances = 0;  // singular / non-finite transforms, empty prototypes
+    uint32_t alpha_tested_geometries = 0;
+    uint32_t shared_vertex_buffers = 0;  // glint's buffer handed to Embree as is
+    uint32_t copied_vertex_buffers = 0;  // copied into a padded Embree buffer
+    double build_seconds = 0.0;
+};
+
+// Per-instance data the renderer needs to shade a hit on an instanced mesh.
+struct AccelInstance {
+    const RenderMesh* meshes = nullptr;  // the prototype's primitives (FlatScene-owned)
+    int32_t flat_instance = kInvalidIndex;  // index into FlatScene::instances
+    mat4 world_from_object{1.0f};
+    mat3 normal_world_from_object{1.0f};  // inverse transpose of the upper 3x3
+};
+
+struct AccelData;  // Embree objects and id maps (embree_scene.cpp)
+
+// The committed acceleration structure. Move-only. It refers to (shares) the index and
+// vertex buffers of the FlatScene it was built from: that FlatScene must outlive it and
+// must not be modified while it lives.
+class AccelScene {
+public:
+    AccelScene();
+    ~AccelScene();
+    AccelScene(AccelScene&&) noexcept;
+    AccelScene& operator=(AccelScene&&) noexcept;
+    AccelScene(const AccelScene&) = delete;
+    AccelScene& operator=(const AccelScene&) = delete;
+
+    const AccelStats& stats() const;
+    Bounds3 bounds() const;  // world bounds of the built geometry (Embree's)
+
+    // Implementation access for src/accel only.
+    AccelData* data() const { return data_.get(); }
+
+private:
+    std::unique_ptr<AccelData> data_;
+};
+
+// Builds the scene. Embree device errors (reported through the device error callback)
+// turn into the Result error; meshes with out-of-range indices and instances with
+// singular or non-finite transforms are skipped with a warning (flatten_scene should
+// never produce them). An empty FlatScene builds an empty scene that every ray misses.
+Result<AccelScene> build_accel(const FlatScene& flat, const AccelOptions& options,
+                               Diagnostics& diagnostics);
+
+const char* to_string(BuildQuality quality);
+
+}  // namespace glint
