@@ -27,6 +27,8 @@ struct RenderMesh {
     int32_t material = kInvalidIndex;
     int32_t mesh = kInvalidIndex;              // source Scene::meshes index
     int32_t primitive = kInvalidIndex;         // source primitive index within the mesh
+    int32_t node = kInvalidIndex;              // baked meshes: the node drawn (prototypes:
+                                               // kInvalidIndex, see RenderInstance::node)
     uint64_t dropped_triangles = 0;            // non-finite or degenerate, left out
 
     size_t triangle_count() const { return indices.size() / 3; }

@@ -1,0 +1,279 @@
+// evaluate_pose and find_animation (include/glint/pose.h): the selected animation's
+// channels are sampled into node TRS and morph weights (glTF 2.0, 3.11), then world
+// transforms are composed down the node hierarchy (glTF 2.0, 3.5.3). Next stage: geom.
+#include "glint/pose.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <string>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "anim/sampler.h"
+
+namespace glint {
+
+namespace {
+
+std::string asset_name(const Scene& scene) {
+    const std::string& p = scene.source_path;
+    if (p.empty()) return "<scene>";
+    const size_t slash = p.find_last_of("/\\");
+    return slash == std::string::npos ? p : p.substr(slash + 1);
+}
+
+const char* path_name(AnimationPath path) {
+    switch (path) {
+        case AnimationPath::Translation: return "translation";
+        case AnimationPath::Rotation: return "rotation";
+        case AnimationPath::Scale: return "scale";
+        case AnimationPath::Weights: return "weights";
+    }
+    return "?";
+}
+
+struct LocalTrs {
+    vec3 translation{0.0f};
+    quat rotation{1.0f, 0.0f, 0.0f, 0.0f};
+    vec3 scale{1.0f};
+};
+
+// Morph target count of a mesh: glTF 2.0, 3.7.2.2 requires every primitive to have the
+// same number; the largest is used so a malformed mesh still gets a weight per target.
+size_t target_count(const Mesh& mesh) {
+    size_t n = 0;
+    for (const Primitive& p : mesh.primitives) n = std::max(n, p.targets.size());
+    return n;
+}
+
+mat4 local_matrix(const Node& node, const LocalTrs& trs) {
+    if (node.has_matrix) return node.matrix;
+    // glTF 2.0, 3.5.3: local transform = T * R * S.
+    mat4 m = glm::translate(mat4(1.0f), trs.translation);
+    m = m * glm::mat4_cast(trs.rotation);
+    return glm::scale(m, trs.scale);
+}
+
+// A quaternion that is not unit length is not a rotation; glTF 2.0 3.5.3 requires unit
+// quaternions, so a nonzero one is normalized and a zero or non-finite one becomes the
+// identity.
+quat unit_or_identity(const quat& q) {
+    const float len = glm::length(q);
+    if (!(len > 0.0f) || !std::isfinite(len)) return quat(1.0f, 0.0f, 0.0f, 0.0f);
+    return q / len;
+}
+
+}  // namespace
+
+Result<int32_t> find_animation(const Scene& scene, const std::string& selector) {
+    const int32_t count = static_cast<int32_t>(scene.animations.size());
+    if (selector.empty()) return count > 0 ? 0 : kRestPose;
+    if (selector == "none") return kRestPose;
+    const bool digits = std::all_of(selector.begin(), selector.end(),
+                                    [](unsigned char ch) { return std::isdigit(ch) != 0; });
+    if (digits && selector.size() <= 9) {
+        const int32_t index = static_cast<int32_t>(std::stol(selector));
+        if (index < count) return index;
+    }
+    for (int32_t i = 0; i < count; ++i)
+        if (scene.animations[i].name == selector) return i;
+    std::string message = asset_name(scene) + ": animations: no animation '" + selector +
+                          "'; the asset has " + std::to_string(count);
+    if (count > 0) {
+        message += " (";
+        for (int32_t i = 0; i < count; ++i) {
+            if (i > 0) message += ", ";
+            message += std::to_string(i);
+            if (!scene.animations[i].name.empty())
+                message += " '" + scene.animations[i].name + "'";
+        }
+        message += ")";
+    }
+    return Error{message + ", or use 'none' for the rest pose"};
+}
+
+Pose evaluate_pose(const Scene& scene, const PoseOptions& options,
+                   Diagnostics& diagnostics) {
+    const std::string asset = asset_name(scene);
+    const size_t node_count = scene.nodes.size();
+    Pose pose;
+    pose.time_s = options.time_s;
+    if (!std::isfinite(pose.time_s)) {
+        diagnostics.warn(asset + ": animation time is not finite; 0 s is used");
+        pose.time_s = 0.0f;
+    }
+
+    // --- Scene ------------------------------------------------------------------------
+    pose.scene = options.scene;
+    if (pose.scene != kInvalidIndex &&
+        (pose.scene < 0 || pose.scene >= static_cast<int32_t>(scene.scenes.size()))) {
+        diagnostics.warn(asset + ": scenes[" + std::to_string(pose.scene) +
+                         "]: no such scene; the default scene is posed instead");
+        pose.scene = kInvalidIndex;
+    }
+    if (pose.scene == kInvalidIndex) pose.scene = scene.render_scene();
+
+    // --- Rest values ------------------------------------------------------------------
+    std::vector<LocalTrs> local(node_count);
+    pose.morph_weights.resize(node_count);
+    for (size_t i = 0; i < node_count; ++i) {
+        const Node& node = scene.nodes[i];
+        local[i].translation = node.translation;
+        local[i].rotation = unit_or_identity(node.rotation);
+        local[i].scale = node.scale;
+        if (node.mesh < 0 || node.mesh >= static_cast<int32_t>(scene.meshes.size()))
+            continue;
+        // glTF 2.0, 3.7.2.2: node weights override mesh weights; absent both, zero.
+        const Mesh& mesh = scene.meshes[node.mesh];
+        std::vector<float>& w = pose.morph_weights[i];
+        w.assign(target_count(mesh), 0.0f);
+        const std::vector<float>& source = !node.weights.empty() ? node.weights : mesh.weights;
+        std::copy_n(source.begin(), std::min(source.size(), w.size()), w.begin());
+    }
+
+    // --- Animation channels -----------------------------------------------------------
+    pose.animation = options.animation;
+    if (pose.animation != kRestPose &&
+        (pose.animation < 0 ||
+         pose.animation >= static_cast<int32_t>(scene.animations.size()))) {
+        diagnostics.warn(asset + ": animations[" + std::to_string(pose.animation) +
+                         "]: no such animation; the rest pose is used");
+        pose.animation = kRestPose;
+    }
+    if (pose.animation != kRestPose) {
+        const Animation& anim = scene.animations[pose.animation];
+        pose.time_s = apply_time_policy(anim, pose.time_s, options.policy);
+        const std::string where = asset + ": animations[" + std::to_string(pose.animation) + "]";
+        std::vector<float> value;
+        for (size_t c = 0; c < anim.channels.size(); ++c) {
+            const AnimationChannel& ch = anim.channels[c];
+            const std::string channel = where + ".channels (kept channel " +
+                                        std::to_string(c) + ", " + path_name(ch.path) + ")";
+            if (ch.sampler < 0 || ch.sampler >= static_cast<int32_t>(anim.samplers.size()) ||
+                ch.node < 0 || ch.node >= static_cast<int32_t>(node_count)) {
+                diagnostics.warn(channel + ": sampler or node index out of range; channel ignored");
+                continue;
+            }
+            const AnimationSampler& sampler = anim.samplers[ch.sampler];
+            const Node& node = scene.nodes[ch.node];
+            const bool trs = ch.path != AnimationPath::Weights;
+            // glTF 2.0, 3.5.3: an animated node MUST NOT have a matrix. The matrix is the
+            // authored intent, so it wins over the channel.
+            if (trs && node.has_matrix) {
+                diagnostics.warn(channel + ": targets node " + std::to_string(ch.node) +
+                                 ", which has a matrix (glTF 2.0 3.5.3 forbids animating it); "
+                                 "channel ignored");
+                continue;
+            }
+            const int expected = ch.path == AnimationPath::Rotation ? 4
+                                 : ch.path == AnimationPath::Weights ? sampler.components
+                                                                      : 3;
+            if (sampler.components != expected || expected <= 0) {
+                diagnostics.warn(channel + ": sampler has " +
+                                 std::to_string(sampler.components) +
+                                 " components per key; channel ignored");
+                continue;
+            }
+            value.assign(static_cast<size_t>(sampler.components), 0.0f);
+            if (!eval_sampler(sampler, pose.time_s, ch.path == AnimationPath::Rotation,
+                              value.data())) {
+                diagnostics.warn(channel + ": no finite value at t = " +
+                                 std::to_string(pose.time_s) + " s; rest value kept");
+                continue;
+            }
+            LocalTrs& l = local[ch.node];
+            switch (ch.path) {
+                case AnimationPath::Translation:
+                    l.translation = vec3(value[0], value[1], value[2]);
+                    break;
+                case AnimationPath::Rotation:
+                    l.rotation = quat(value[3], value[0], value[1], value[2]);
+                    break;
+                case AnimationPath::Scale:
+                    l.scale = vec3(value[0], value[1], value[2]);
+                    break;
+                case AnimationPath::Weights: {
+                    std::vector<float>& w = pose.morph_weights[ch.node];
+                    if (w.empty()) {
+                        diagnostics.warn(channel + ": node " + std::to_string(ch.node) +
+                                         " has no morph targets; channel ignored");
+                        break;
+                    }
+                    if (w.size() != value.size())
+                        diagnostics.warn(channel + ": " + std::to_string(value.size()) +
+                                         " weights for " + std::to_string(w.size()) +
+                                         " morph targets; the common ones are used");
+                    std::copy_n(value.begin(), std::min(value.size(), w.size()), w.begin());
+                    break;
+                }
+            }
+        }
+    }
+
+    // --- World transforms (glTF 2.0, 3.5.3: world = parent world * local) ----------------
+    // Every node gets one, in the scene or not: skins may name joints outside the scene's
+    // subtree. Iterative walk from each root; the importer guarantees a forest, and the
+    // visited flags keep a malformed graph from looping.
+    pose.world_from_node.assign(node_count, mat4(1.0f));
+    std::vector<bool> visited(node_count, false);
+    std::vector<int32_t> stack;
+    auto walk = [&](int32_t root) {
+        visited[root] = true;
+        pose.world_from_node[root] = local_matrix(scene.nodes[root], local[root]);
+        stack.push_back(root);
+        while (!stack.empty()) {
+            const int32_t n = stack.back();
+            stack.pop_back();
+            for (int32_t child : scene.nodes[n].children) {
+                if (child < 0 || child >= static_cast<int32_t>(node_count) || visited[child])
+                    continue;
+                visited[child] = true;
+                pose.world_from_node[child] =
+                    pose.world_from_node[n] * local_matrix(scene.nodes[child], local[child]);
+                stack.push_back(child);
+            }
+        }
+    };
+    for (size_t i = 0; i < node_count; ++i) {
+        const int32_t parent = scene.nodes[i].parent;
+        if (parent < 0 || parent >= static_cast<int32_t>(node_count)) walk(static_cast<int32_t>(i));
+    }
+    for (size_t i = 0; i < node_count; ++i) {
+        if (visited[i]) continue;
+        diagnostics.warn(asset + ": nodes[" + std::to_string(i) +
+                         "]: not reachable from a root (cycle in the node graph); "
+                         "placed by its local transform alone");
+        walk(static_cast<int32_t>(i));
+    }
+    for (size_t i = 0; i < node_count; ++i) {
+        if (is_finite(pose.world_from_node[i])) continue;
+        diagnostics.warn(asset + ": nodes[" + std::to_string(i) +
+                         "]: world transform is not finite; identity used");
+        pose.world_from_node[i] = mat4(1.0f);
+    }
+
+    // --- Scene membership ---------------------------------------------------------------
+    pose.in_scene.assign(node_count, false);
+    if (pose.scene != kInvalidIndex) {
+        stack.clear();
+        for (int32_t root : scene.scenes[pose.scene].nodes)
+            if (root >= 0 && root < static_cast<int32_t>(node_count) && !pose.in_scene[root]) {
+                pose.in_scene[root] = true;
+                stack.push_back(root);
+            }
+        while (!stack.empty()) {
+            const int32_t n = stack.back();
+            stack.pop_back();
+            for (int32_t child : scene.nodes[n].children)
+                if (child >= 0 && child < static_cast<int32_t>(node_count) &&
+                    !pose.in_scene[child]) {
+                    pose.in_scene[child] = true;
+                    stack.push_back(child);
+                }
+        }
+    }
+    return pose;
+}
+
+}  // namespace glint
