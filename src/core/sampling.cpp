@@ -1,0 +1,269 @@
+// Warps, piecewise-constant distributions and the Owen-scrambled Sobol pixel sampler.
+// See sampling.h for the conventions (u in [0,1), densities w.r.t. the named measure).
+#include "core/sampling.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/rng.h"
+
+namespace glint {
+
+// ---------------------------------------------------------------------------------------
+// Warps
+
+vec2 sample_uniform_disk_concentric(const vec2& u) {
+    const float ox = 2.0f * u.x - 1.0f;
+    const float oy = 2.0f * u.y - 1.0f;
+    if (ox == 0.0f && oy == 0.0f) return vec2(0.0f);
+    float r, theta;
+    if (std::abs(ox) > std::abs(oy)) {
+        r = ox;
+        theta = (kPi / 4.0f) * (oy / ox);
+    } else {
+        r = oy;
+        theta = kPi / 2.0f - (kPi / 4.0f) * (ox / oy);
+    }
+    return r * vec2(std::cos(theta), std::sin(theta));
+}
+
+vec3 sample_cosine_hemisphere(const vec2& u) {
+    const vec2 d = sample_uniform_disk_concentric(u);
+    const float z = std::sqrt(std::max(0.0f, 1.0f - d.x * d.x - d.y * d.y));
+    return vec3(d.x, d.y, z);
+}
+
+vec3 sample_uniform_sphere(const vec2& u) {
+    const float z = 1.0f - 2.0f * u.x;
+    const float r = std::sqrt(std::max(0.0f, 1.0f - z * z));
+    const float phi = 2.0f * kPi * u.y;
+    return vec3(r * std::cos(phi), r * std::sin(phi), z);
+}
+
+vec3 sample_uniform_hemisphere(const vec2& u) {
+    const float z = u.x;
+    const float r = std::sqrt(std::max(0.0f, 1.0f - z * z));
+    const float phi = 2.0f * kPi * u.y;
+    return vec3(r * std::cos(phi), r * std::sin(phi), z);
+}
+
+vec3 sample_uniform_cone(const vec2& u, float cos_theta_max) {
+    const float cos_theta = (1.0f - u.x) + u.x * cos_theta_max;
+    const float sin_theta = std::sqrt(std::max(0.0f, 1.0f - cos_theta * cos_theta));
+    const float phi = 2.0f * kPi * u.y;
+    return vec3(sin_theta * std::cos(phi), sin_theta * std::sin(phi), cos_theta);
+}
+
+vec2 sample_uniform_triangle(const vec2& u) {
+    // Square-root parameterisation: b0 = 1 - sqrt(u0), b1 = u1 sqrt(u0) has density 2
+    // on the barycentric triangle, i.e. uniform in area.
+    const float su0 = std::sqrt(u.x);
+    return vec2(1.0f - su0, u.y * su0);
+}
+
+// ---------------------------------------------------------------------------------------
+// Distribution1D
+
+void Distribution1D::build(const float* values, size_t n) {
+    func_.resize(n);
+    cdf_.resize(n + 1);
+    double sum = 0.0;  // double: a million float bins would otherwise lose low bits
+    cdf_[0] = 0.0f;
+    for (size_t i = 0; i < n; ++i) {
+        const float v = values[i];
+        func_[i] = (v > 0.0f && is_finite(v)) ? v : 0.0f;
+        sum += func_[i];
+    }
+    if (n == 0 || !(sum > 0.0)) {
+        integral_ = 0.0f;
+        for (size_t i = 1; i <= n; ++i)
+            cdf_[i] = static_cast<float>(static_cast<double>(i) / static_cast<double>(n));
+        return;
+    }
+    integral_ = static_cast<float>(sum / static_cast<double>(n));
+    double run = 0.0;
+    const double inv_sum = 1.0 / sum;
+    for (size_t i = 0; i < n; ++i) {
+        run += func_[i];
+        cdf_[i + 1] = static_cast<float>(run * inv_sum);
+    }
+    cdf_[n] = 1.0f;
+}
+
+uint32_t Distribution1D::find_bin(float u) const {
+    // Largest i with cdf[i] <= u; bins of zero width are never returned because
+    // cdf[i] <= u < cdf[i + 1] implies cdf[i] < cdf[i + 1].
+    const auto it = std::upper_bound(cdf_.begin(), cdf_.end(), u);
+    const auto i = static_cast<size_t>(std::max<std::ptrdiff_t>(0, (it - cdf_.begin()) - 1));
+    return static_cast<uint32_t>(std::min(i, func_.size() - 1));
+}
+
+float Distribution1D::sample_continuous(float u, float* pdf, uint32_t* bin) const {
+    const uint32_t i = find_bin(u);
+    if (bin) *bin = i;
+    const float width = cdf_[i + 1] - cdf_[i];
+    float du = width > 0.0f ? (u - cdf_[i]) / width : 0.0f;
+    du = std::clamp(du, 0.0f, kOneMinusEpsilon);
+    if (pdf) *pdf = integral_ > 0.0f ? func_[i] / integral_ : 0.0f;
+    const float x = (static_cast<float>(i) + du) / static_cast<float>(func_.size());
+    return std::min(x, kOneMinusEpsilon);
+}
+
+uint32_t Distribution1D::sample_discrete(float u, float* pmf_out, float* u_remapped) const {
+    const uint32_t i = find_bin(u);
+    if (pmf_out) *pmf_out = pmf(i);
+    if (u_remapped) {
+        const float width = cdf_[i + 1] - cdf_[i];
+        const float du = width > 0.0f ? (u - cdf_[i]) / width : 0.0f;
+        *u_remapped = std::clamp(du, 0.0f, kOneMinusEpsilon);
+    }
+    return i;
+}
+
+float Distribution1D::pdf(float x) const {
+    if (!(x >= 0.0f && x < 1.0f) || integral_ <= 0.0f) return 0.0f;
+    const auto n = func_.size();
+    const auto i = std::min(static_cast<size_t>(x * static_cast<float>(n)), n - 1);
+    return func_[i] / integral_;
+}
+
+// ---------------------------------------------------------------------------------------
+// Distribution2D
+
+void Distribution2D::build(const float* values, int nu, int nv) {
+    nu_ = std::max(nu, 0);
+    nv_ = std::max(nv, 0);
+    const auto w = static_cast<size_t>(nu_);
+    const auto h = static_cast<size_t>(nv_);
+    func_.resize(w * h);
+    conditional_.resize((w + 1) * h);
+    row_integral_.resize(h);
+    for (size_t y = 0; y < h; ++y) {
+        const float* src = values + y * w;
+        float* f = func_.data() + y * w;
+        float* cdf = conditional_.data() + y * (w + 1);
+        double sum = 0.0;
+        for (size_t x = 0; x < w; ++x) {
+            const float v = src[x];
+            f[x] = (v > 0.0f && is_finite(v)) ? v : 0.0f;
+            sum += f[x];
+        }
+        cdf[0] = 0.0f;
+        if (sum > 0.0) {
+            const double inv = 1.0 / sum;
+            double run = 0.0;
+            for (size_t x = 0; x < w; ++x) {
+                run += f[x];
+                cdf[x + 1] = static_cast<float>(run * inv);
+            }
+        } else {
+            for (size_t x = 0; x < w; ++x)
+                cdf[x + 1] = static_cast<float>(static_cast<double>(x + 1) /
+                                                static_cast<double>(w));
+        }
+        cdf[w] = 1.0f;
+        row_integral_[y] = w > 0 ? static_cast<float>(sum / static_cast<double>(w)) : 0.0f;
+    }
+    marginal_.build(row_integral_.data(), h);
+}
+
+vec2 Distribution2D::sample_continuous(const vec2& u, float* pdf_out) const {
+    if (nu_ == 0 || nv_ == 0) {
+        if (pdf_out) *pdf_out = 0.0f;
+        return vec2(0.0f);
+    }
+    float pdf_v = 0.0f;
+    uint32_t row = 0;
+    const float v = marginal_.sample_continuous(u.y, &pdf_v, &row);
+    const auto w = static_cast<size_t>(nu_);
+    const float* cdf = conditional_.data() + row * (w + 1);
+    // Binary search in the row's conditional CDF.
+    const float* it = std::upper_bound(cdf, cdf + w + 1, u.x);
+    size_t col = static_cast<size_t>(std::max<std::ptrdiff_t>(0, (it - cdf) - 1));
+    col = std::min(col, w - 1);
+    const float width = cdf[col + 1] - cdf[col];
+    const float du =
+        std::clamp(width > 0.0f ? (u.x - cdf[col]) / width : 0.0f, 0.0f, kOneMinusEpsilon);
+    const float x = std::min((static_cast<float>(col) + du) / static_cast<float>(nu_),
+                             kOneMinusEpsilon);
+    if (pdf_out) {
+        const float ri = row_integral_[row];
+        const float pdf_u = ri > 0.0f ? func_[row * w + col] / ri : 0.0f;
+        *pdf_out = pdf_v * pdf_u;
+    }
+    return vec2(x, v);
+}
+
+float Distribution2D::pdf(const vec2& p) const {
+    const float total = marginal_.integral();
+    if (nu_ == 0 || nv_ == 0 || !(total > 0.0f)) return 0.0f;
+    if (!(p.x >= 0.0f && p.x < 1.0f && p.y >= 0.0f && p.y < 1.0f)) return 0.0f;
+    const int x = std::min(static_cast<int>(p.x * static_cast<float>(nu_)), nu_ - 1);
+    const int y = std::min(static_cast<int>(p.y * static_cast<float>(nv_)), nv_ - 1);
+    return func_[static_cast<size_t>(y) * static_cast<size_t>(nu_) + static_cast<size_t>(x)] /
+           total;
+}
+
+// ---------------------------------------------------------------------------------------
+// Sobol + Owen scrambling
+
+namespace {
+
+uint32_t reverse_bits(uint32_t x) {
+    x = ((x & 0x55555555u) << 1) | ((x >> 1) & 0x55555555u);
+    x = ((x & 0x33333333u) << 2) | ((x >> 2) & 0x33333333u);
+    x = ((x & 0x0f0f0f0fu) << 4) | ((x >> 4) & 0x0f0f0f0fu);
+    x = ((x & 0x00ff00ffu) << 8) | ((x >> 8) & 0x00ff00ffu);
+    return (x << 16) | (x >> 16);
+}
+
+// Burley 2020, section 3: a hash in which every output bit depends only on the input bits
+// at or below it (additions and multiplications by even constants only carry upwards),
+// so on bit-reversed values it acts as a nested uniform (Owen) scramble.
+uint32_t laine_karras_permutation(uint32_t x, uint32_t seed) {
+    x += seed;
+    x ^= x * 0x6c50b47cu;
+    x ^= x * 0xb82f1e52u;
+    x ^= x * 0xc7afe638u;
+    x ^= x * 0x8d22f6e6u;
+    return x;
+}
+
+}  // namespace
+
+uint32_t nested_uniform_scramble(uint32_t x, uint32_t seed) {
+    return reverse_bits(laine_karras_permutation(reverse_bits(x), seed));
+}
+
+uint32_t sobol_dimension0(uint32_t index) { return reverse_bits(index); }
+
+uint32_t sobol_dimension1(uint32_t index) {
+    // Direction numbers of the second Sobol dimension (primitive polynomial x + 1):
+    // v_0 = 2^31, v_k = v_{k-1} xor (v_{k-1} >> 1), i.e. Pascal's triangle mod 2.
+    uint32_t result = 0;
+    for (uint32_t v = 1u << 31; index != 0; index >>= 1, v ^= v >> 1)
+        if (index & 1u) result ^= v;
+    return result;
+}
+
+PixelSampler::PixelSampler(uint32_t px, uint32_t py, uint32_t sample_index, uint32_t seed)
+    : pixel_seed_(hash_u32(px, py, seed, 0x5ca1ab1eu)), sample_index_(sample_index) {}
+
+float PixelSampler::next_1d() {
+    const uint32_t d = dimension_++;
+    const uint32_t s = hash_u32(pixel_seed_, d);
+    const uint32_t index = nested_uniform_scramble(sample_index_, s);
+    const uint32_t x = nested_uniform_scramble(sobol_dimension0(index), mix32(s ^ 0x1u));
+    return bits_to_unit_float(x);
+}
+
+vec2 PixelSampler::next_2d() {
+    const uint32_t d = dimension_++;
+    const uint32_t s = hash_u32(pixel_seed_, d);
+    const uint32_t index = nested_uniform_scramble(sample_index_, s);
+    const uint32_t x = nested_uniform_scramble(sobol_dimension0(index), mix32(s ^ 0x1u));
+    const uint32_t y = nested_uniform_scramble(sobol_dimension1(index), mix32(s ^ 0x2u));
+    return vec2(bits_to_unit_float(x), bits_to_unit_float(y));
+}
+
+}  // namespace glint

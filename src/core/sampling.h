@@ -1,0 +1,172 @@
+// Sampling building blocks for the integrator and the lights: warps from [0,1)^2 to
+// disks, hemispheres, spheres, cones and triangles with their pdfs; the power heuristic;
+// piecewise-constant 1D/2D distributions (CDF tables, O(log n) sampling); and the
+// per-pixel low-discrepancy sampler (Owen-scrambled Sobol, Burley 2020).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "glint/math.h"
+
+namespace glint {
+
+// The largest float below 1: samples are clamped to it so that a warp never sees u == 1.
+constexpr float kOneMinusEpsilon = 0x1.fffffep-1f;
+
+// ---------------------------------------------------------------------------------------
+// Warps. All take u in [0,1)^2. Directions are unit vectors in a local frame (z up).
+
+// Shirley-Chiu concentric map of the square to the unit disk (area preserving, low
+// distortion). Density 1/pi on the disk.
+vec2 sample_uniform_disk_concentric(const vec2& u);
+
+// Cosine-weighted hemisphere around +z (Malley's method on the concentric disk).
+vec3 sample_cosine_hemisphere(const vec2& u);
+inline float cosine_hemisphere_pdf(float cos_theta) {
+    return cos_theta > 0.0f ? cos_theta * kInvPi : 0.0f;
+}
+
+vec3 sample_uniform_sphere(const vec2& u);
+inline float uniform_sphere_pdf() { return 0.25f * kInvPi; }
+
+vec3 sample_uniform_hemisphere(const vec2& u);
+inline float uniform_hemisphere_pdf() { return 0.5f * kInvPi; }
+
+// Uniform over the cone of directions within acos(cos_theta_max) of +z.
+vec3 sample_uniform_cone(const vec2& u, float cos_theta_max);
+inline float uniform_cone_pdf(float cos_theta_max) {
+    return 1.0f / (2.0f * kPi * (1.0f - cos_theta_max));
+}
+
+// Uniform point on a triangle as barycentrics (b0, b1); b2 = 1 - b0 - b1. The point is
+// b0 * p0 + b1 * p1 + b2 * p2 and its density is 1 / area.
+vec2 sample_uniform_triangle(const vec2& u);
+
+// Veach's power heuristic (beta = 2) for nf samples of pdf f_pdf against ng of g_pdf.
+inline float power_heuristic(float nf, float f_pdf, float ng, float g_pdf) {
+    const float f = nf * f_pdf;
+    const float g = ng * g_pdf;
+    if (f == 0.0f) return 0.0f;
+    // An infinite f (a delta pdf) takes the whole weight; written so that it gives 1,
+    // not inf/inf = NaN.
+    if (!is_finite(f * f)) return 1.0f;
+    return (f * f) / (f * f + g * g);
+}
+
+// ---------------------------------------------------------------------------------------
+// Piecewise-constant distributions
+
+// A piecewise-constant density on [0,1) with n equal bins, proportional to the given
+// non-negative function values (negative or non-finite values count as 0). When every
+// value is 0, integral() is 0, sampling is uniform and every pdf/pmf query returns 0, so
+// a caller that divides by the pdf must test it first.
+class Distribution1D {
+public:
+    Distribution1D() = default;
+    Distribution1D(const float* values, size_t n) { build(values, n); }
+    explicit Distribution1D(const std::vector<float>& values) {
+        build(values.data(), values.size());
+    }
+
+    // (Re)builds the tables; reuses the storage when the size does not change.
+    void build(const float* values, size_t n);
+
+    size_t size() const { return func_.size(); }
+    // Integral over [0,1): mean of the values.
+    float integral() const { return integral_; }
+    float value(size_t i) const { return func_[i]; }
+
+    // Continuous sample x in [0,1); *pdf is the density at x (w.r.t. dx on [0,1)) and
+    // *bin the bin x falls in. O(log n).
+    float sample_continuous(float u, float* pdf, uint32_t* bin = nullptr) const;
+    // Discrete sample of bin i with probability pmf(i); *u_remapped is u rescaled to
+    // [0,1) inside the chosen bin, a fresh uniform number for further use. O(log n).
+    uint32_t sample_discrete(float u, float* pmf = nullptr, float* u_remapped = nullptr) const;
+
+    float pmf(size_t i) const {
+        return integral_ > 0.0f ? func_[i] / (integral_ * static_cast<float>(func_.size()))
+                                : 0.0f;
+    }
+    // Density at x in [0,1) (0 outside).
+    float pdf(float x) const;
+
+private:
+    uint32_t find_bin(float u) const;
+
+    std::vector<float> func_;
+    std::vector<float> cdf_;  // size n + 1, cdf_[0] = 0, cdf_[n] = 1
+    float integral_ = 0.0f;
+};
+
+// A piecewise-constant density on [0,1)^2 over an nu x nv grid of values stored row by
+// row (row v, column u, index v * nu + u). Sampling picks a row from the marginal and a
+// column from that row's conditional distribution: O(log nu + log nv).
+class Distribution2D {
+public:
+    Distribution2D() = default;
+    Distribution2D(const float* values, int nu, int nv) { build(values, nu, nv); }
+
+    void build(const float* values, int nu, int nv);
+
+    int width() const { return nu_; }
+    int height() const { return nv_; }
+    float integral() const { return marginal_.integral(); }
+
+    // Sample p in [0,1)^2 with density *pdf with respect to area on the unit square;
+    // *pdf = 0 when the function is zero everywhere.
+    vec2 sample_continuous(const vec2& u, float* pdf) const;
+    float pdf(const vec2& p) const;
+
+private:
+    int nu_ = 0;
+    int nv_ = 0;
+    std::vector<float> func_;          // nu * nv values (clamped to >= 0)
+    std::vector<float> conditional_;   // nv rows of nu + 1 cdf entries
+    std::vector<float> row_integral_;  // nv
+    Distribution1D marginal_;
+};
+
+// ---------------------------------------------------------------------------------------
+// Low-discrepancy per-pixel sampler
+
+// Hash-based Owen scrambling of the bits of x (Burley 2020, "Practical Hash-based Owen
+// Scrambling", JCGT 9(4), section 3): reverse the bits, apply the Laine-Karras style
+// hash (each bit only depends on lower bits), reverse back.
+uint32_t nested_uniform_scramble(uint32_t x, uint32_t seed);
+
+// The first two dimensions of the Sobol sequence as 32-bit fixed-point numbers.
+uint32_t sobol_dimension0(uint32_t index);  // van der Corput (bit reversal)
+uint32_t sobol_dimension1(uint32_t index);
+
+// Deterministic low-discrepancy numbers for one camera sample.
+//
+// Design (Burley 2020, section 4, "shuffled and scrambled Sobol", padded 2D): every call
+// consumes one "dimension" d. A 2D request draws the first two Sobol dimensions (a
+// (0,2)-sequence) at a shuffled index, index' = owen(sample_index, h(pixel, seed, d)),
+// and Owen-scrambles each coordinate with its own seed. The shuffle is the same for every
+// sample of a pixel and dimension, so the samples 0..2^m-1 of one pixel form a (0,m,2)-net
+// in each 2D pair (stratified for any power-of-two spp, good for other counts), while
+// different pairs and pixels are decorrelated by the independent hashes. 1D requests use
+// dimension 0 the same way. Cost: a handful of integer multiplies per number, no tables,
+// no state beyond 12 bytes, so the integrator may create one per camera sample.
+class PixelSampler {
+public:
+    PixelSampler(uint32_t px, uint32_t py, uint32_t sample_index, uint32_t seed);
+
+    float next_1d();
+    vec2 next_2d();
+
+    // Skip to a given dimension (e.g. a fixed dimension per bounce so that a path's
+    // alpha-test decisions do not shift the later numbers).
+    void set_dimension(uint32_t d) { dimension_ = d; }
+    uint32_t dimension() const { return dimension_; }
+
+private:
+    uint32_t pixel_seed_;
+    uint32_t sample_index_;
+    uint32_t dimension_ = 0;
+};
+
+}  // namespace glint

@@ -1,0 +1,242 @@
+// Environment lights: the equirectangular mapping, uniform / map / procedural studio
+// environments, and their importance sampling by a 2D piecewise-constant distribution.
+#include "light/environment.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "core/color.h"
+
+namespace glint {
+
+vec2 direction_to_equirect(const vec3& d) {
+    const float u = 0.5f + std::atan2(d.x, -d.z) * (0.5f * kInvPi);
+    const float v = std::acos(std::clamp(d.y, -1.0f, 1.0f)) * kInvPi;
+    return vec2(u, v);
+}
+
+vec3 equirect_to_direction(const vec2& uv) {
+    const float phi = (uv.x - 0.5f) * 2.0f * kPi;
+    const float theta = uv.y * kPi;
+    const float s = std::sin(theta);
+    return vec3(s * std::sin(phi), std::cos(theta), -s * std::cos(phi));
+}
+
+Environment Environment::make_uniform(const vec3& radiance) {
+    Environment env;
+    env.kind_ = Kind::Uniform;
+    env.uniform_ = is_finite(radiance) ? glm::max(radiance, vec3(0.0f)) : vec3(0.0f);
+    env.luminance_integral_ = 4.0f * kPi * luminance(env.uniform_);
+    return env;
+}
+
+Environment Environment::make_from_rgb(int width, int height, std::vector<float> rgb,
+                                       float rotation_rad, float intensity) {
+    Environment env;
+    env.kind_ = Kind::Map;
+    env.width_ = std::max(width, 0);
+    env.height_ = std::max(height, 0);
+    env.rgb_ = std::move(rgb);
+    env.rgb_.resize(static_cast<size_t>(env.width_) * static_cast<size_t>(env.height_) * 3u,
+                    0.0f);
+    const float scale = is_finite(intensity) ? std::max(intensity, 0.0f) : 1.0f;
+    for (float& v : env.rgb_) v = (is_finite(v) && v > 0.0f) ? v * scale : 0.0f;
+    const float rot = is_finite(rotation_rad) ? rotation_rad : 0.0f;
+    env.cos_rot_ = std::cos(rot);
+    env.sin_rot_ = std::sin(rot);
+    env.build_distribution();
+    return env;
+}
+
+Result<Environment> Environment::make_from_image(const FloatImage& image, float rotation_rad,
+                                                 float intensity, Diagnostics& diagnostics) {
+    if (image.empty() || image.data.size() < static_cast<size_t>(image.width) *
+                                                 static_cast<size_t>(image.height) *
+                                                 image.channels.size())
+        return Error{"environment image is empty or truncated; no environment light"};
+    int cr = image.find_channel("R"), cg = image.find_channel("G"),
+        cb = image.find_channel("B");
+    if (cr < 0 || cg < 0 || cb < 0) {
+        cr = 0;
+        cg = image.channel_count() >= 3 ? 1 : 0;
+        cb = image.channel_count() >= 3 ? 2 : 0;
+    }
+    std::vector<float> rgb(static_cast<size_t>(image.width) *
+                           static_cast<size_t>(image.height) * 3u);
+    size_t bad = 0;
+    size_t o = 0;
+    for (int y = 0; y < image.height; ++y) {
+        for (int x = 0; x < image.width; ++x) {
+            for (const int c : {cr, cg, cb}) {
+                const float v = image.at(x, y, c);
+                if (!is_finite(v) || v < 0.0f) ++bad;
+                rgb[o++] = v;
+            }
+        }
+    }
+    if (bad > 0)
+        diagnostics.warn("environment image: " + std::to_string(bad) +
+                         " negative or non-finite channel values; read as 0");
+    return make_from_rgb(image.width, image.height, std::move(rgb), rotation_rad, intensity);
+}
+
+Environment Environment::make_studio(float rotation_rad, float intensity) {
+    // 512 x 256: the lights are soft (tens of degrees), so this resolution resolves them
+    // with texels of 0.7 degrees while the map and its tables stay ~2 MB.
+    constexpr int kWidth = 512;
+    constexpr int kHeight = 256;
+    return make_from_rgb(kWidth, kHeight, make_studio_image(kWidth, kHeight), rotation_rad,
+                         intensity);
+}
+
+void Environment::build_distribution() {
+    const auto w = static_cast<size_t>(width_);
+    const auto h = static_cast<size_t>(height_);
+    std::vector<float> weights(w * h);
+    for (size_t y = 0; y < h; ++y) {
+        const float sin_theta =
+            std::sin(kPi * (static_cast<float>(y) + 0.5f) / static_cast<float>(h));
+        const float* row = rgb_.data() + y * w * 3u;
+        float* out = weights.data() + y * w;
+        for (size_t x = 0; x < w; ++x)
+            out[x] = luminance(vec3(row[3 * x], row[3 * x + 1], row[3 * x + 2])) * sin_theta;
+    }
+    distribution_.build(weights.data(), width_, height_);
+    // Each texel spans (2 pi / w) (pi / h) sin(theta) steradians, so the integral of the
+    // luminance is 2 pi^2 times the mean of the weights (the distribution's integral).
+    luminance_integral_ = 2.0f * kPi * kPi * distribution_.integral();
+}
+
+vec3 Environment::to_local(const vec3& d) const {
+    // Inverse rotation R_y(-rot).
+    return vec3(cos_rot_ * d.x - sin_rot_ * d.z, d.y, sin_rot_ * d.x + cos_rot_ * d.z);
+}
+
+vec3 Environment::to_world(const vec3& d) const {
+    return vec3(cos_rot_ * d.x + sin_rot_ * d.z, d.y, -sin_rot_ * d.x + cos_rot_ * d.z);
+}
+
+vec3 Environment::texel(int x, int y) const {
+    x = std::clamp(x, 0, width_ - 1);
+    y = std::clamp(y, 0, height_ - 1);
+    const float* p =
+        rgb_.data() + (static_cast<size_t>(y) * static_cast<size_t>(width_) +
+                       static_cast<size_t>(x)) * 3u;
+    return vec3(p[0], p[1], p[2]);
+}
+
+vec3 Environment::eval(const vec3& dir) const {
+    if (kind_ == Kind::Uniform) return uniform_;
+    if (width_ == 0 || height_ == 0) return vec3(0.0f);
+    vec2 uv = direction_to_equirect(to_local(dir));
+    uv.x -= std::floor(uv.x);  // atan2 gives [-pi, pi]; u = 1 wraps to column 0
+    return texel(static_cast<int>(uv.x * static_cast<float>(width_)),
+                 static_cast<int>(uv.y * static_cast<float>(height_)));
+}
+
+EnvironmentSample Environment::sample(const vec2& u) const {
+    EnvironmentSample s;
+    if (kind_ == Kind::Uniform) {
+        s.wi = sample_uniform_sphere(u);
+        s.radiance = uniform_;
+        s.pdf = uniform_sphere_pdf();
+        return s;
+    }
+    if (is_black()) return s;
+    float pdf_uv = 0.0f;
+    const vec2 uv = distribution_.sample_continuous(u, &pdf_uv);
+    const float sin_theta = std::sin(uv.y * kPi);
+    if (!(pdf_uv > 0.0f) || !(sin_theta > 0.0f)) return s;
+    s.wi = to_world(equirect_to_direction(uv));
+    s.radiance = texel(static_cast<int>(uv.x * static_cast<float>(width_)),
+                       static_cast<int>(uv.y * static_cast<float>(height_)));
+    // Jacobian of (u, v) -> direction: d omega = 2 pi^2 sin(theta) du dv.
+    s.pdf = pdf_uv / (2.0f * kPi * kPi * sin_theta);
+    return s;
+}
+
+float Environment::pdf(const vec3& dir) const {
+    if (kind_ == Kind::Uniform) return uniform_sphere_pdf();
+    if (is_black()) return 0.0f;
+    const vec3 local = to_local(dir);
+    vec2 uv = direction_to_equirect(local);
+    uv.x -= std::floor(uv.x);
+    uv = glm::min(uv, vec2(kOneMinusEpsilon));
+    const float sin_theta = std::sqrt(std::max(0.0f, 1.0f - local.y * local.y));
+    if (!(sin_theta > 0.0f)) return 0.0f;
+    return distribution_.pdf(uv) / (2.0f * kPi * kPi * sin_theta);
+}
+
+// ---------------------------------------------------------------------------------------
+// The studio map
+
+namespace {
+
+float smoothstep(float e0, float e1, float x) {
+    const float t = std::clamp((x - e0) / (e1 - e0), 0.0f, 1.0f);
+    return t * t * (3.0f - 2.0f * t);
+}
+
+struct SoftLight {
+    vec3 direction;   // toward the light (unnormalised)
+    float inner_deg;  // full radiance inside
+    float outer_deg;  // zero outside
+    vec3 radiance;
+};
+
+vec3 studio_radiance(const vec3& d) {
+    // Dome: light grey at the zenith, a little darker at the horizon, then a darker
+    // floor; the transition spans ~10 degrees below the horizon so there is no hard line.
+    const float up = smoothstep(-0.02f, 1.0f, d.y);
+    const vec3 dome = glm::mix(vec3(0.50f), vec3(0.80f), up);
+    const vec3 floor_color(0.16f);
+    const float above = smoothstep(-0.18f, 0.0f, d.y);
+    vec3 l = glm::mix(floor_color, dome, above);
+
+    // Camera on +Z looking at -Z: its left is -X. Radiances chosen so the key dominates
+    // (about 4:1 over the fill in irradiance) with a bright, narrow rim for edge highlights.
+    static const SoftLight kLights[] = {
+        {vec3(-0.55f, 0.60f, 0.60f), 12.0f, 30.0f, vec3(9.0f, 8.8f, 8.5f)},   // key
+        {vec3(0.85f, 0.20f, 0.45f), 20.0f, 50.0f, vec3(1.1f, 1.12f, 1.15f)},  // fill
+        {vec3(0.30f, 0.50f, -0.80f), 6.0f, 16.0f, vec3(7.0f)},                 // rim
+    };
+    for (const SoftLight& s : kLights) {
+        const float c = glm::dot(d, glm::normalize(s.direction));
+        const float w = smoothstep(std::cos(s.outer_deg * kPi / 180.0f),
+                                   std::cos(s.inner_deg * kPi / 180.0f), c);
+        l += w * s.radiance;
+    }
+    return l;
+}
+
+}  // namespace
+
+std::vector<float> make_studio_image(int width, int height) {
+    const auto w = static_cast<size_t>(std::max(width, 1));
+    const auto h = static_cast<size_t>(std::max(height, 1));
+    std::vector<float> rgb(w * h * 3u);
+    const vec3 key_dir = glm::normalize(vec3(-0.55f, 0.60f, 0.60f));
+    double key_irradiance = 0.0;
+    for (size_t y = 0; y < h; ++y) {
+        const float v = (static_cast<float>(y) + 0.5f) / static_cast<float>(h);
+        const float solid_angle = 2.0f * kPi * kPi * std::sin(v * kPi) /
+                                  static_cast<float>(w * h);
+        for (size_t x = 0; x < w; ++x) {
+            const float u = (static_cast<float>(x) + 0.5f) / static_cast<float>(w);
+            const vec3 d = equirect_to_direction(vec2(u, v));
+            const vec3 l = studio_radiance(d);
+            float* p = rgb.data() + (y * w + x) * 3u;
+            p[0] = l.x;
+            p[1] = l.y;
+            p[2] = l.z;
+            key_irradiance += luminance(l) * std::max(0.0f, glm::dot(d, key_dir)) * solid_angle;
+        }
+    }
+    // Normalise: a white Lambertian surface facing the key reflects radiance E / pi = 1.
+    const auto scale = static_cast<float>(kPi / std::max(key_irradiance, 1e-6));
+    for (float& c : rgb) c *= scale;
+    return rgb;
+}
+
+}  // namespace glint

@@ -1,0 +1,136 @@
+// Power-proportional light selection over environment, punctual and emissive-triangle
+// lights, and the matching pdfs for multiple importance sampling.
+#include "light/light_sampler.h"
+
+#include <cmath>
+#include <limits>
+
+#include "core/color.h"
+
+namespace glint {
+
+void LightSampler::build(const Scene& scene, const Environment* environment,
+                         std::vector<PunctualLight> punctual,
+                         std::vector<EmissiveTriangle> triangles,
+                         const Bounds3& scene_bounds) {
+    scene_ = &scene;
+    environment_ = environment;
+    punctual_ = std::move(punctual);
+    triangles_ = std::move(triangles);
+    info_.resize(triangles_.size());
+    for (size_t i = 0; i < triangles_.size(); ++i)
+        info_[i] = compute_emissive_info(scene, triangles_[i]);
+
+    // An empty or point-like scene still needs a radius for the power estimates of
+    // infinitely distant lights; 1 m is the scale of a typical glTF asset.
+    float radius = scene_bounds.empty() ? 1.0f : 0.5f * scene_bounds.diagonal();
+    if (!(radius > 0.0f) || !is_finite(radius)) radius = 1.0f;
+
+    const bool has_env = environment_ != nullptr;
+    punctual_offset_ = has_env ? 1u : 0u;
+    triangle_offset_ = punctual_offset_ + static_cast<uint32_t>(punctual_.size());
+    std::vector<float> power(triangle_offset_ + triangles_.size(), 0.0f);
+    // Environment: the power through a disk of the scene's radius, pi r^2 x the
+    // integral of the radiance over the sphere.
+    if (has_env) power[0] = kPi * radius * radius * environment_->luminance_integral();
+    for (size_t i = 0; i < punctual_.size(); ++i)
+        power[punctual_offset_ + i] = punctual_power(punctual_[i], radius);
+    // Lambertian emitter: pi x area x radiance per emitting face.
+    for (size_t i = 0; i < triangles_.size(); ++i)
+        power[triangle_offset_ + i] = kPi * info_[i].area *
+                                      luminance(info_[i].average_emission) *
+                                      (info_[i].two_sided ? 2.0f : 1.0f);
+    select_.build(power.data(), power.size());
+}
+
+float LightSampler::environment_selection_probability() const {
+    return environment_ ? select_.pmf(0) : 0.0f;
+}
+
+float LightSampler::punctual_selection_probability(uint32_t index) const {
+    return index < punctual_.size() ? select_.pmf(punctual_offset_ + index) : 0.0f;
+}
+
+float LightSampler::triangle_selection_probability(uint32_t index) const {
+    return index < triangles_.size() ? select_.pmf(triangle_offset_ + index) : 0.0f;
+}
+
+LightSample LightSampler::sample(const vec3& p, float u_select, const vec2& u) const {
+    LightSample s;
+    if (empty()) return s;
+    float pmf = 0.0f;
+    const uint32_t slot = select_.sample_discrete(u_select, &pmf);
+    if (!(pmf > 0.0f)) return s;
+
+    if (environment_ && slot == 0) {
+        const EnvironmentSample es = environment_->sample(u);
+        s.kind = LightKind::Environment;
+        s.wi = es.wi;
+        s.distance = std::numeric_limits<float>::infinity();
+        s.li = es.radiance;
+        s.pdf = pmf * es.pdf;
+        s.valid = es.pdf > 0.0f;
+        return s;
+    }
+    if (slot < triangle_offset_) {
+        const uint32_t i = slot - punctual_offset_;
+        const PunctualSample ps = sample_punctual(punctual_[i], p);
+        s.kind = LightKind::Punctual;
+        s.index = i;
+        s.wi = ps.wi;
+        s.distance = ps.distance;
+        s.li = ps.li;
+        s.pdf = pmf;
+        s.delta = true;
+        s.valid = ps.li.x > 0.0f || ps.li.y > 0.0f || ps.li.z > 0.0f;
+        return s;
+    }
+
+    // Emissive triangle: uniform in area, converted to solid angle at p.
+    const uint32_t i = slot - triangle_offset_;
+    const EmissiveTriangle& t = triangles_[i];
+    const EmissiveTriangleInfo& info = info_[i];
+    const vec2 b = sample_uniform_triangle(u);
+    const vec3 q = b.x * t.p0 + b.y * t.p1 + (1.0f - b.x - b.y) * t.p2;
+    const vec3 d = q - p;
+    const float dist2 = glm::dot(d, d);
+    if (!(dist2 > 0.0f) || !is_finite(dist2)) return s;
+    const float dist = std::sqrt(dist2);
+    s.kind = LightKind::Triangle;
+    s.index = i;
+    s.wi = d / dist;
+    s.distance = dist;
+    const float cos_light = glm::dot(info.normal, -s.wi);
+    if (!(std::abs(cos_light) > 0.0f) || !(info.area > 0.0f)) return s;
+    s.li = eval_triangle_emission(*scene_, t, info, b, cos_light > 0.0f);
+    s.pdf = pmf * dist2 / (info.area * std::abs(cos_light));
+    s.valid = is_finite(s.pdf) && (s.li.x > 0.0f || s.li.y > 0.0f || s.li.z > 0.0f);
+    return s;
+}
+
+float LightSampler::pdf_environment(const vec3& dir) const {
+    if (!environment_ || empty()) return 0.0f;
+    return select_.pmf(0) * environment_->pdf(dir);
+}
+
+float LightSampler::pdf_triangle(uint32_t index, const vec3& p_ref,
+                                 const vec3& p_light) const {
+    if (index >= triangles_.size() || empty()) return 0.0f;
+    const EmissiveTriangleInfo& info = info_[index];
+    const vec3 d = p_light - p_ref;
+    const float dist2 = glm::dot(d, d);
+    if (!(dist2 > 0.0f) || !(info.area > 0.0f)) return 0.0f;
+    const float cos_light = std::abs(glm::dot(info.normal, d)) / std::sqrt(dist2);
+    if (!(cos_light > 0.0f)) return 0.0f;
+    return select_.pmf(triangle_offset_ + index) * dist2 / (info.area * cos_light);
+}
+
+vec3 LightSampler::eval_triangle(uint32_t index, const vec2& bary, const vec3& p_ref) const {
+    if (index >= triangles_.size()) return vec3(0.0f);
+    const EmissiveTriangle& t = triangles_[index];
+    const EmissiveTriangleInfo& info = info_[index];
+    const vec3 q = bary.x * t.p0 + bary.y * t.p1 + (1.0f - bary.x - bary.y) * t.p2;
+    return eval_triangle_emission(*scene_, t, info, bary, glm::dot(info.normal, p_ref - q) > 0.0f);
+}
+
+}  // namespace glint

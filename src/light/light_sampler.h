@@ -1,0 +1,85 @@
+// One light-selection structure over every light of a frame: the environment, the
+// KHR_lights_punctual lights and the emissive triangles, chosen in proportion to their
+// estimated power (CDF binary search, O(log n)), with the pdfs MIS needs when a
+// BSDF-sampled ray hits an emissive triangle or escapes to the environment.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "core/sampling.h"
+#include "glint/math.h"
+#include "glint/scene.h"
+#include "light/emissive.h"
+#include "light/environment.h"
+#include "light/punctual.h"
+
+namespace glint {
+
+enum class LightKind { Environment, Punctual, Triangle };
+
+struct LightSample {
+    vec3 wi{0.0f};          // unit, world, from the shaded point toward the light
+    float distance = 0.0f;  // to the sampled light point; +infinity for the environment
+                            // and directional lights (shorten shadow rays by an epsilon)
+    vec3 li{0.0f};          // incident radiance (environment, triangles) or the delta
+                            // light's radiance x solid angle term (punctual)
+    float pdf = 0.0f;       // selection probability x solid-angle density (environment,
+                            // triangles); for delta lights the selection probability only
+    bool delta = false;     // punctual light: no MIS, contribution f li |cos| / pdf
+    bool valid = false;     // false: nothing to add (no lights, back of a single-sided
+                            // emitter, outside a spot cone, ...)
+    LightKind kind = LightKind::Environment;
+    uint32_t index = 0;     // punctual or triangle index as given to build()
+};
+
+class LightSampler {
+public:
+    // `scene` (for emissive materials and textures) and `environment` (may be null: no
+    // environment light) must outlive the sampler. Triangles are indexed in the order
+    // given: the integrator keeps its own map from a hit (geometry, primitive) to that
+    // index for pdf_triangle(). Emissive triangles with zero area or no emission are
+    // kept (so indices stay valid) but never chosen. scene_bounds sizes the power
+    // estimate of the environment and directional lights.
+    void build(const Scene& scene, const Environment* environment,
+               std::vector<PunctualLight> punctual, std::vector<EmissiveTriangle> triangles,
+               const Bounds3& scene_bounds);
+
+    bool empty() const { return !(select_.integral() > 0.0f); }
+    size_t triangle_count() const { return triangles_.size(); }
+    size_t punctual_count() const { return punctual_.size(); }
+
+    // Next-event estimation from point p: one light chosen with u_select, a point or
+    // direction on it with u. The caller traces a shadow ray toward wi up to distance.
+    LightSample sample(const vec3& p, float u_select, const vec2& u) const;
+
+    // Probability of choosing each light (for tests and diagnostics).
+    float environment_selection_probability() const;
+    float punctual_selection_probability(uint32_t index) const;
+    float triangle_selection_probability(uint32_t index) const;
+
+    // MIS: density (solid angle at the shaded point, selection included) with which
+    // sample() would have produced a ray escaping in direction dir / hitting triangle
+    // `index` at p_light from p_ref. 0 when the light cannot be chosen.
+    float pdf_environment(const vec3& dir) const;
+    float pdf_triangle(uint32_t index, const vec3& p_ref, const vec3& p_light) const;
+
+    // Emitted radiance of triangle `index` at barycentrics bary toward p_ref, the same
+    // value sample() returns (and compute_shading_point() gives as emission).
+    vec3 eval_triangle(uint32_t index, const vec2& bary, const vec3& p_ref) const;
+
+    const Environment* environment() const { return environment_; }
+    const std::vector<PunctualLight>& punctual_lights() const { return punctual_; }
+
+private:
+    const Scene* scene_ = nullptr;
+    const Environment* environment_ = nullptr;
+    std::vector<PunctualLight> punctual_;
+    std::vector<EmissiveTriangle> triangles_;
+    std::vector<EmissiveTriangleInfo> info_;
+    Distribution1D select_;  // slots: [environment?] [punctual...] [triangles...]
+    uint32_t punctual_offset_ = 0;
+    uint32_t triangle_offset_ = 0;
+};
+
+}  // namespace glint

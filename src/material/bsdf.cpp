@@ -1,0 +1,161 @@
+// glTF 2.0 metallic-roughness BRDF: Appendix B's formulas, importance sampled with a
+// cosine lobe and Heitz's visible-normal GGX sampling, combined by one-sample MIS.
+#include "material/bsdf.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/color.h"
+#include "core/sampling.h"
+
+namespace glint {
+
+namespace {
+
+float clamp01(float v, float fallback) {
+    return is_finite(v) ? std::clamp(v, 0.0f, 1.0f) : fallback;
+}
+
+float pow5(float x) {
+    const float x2 = x * x;
+    return x2 * x2 * x;
+}
+
+}  // namespace
+
+MetalRoughBsdf make_metal_rough_bsdf(const vec3& base_color, float metallic,
+                                     float roughness) {
+    MetalRoughBsdf b;
+    b.base_color = vec3(clamp01(base_color.x, 0.0f), clamp01(base_color.y, 0.0f),
+                        clamp01(base_color.z, 0.0f));
+    b.metallic = clamp01(metallic, 0.0f);
+    b.roughness = clamp01(roughness, 1.0f);
+    b.alpha = std::max(b.roughness * b.roughness, kMinGgxAlpha);
+    return b;
+}
+
+// glTF 2.0, Appendix B.3.2 "Specular BRDF": D = a^2 / (pi ((n.h)^2 (a^2 - 1) + 1)^2).
+// The denominator is written as sin^2 + cos^2 a^2, which is the same value without the
+// cancellation of (n.h)^2 (a^2 - 1) + 1 for tiny alpha.
+float ggx_d(float cos_theta_h, float sin2_theta_h, float alpha) {
+    if (cos_theta_h <= 0.0f) return 0.0f;
+    const float a2 = alpha * alpha;
+    const float t = sin2_theta_h + cos_theta_h * cos_theta_h * a2;
+    return a2 / (kPi * t * t);
+}
+
+// glTF 2.0, Appendix B.3.2: V = G / (4 |n.l| |n.v|) for the height-correlated Smith G,
+// V = 0.5 / (n.l sqrt((n.v)^2 (1 - a^2) + a^2) + n.v sqrt((n.l)^2 (1 - a^2) + a^2)).
+float smith_visibility_height_correlated(float n_dot_v, float n_dot_l, float alpha) {
+    const float a2 = alpha * alpha;
+    const float gv = n_dot_l * std::sqrt(n_dot_v * n_dot_v * (1.0f - a2) + a2);
+    const float gl = n_dot_v * std::sqrt(n_dot_l * n_dot_l * (1.0f - a2) + a2);
+    const float d = gv + gl;
+    return d > 0.0f ? 0.5f / d : 0.0f;
+}
+
+// Smith G1 for GGX: 2 n.v / (n.v + sqrt((n.v)^2 (1 - a^2) + a^2)), the masking term whose
+// Lambda also builds the height-correlated G2 above (so the VNDF pdf matches).
+float smith_g1(float n_dot_v, float alpha) {
+    if (n_dot_v <= 0.0f) return 0.0f;
+    const float a2 = alpha * alpha;
+    return 2.0f * n_dot_v / (n_dot_v + std::sqrt(n_dot_v * n_dot_v * (1.0f - a2) + a2));
+}
+
+// Heitz 2018, "Sampling the GGX Distribution of Visible Normals", JCGT 7(4): stretch the
+// view vector to the alpha = 1 configuration, sample the projected hemisphere, unstretch.
+vec3 sample_ggx_vndf(const vec3& wo, float alpha, const vec2& u) {
+    const vec3 vh = glm::normalize(vec3(alpha * wo.x, alpha * wo.y, wo.z));
+    const float lensq = vh.x * vh.x + vh.y * vh.y;
+    const vec3 t1 = lensq > 0.0f ? vec3(-vh.y, vh.x, 0.0f) / std::sqrt(lensq)
+                                 : vec3(1.0f, 0.0f, 0.0f);
+    const vec3 t2 = glm::cross(vh, t1);
+    const float r = std::sqrt(u.x);
+    const float phi = 2.0f * kPi * u.y;
+    const float p1 = r * std::cos(phi);
+    float p2 = r * std::sin(phi);
+    const float s = 0.5f * (1.0f + vh.z);
+    p2 = (1.0f - s) * std::sqrt(std::max(0.0f, 1.0f - p1 * p1)) + s * p2;
+    const vec3 nh =
+        p1 * t1 + p2 * t2 + std::sqrt(std::max(0.0f, 1.0f - p1 * p1 - p2 * p2)) * vh;
+    return glm::normalize(vec3(alpha * nh.x, alpha * nh.y, std::max(0.0f, nh.z)));
+}
+
+// Density of wi = reflect(wo, h) with h from the VNDF: D_wo(h) / (4 wo.h) with
+// D_wo(h) = G1(wo) max(0, wo.h) D(h) / wo.z, i.e. G1(wo) D(h) / (4 wo.z).
+float pdf_ggx_reflection(const vec3& wo, const vec3& wi, float alpha) {
+    if (wo.z <= 0.0f || wi.z <= 0.0f) return 0.0f;
+    const vec3 hs = wo + wi;
+    const float len2 = glm::dot(hs, hs);
+    if (!(len2 > 0.0f)) return 0.0f;
+    const vec3 h = hs / std::sqrt(len2);
+    const float d = ggx_d(h.z, h.x * h.x + h.y * h.y, alpha);
+    return smith_g1(wo.z, alpha) * d / (4.0f * wo.z);
+}
+
+vec3 eval_bsdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi) {
+    if (wo.z <= 0.0f || wi.z <= 0.0f) return vec3(0.0f);
+    const vec3 hs = wo + wi;
+    const float len2 = glm::dot(hs, hs);
+    if (!(len2 > 0.0f)) return vec3(0.0f);
+    const vec3 h = hs / std::sqrt(len2);
+    const float v_dot_h = std::clamp(glm::dot(wo, h), 0.0f, 1.0f);
+
+    // glTF 2.0, Appendix B.3.5 "Fresnel" (Schlick) with (1 - |V.H|)^5.
+    const float w = pow5(1.0f - v_dot_h);
+    const float specular = ggx_d(h.z, h.x * h.x + h.y * h.y, b.alpha) *
+                           smith_visibility_height_correlated(wo.z, wi.z, b.alpha);
+
+    // Appendix B.3.4: metal_brdf = specular * (baseColor + (1 - baseColor) w);
+    // dielectric_brdf = mix(diffuse, specular, 0.04 + 0.96 w) with diffuse = c / pi;
+    // material = mix(dielectric_brdf, metal_brdf, metallic).
+    const vec3 metal = specular * (b.base_color + (vec3(1.0f) - b.base_color) * w);
+    const float fd = kDielectricF0 + (1.0f - kDielectricF0) * w;
+    const vec3 dielectric = (1.0f - fd) * kInvPi * b.base_color + vec3(fd * specular);
+    return (1.0f - b.metallic) * dielectric + b.metallic * metal;
+}
+
+float specular_lobe_probability(const MetalRoughBsdf& b, const vec3& wo) {
+    const float w = pow5(1.0f - std::clamp(wo.z, 0.0f, 1.0f));
+    const float fd = kDielectricF0 + (1.0f - kDielectricF0) * w;
+    const float spec = (1.0f - b.metallic) * fd +
+                       b.metallic * luminance(b.base_color + (vec3(1.0f) - b.base_color) * w);
+    const float diff = (1.0f - b.metallic) * (1.0f - fd) * luminance(b.base_color);
+    if (!(diff > 0.0f)) return 1.0f;
+    // 0.1 / 0.9: neither lobe is ever starved, since the macro-normal Fresnel estimate
+    // can misjudge the lobe energies at grazing angles and for rough surfaces.
+    return std::clamp(spec / (spec + diff), 0.1f, 0.9f);
+}
+
+float pdf_bsdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi) {
+    if (wo.z <= 0.0f || wi.z <= 0.0f) return 0.0f;
+    const float ps = specular_lobe_probability(b, wo);
+    float pdf = ps * pdf_ggx_reflection(wo, wi, b.alpha);
+    if (ps < 1.0f) pdf += (1.0f - ps) * wi.z * kInvPi;
+    return pdf;
+}
+
+BsdfSample sample_bsdf(const MetalRoughBsdf& b, const vec3& wo, float u_lobe,
+                       const vec2& u_dir) {
+    BsdfSample s;
+    if (!(wo.z > 0.0f)) return s;
+    const float ps = specular_lobe_probability(b, wo);
+    vec3 wi;
+    if (u_lobe < ps) {
+        const vec3 h = sample_ggx_vndf(wo, b.alpha, u_dir);
+        wi = 2.0f * glm::dot(wo, h) * h - wo;
+    } else {
+        wi = sample_cosine_hemisphere(u_dir);
+    }
+    if (!(wi.z > 0.0f)) return s;
+    wi = glm::normalize(wi);
+    s.pdf = pdf_bsdf(b, wo, wi);
+    if (!(s.pdf > 0.0f) || !is_finite(s.pdf)) return s;
+    s.wi = wi;
+    s.f = eval_bsdf(b, wo, wi);
+    s.weight = s.f * (wi.z / s.pdf);
+    s.valid = is_finite(s.weight);
+    return s;
+}
+
+}  // namespace glint

@@ -1,0 +1,78 @@
+// The glTF 2.0 metallic-roughness BRDF (glTF 2.0, Appendix B "BRDF Implementation"):
+// Lambert diffuse + GGX specular with height-correlated Smith visibility, mixed by
+// Schlick Fresnel (f0 = 0.04 for the dielectric, base colour for the metal). Evaluation,
+// importance sampling (cosine + GGX visible normals) and pdfs in the local shading frame.
+#pragma once
+
+#include "glint/math.h"
+
+namespace glint {
+
+// Smallest GGX alpha used. glint clamps instead of switching to a delta mirror, so one
+// code path (eval/sample/pdf, NEE and MIS) covers roughness 0: alpha = max(roughness^2,
+// 1e-3). At 1e-3 the lobe is a ~0.06 degree wide highlight, indistinguishable from a
+// mirror in an image, while D, its pdf and the Smith terms stay finite in float (peak
+// D = 1 / (pi alpha^2) ~ 3e5).
+constexpr float kMinGgxAlpha = 1e-3f;
+
+// Dielectric reflectance at normal incidence for ior 1.5 (glTF 2.0, Appendix B.3.2).
+constexpr float kDielectricF0 = 0.04f;
+
+// Parameters of one BRDF instance, all linear. Build with make_metal_rough_bsdf().
+struct MetalRoughBsdf {
+    vec3 base_color{1.0f};   // linear RGB in [0,1]
+    float metallic = 1.0f;   // [0,1]
+    float roughness = 1.0f;  // perceptual roughness in [0,1]
+    float alpha = 1.0f;      // GGX alpha = max(roughness^2, kMinGgxAlpha)
+};
+
+// Clamps the inputs to their valid ranges (non-finite values become the glTF defaults'
+// neutral 0 / 1) and derives alpha.
+MetalRoughBsdf make_metal_rough_bsdf(const vec3& base_color, float metallic,
+                                     float roughness);
+
+// Conventions for everything below:
+//  - Directions are unit vectors in the local shading frame, z = shading normal.
+//  - wo points from the surface toward the viewer (the previous path vertex), wi from
+//    the surface toward the light (the next vertex). Both leave the surface.
+//  - The BRDF reflects only: when wo.z <= 0 or wi.z <= 0 the value and pdf are 0. The
+//    shading point bends the shading normal so that the integrator's wo is always above
+//    it (see shading_point.h); the integrator must still reject wi below the geometric
+//    surface (light leaks).
+//  - pdfs are with respect to solid angle around wi.
+
+// BRDF value f(wo, wi) in 1/sr, WITHOUT the cosine factor.
+vec3 eval_bsdf(const MetalRoughBsdf& bsdf, const vec3& wo, const vec3& wi);
+
+// Density with which sample_bsdf() returns wi: the one-sample MIS mixture
+// p_spec(wo) * pdf_ggx_vndf(wo, wi) + (1 - p_spec(wo)) * cos(wi) / pi.
+float pdf_bsdf(const MetalRoughBsdf& bsdf, const vec3& wo, const vec3& wi);
+
+struct BsdfSample {
+    vec3 wi{0.0f};      // sampled direction (local frame), unit, wi.z > 0 when valid
+    vec3 f{0.0f};       // eval_bsdf(wo, wi), no cosine
+    float pdf = 0.0f;   // pdf_bsdf(wo, wi), solid angle
+    vec3 weight{0.0f};  // f * wi.z / pdf: the path throughput multiplier
+    bool valid = false; // false: no direction (wo below the surface, or the sample fell
+                        // below the hemisphere); the path should stop
+};
+
+// Draws wi: u_lobe picks the lobe (specular with probability p_spec(wo)), u_dir the
+// direction within it (GGX visible normals, Heitz 2018, or cosine-weighted). The returned
+// pdf accounts for both lobes, so pdf_bsdf(wo, s.wi) == s.pdf.
+BsdfSample sample_bsdf(const MetalRoughBsdf& bsdf, const vec3& wo, float u_lobe,
+                       const vec2& u_dir);
+
+// Probability of choosing the specular lobe for this wo, from the Schlick Fresnel
+// weights at the macro-normal: in [0.1, 0.9] when both lobes are non-zero, 1 when the
+// diffuse lobe vanishes (metal, black base colour).
+float specular_lobe_probability(const MetalRoughBsdf& bsdf, const vec3& wo);
+
+// The pieces, exposed for tests and for other lobes later.
+float ggx_d(float cos_theta_h, float sin2_theta_h, float alpha);  // normal distribution
+float smith_visibility_height_correlated(float n_dot_v, float n_dot_l, float alpha);
+float smith_g1(float n_dot_v, float alpha);
+vec3 sample_ggx_vndf(const vec3& wo, float alpha, const vec2& u);  // micro-normal
+float pdf_ggx_reflection(const vec3& wo, const vec3& wi, float alpha);
+
+}  // namespace glint

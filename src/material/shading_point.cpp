@@ -1,0 +1,143 @@
+// Material evaluation at a hit: glTF 2.0 section 3.9 factors x textures x vertex colour,
+// normal mapping, back-face handling and shading-normal bending, then the BRDF inputs.
+#include "material/shading_point.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "material/texture.h"
+
+namespace glint {
+
+const Material& material_or_default(const Scene& scene, int32_t material_index) {
+    if (material_index >= 0 && material_index < static_cast<int32_t>(scene.materials.size()))
+        return scene.materials[static_cast<size_t>(material_index)];
+    return default_material();
+}
+
+float eval_base_alpha(const Scene& scene, const Material& m, const SurfaceAttributes& a) {
+    float alpha = m.base_color_factor.w * a.color.w;
+    if (m.base_color_texture.valid())
+        alpha *= eval_texture(scene, m.base_color_texture, a.uv.data(), a.uv_count,
+                              ColorSpace::Linear).w;
+    return std::clamp(is_finite(alpha) ? alpha : 1.0f, 0.0f, 1.0f);
+}
+
+float eval_coverage(const Scene& scene, const Material& m, const SurfaceAttributes& a) {
+    switch (m.alpha_mode) {
+        case AlphaMode::Mask:
+            return eval_base_alpha(scene, m, a) >= m.alpha_cutoff ? 1.0f : 0.0f;
+        case AlphaMode::Blend:
+            return eval_base_alpha(scene, m, a);
+        case AlphaMode::Opaque:
+        default:
+            return 1.0f;
+    }
+}
+
+vec3 eval_emission(const Scene& scene, const Material& m, const vec2* uv_sets,
+                   int uv_count) {
+    vec3 e = m.emissive_factor * m.emissive_strength;
+    if (m.emissive_texture.valid() && (e.x > 0.0f || e.y > 0.0f || e.z > 0.0f))
+        e *= vec3(eval_texture(scene, m.emissive_texture, uv_sets, uv_count,
+                               ColorSpace::Srgb));
+    return is_finite(e) ? glm::max(e, vec3(0.0f)) : vec3(0.0f);
+}
+
+vec3 bend_shading_normal(const vec3& ns, const vec3& ng, const vec3& wo) {
+    // 0.01: the mirror direction is kept at least ~0.6 degrees above the geometric
+    // surface, so a glossy lobe around it is not cut in half by the surface.
+    constexpr float kMinReflectedCos = 0.01f;
+    const vec3 r = 2.0f * glm::dot(wo, ns) * ns - wo;
+    const float r_dot_ng = glm::dot(r, ng);
+    if (r_dot_ng >= kMinReflectedCos && glm::dot(ns, wo) > 0.0f) return ns;
+    // Move r up along ng to the threshold, then take the half vector with wo: a normal
+    // that mirrors wo exactly onto the corrected direction.
+    const vec3 r_fixed = glm::normalize(r + (kMinReflectedCos - r_dot_ng) * ng);
+    const vec3 h = wo + r_fixed;
+    const float len2 = glm::dot(h, h);
+    // Degenerate only if wo == -r_fixed, impossible while both are above the surface;
+    // the geometric normal is the safe answer anyway.
+    if (!(len2 > 0.0f)) return ng;
+    return h / std::sqrt(len2);
+}
+
+ShadingPoint compute_shading_point(const Scene& scene, int32_t material_index,
+                                   const SurfaceAttributes& a, const vec3& wo) {
+    const Material& m = material_or_default(scene, material_index);
+    ShadingPoint sp;
+    const vec2* uvs = a.uv.data();
+    const int uv_count = std::min(a.uv_count, kMaxUvSets);
+
+    // Base colour and alpha (glTF 2.0, 3.9.2): factor x sRGB texture x COLOR_0.
+    vec4 base = m.base_color_factor * a.color;
+    if (m.base_color_texture.valid())
+        base *= eval_texture(scene, m.base_color_texture, uvs, uv_count, ColorSpace::Srgb);
+    sp.base_color = glm::clamp(vec3(base), vec3(0.0f), vec3(1.0f));
+    sp.alpha = std::clamp(base.w, 0.0f, 1.0f);
+
+    if (m.unlit) {
+        // KHR_materials_unlit: the surface shows its base colour; no lighting.
+        sp.unlit = true;
+        sp.emission = sp.base_color;
+    }
+
+    // Metallic and roughness (glTF 2.0, 3.9.2): B = metalness, G = roughness, linear.
+    float metallic = m.metallic_factor;
+    float roughness = m.roughness_factor;
+    if (m.metallic_roughness_texture.valid()) {
+        const vec4 mr = eval_texture(scene, m.metallic_roughness_texture, uvs, uv_count,
+                                     ColorSpace::Linear);
+        metallic *= mr.z;
+        roughness *= mr.y;
+    }
+    if (!m.unlit) sp.emission = eval_emission(scene, m, uvs, uv_count);
+
+    // Geometric normal facing wo (glTF 2.0, 3.9.5: back faces see reversed normals).
+    vec3 ng = a.geometric_normal;
+    if (!is_finite(ng) || !(glm::dot(ng, ng) > 0.0f)) ng = vec3(0.0f, 0.0f, 1.0f);
+    ng = glm::normalize(ng);
+    const float side = glm::dot(ng, wo) < 0.0f ? -1.0f : 1.0f;
+    sp.back_face = side < 0.0f;
+    // A single-sided material seen from the back does not emit: glint treats emission as
+    // leaving the front face only unless the material is double-sided.
+    if (sp.back_face && !m.double_sided && !m.unlit) sp.emission = vec3(0.0f);
+
+    // Interpolated shading normal, then the normal map in its TBN frame (3.9.3).
+    vec3 ns = a.shading_normal;
+    if (!is_finite(ns) || !(glm::dot(ns, ns) > 1e-20f))  // 1e-20: a zero normal
+        ns = ng;
+    ns = glm::normalize(ns);
+    const vec3 tangent = vec3(a.tangent);
+    Frame tbn = Frame::from_normal_tangent(ns, is_finite(tangent) ? tangent : vec3(0.0f),
+                                           a.tangent.w);
+    const bool has_tangent = is_finite(tangent) && glm::dot(tangent, tangent) > 1e-20f;
+    if (m.normal_texture.valid() && has_tangent) {
+        const vec4 tex = eval_texture(scene, m.normal_texture, uvs, uv_count,
+                                      ColorSpace::Linear);
+        vec3 t = vec3(tex) * 2.0f - vec3(1.0f);
+        t.x *= m.normal_texture.scale;
+        t.y *= m.normal_texture.scale;
+        const float len2 = glm::dot(t, t);
+        if (len2 > 1e-20f && is_finite(t)) {  // 1e-20: a zero vector has no direction
+            const vec3 n_mapped = tbn.to_world(t / std::sqrt(len2));
+            const float l2 = glm::dot(n_mapped, n_mapped);
+            if (l2 > 1e-20f) ns = n_mapped / std::sqrt(l2);
+        }
+    }
+    ns *= side;
+    ng *= side;
+    sp.geometric_normal = ng;
+    ns = bend_shading_normal(ns, ng, wo);
+
+    // The shading frame keeps the tangent direction when there is one (for later
+    // anisotropic lobes); the isotropic BRDF does not depend on it.
+    sp.frame = Frame::from_normal_tangent(ns, tangent, 1.0f);
+
+    sp.metallic = std::clamp(is_finite(metallic) ? metallic : 1.0f, 0.0f, 1.0f);
+    sp.roughness = std::clamp(is_finite(roughness) ? roughness : 1.0f, 0.0f, 1.0f);
+    sp.bsdf = make_metal_rough_bsdf(sp.base_color, sp.metallic, sp.roughness);
+    return sp;
+}
+
+}  // namespace glint

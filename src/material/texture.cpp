@@ -1,0 +1,145 @@
+// Texture sampling: wrap, bilinear / nearest filtering, sRGB decode table and
+// KHR_texture_transform, all on the importer's decoded 8-bit RGBA images.
+#include "material/texture.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace glint {
+
+float srgb_to_linear(float c) {
+    // IEC 61966-2-1: linear segment below 0.04045, 2.4 power above.
+    return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
+}
+
+const std::array<float, 256>& srgb_decode_table() {
+    static const std::array<float, 256> table = [] {
+        std::array<float, 256> t{};
+        for (int i = 0; i < 256; ++i) t[static_cast<size_t>(i)] = srgb_to_linear(
+            static_cast<float>(i) / 255.0f);
+        return t;
+    }();
+    return table;
+}
+
+vec2 apply_texture_transform(const TextureTransform& t, const vec2& uv) {
+    if (!t.present) return uv;
+    const float c = std::cos(t.rotation);
+    const float s = std::sin(t.rotation);
+    const float su = t.scale.x * uv.x;
+    const float sv = t.scale.y * uv.y;
+    return vec2(c * su + s * sv + t.offset.x, -s * su + c * sv + t.offset.y);
+}
+
+int wrap_texel(int i, int n, WrapMode mode) {
+    switch (mode) {
+        case WrapMode::ClampToEdge:
+            return std::clamp(i, 0, n - 1);
+        case WrapMode::MirroredRepeat: {
+            const int period = 2 * n;
+            int k = i % period;
+            if (k < 0) k += period;
+            return k < n ? k : period - 1 - k;
+        }
+        case WrapMode::Repeat:
+        default: {
+            int k = i % n;
+            return k < 0 ? k + n : k;
+        }
+    }
+}
+
+namespace {
+
+// Brings a coordinate into a small range with the same wrapped result, so that the
+// integer texel index cannot overflow for huge UVs (a repeat period of 1, a mirrored
+// period of 2; clamping beyond [-1, 2] changes nothing).
+float reduce_coordinate(float x, WrapMode mode) {
+    if (!is_finite(x)) return 0.0f;
+    switch (mode) {
+        case WrapMode::ClampToEdge:
+            return std::clamp(x, -1.0f, 2.0f);
+        case WrapMode::MirroredRepeat:
+            return x - 2.0f * std::floor(0.5f * x);
+        case WrapMode::Repeat:
+        default:
+            return x - std::floor(x);
+    }
+}
+
+vec4 fetch(const Image& image, int x, int y, const float* rgb_table) {
+    const uint8_t* p = image.pixels.data() +
+                       (static_cast<size_t>(y) * static_cast<size_t>(image.width) +
+                        static_cast<size_t>(x)) * 4u;
+    constexpr float kInv255 = 1.0f / 255.0f;
+    if (rgb_table)
+        return vec4(rgb_table[p[0]], rgb_table[p[1]], rgb_table[p[2]],
+                    static_cast<float>(p[3]) * kInv255);
+    return vec4(static_cast<float>(p[0]) * kInv255, static_cast<float>(p[1]) * kInv255,
+                static_cast<float>(p[2]) * kInv255, static_cast<float>(p[3]) * kInv255);
+}
+
+}  // namespace
+
+vec4 sample_image(const Image& image, WrapMode wrap_s, WrapMode wrap_t, bool nearest,
+                  const vec2& uv, ColorSpace color_space) {
+    const int w = image.width;
+    const int h = image.height;
+    if (w <= 0 || h <= 0 ||
+        image.pixels.size() < static_cast<size_t>(w) * static_cast<size_t>(h) * 4u)
+        return vec4(1.0f);
+    const float* table =
+        color_space == ColorSpace::Srgb ? srgb_decode_table().data() : nullptr;
+    const float x = reduce_coordinate(uv.x, wrap_s) * static_cast<float>(w);
+    const float y = reduce_coordinate(uv.y, wrap_t) * static_cast<float>(h);
+    if (nearest) {
+        const int ix = wrap_texel(static_cast<int>(std::floor(x)), w, wrap_s);
+        const int iy = wrap_texel(static_cast<int>(std::floor(y)), h, wrap_t);
+        return fetch(image, ix, iy, table);
+    }
+    // Bilinear between the four texel centres around (x, y).
+    const float fx = x - 0.5f;
+    const float fy = y - 0.5f;
+    const float x0f = std::floor(fx);
+    const float y0f = std::floor(fy);
+    const float tx = fx - x0f;
+    const float ty = fy - y0f;
+    const int x0 = static_cast<int>(x0f);
+    const int y0 = static_cast<int>(y0f);
+    const int xa = wrap_texel(x0, w, wrap_s);
+    const int xb = wrap_texel(x0 + 1, w, wrap_s);
+    const int ya = wrap_texel(y0, h, wrap_t);
+    const int yb = wrap_texel(y0 + 1, h, wrap_t);
+    const vec4 top = glm::mix(fetch(image, xa, ya, table), fetch(image, xb, ya, table), tx);
+    const vec4 bottom =
+        glm::mix(fetch(image, xa, yb, table), fetch(image, xb, yb, table), tx);
+    return glm::mix(top, bottom, ty);
+}
+
+vec4 eval_texture_at(const Scene& scene, const TextureRef& ref, const vec2& uv,
+                     ColorSpace color_space) {
+    if (ref.texture < 0 || ref.texture >= static_cast<int32_t>(scene.textures.size()))
+        return vec4(1.0f);
+    const Texture& tex = scene.textures[static_cast<size_t>(ref.texture)];
+    if (tex.image < 0 || tex.image >= static_cast<int32_t>(scene.images.size()))
+        return vec4(1.0f);
+    const Image& image = scene.images[static_cast<size_t>(tex.image)];
+    if (!image.decoded()) return vec4(1.0f);
+    // glTF 2.0, 5.26: a texture without a sampler uses repeat wrapping and auto filtering.
+    static const Sampler kDefaultSampler;
+    const Sampler& sampler =
+        (tex.sampler >= 0 && tex.sampler < static_cast<int32_t>(scene.samplers.size()))
+            ? scene.samplers[static_cast<size_t>(tex.sampler)]
+            : kDefaultSampler;
+    const bool nearest = sampler.mag_filter == FilterMode::Nearest;
+    return sample_image(image, sampler.wrap_s, sampler.wrap_t, nearest,
+                        apply_texture_transform(ref.transform, uv), color_space);
+}
+
+vec4 eval_texture(const Scene& scene, const TextureRef& ref, const vec2* uv_sets,
+                  int uv_count, ColorSpace color_space) {
+    if (!ref.valid() || ref.tex_coord < 0 || ref.tex_coord >= uv_count) return vec4(1.0f);
+    return eval_texture_at(scene, ref, uv_sets[ref.tex_coord], color_space);
+}
+
+}  // namespace glint

@@ -1,0 +1,48 @@
+// Texture lookups for shading: the decoded 8-bit RGBA glint::Image, its glTF sampler
+// (wrap modes per axis, nearest or bilinear) and KHR_texture_transform, returning linear
+// RGBA. Colour textures (base colour, emissive) are sRGB-decoded through a 256-entry
+// table; data textures (metallic-roughness, normal) are read linearly.
+#pragma once
+
+#include <array>
+
+#include "glint/math.h"
+#include "glint/scene.h"
+
+namespace glint {
+
+enum class ColorSpace { Linear, Srgb };
+
+// The piecewise sRGB EOTF (IEC 61966-2-1) for each 8-bit code value.
+const std::array<float, 256>& srgb_decode_table();
+float srgb_to_linear(float encoded);
+
+// KHR_texture_transform: uv' = T * R * S * uv, i.e.
+//   u' = cos(r) sx u + sin(r) sy v + ox,   v' = -sin(r) sx u + cos(r) sy v + oy.
+// This is the extension's matrix read row by row, the reading its own example confirms
+// (offset [0, 1], rotation pi/2, scale 0.5 selects the lower-left quadrant).
+vec2 apply_texture_transform(const TextureTransform& t, const vec2& uv);
+
+// Wraps an integer texel coordinate into [0, n) (glTF 2.0, 5.26 "sampler.wrapS").
+int wrap_texel(int i, int n, WrapMode mode);
+
+// Samples a decoded image at uv (glTF convention: (0,0) is the top-left corner of the
+// image, texel centres at (i + 0.5) / width). `nearest` picks the closest texel instead
+// of the bilinear blend. RGB is decoded per `color_space`, alpha is always linear.
+// An undecoded image (no pixels) returns (1,1,1,1) so that the factor alone remains.
+vec4 sample_image(const Image& image, WrapMode wrap_s, WrapMode wrap_t, bool nearest,
+                  const vec2& uv, ColorSpace color_space);
+
+// Samples texture `ref` of `scene` at the UV set ref.tex_coord (given in uv_sets),
+// applying the texture transform and the texture's sampler (the default sampler when it
+// has none: REPEAT, linear). Nearest filtering is used when the sampler's mag filter is
+// NEAREST (glint has no footprint, so every lookup counts as magnification). Returns
+// (1,1,1,1) when the reference is invalid, the image is missing or undecoded, or the
+// mesh lacks that UV set: the material factor then applies alone (the importer warns).
+vec4 eval_texture(const Scene& scene, const TextureRef& ref, const vec2* uv_sets,
+                  int uv_count, ColorSpace color_space);
+// Same for a single, already chosen UV coordinate (before the texture transform).
+vec4 eval_texture_at(const Scene& scene, const TextureRef& ref, const vec2& uv,
+                     ColorSpace color_space);
+
+}  // namespace glint
