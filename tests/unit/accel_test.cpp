@@ -1,0 +1,396 @@
+// Unit tests of src/accel: a hand-made FlatScene (a unit-quad prototype instanced with
+// different transforms plus one baked triangle) traced through the real Embree device.
+// Every expected t, barycentric and normal is derived by hand in the comments.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "accel/embree_scene.h"
+#include "accel/hit.h"
+#include "glm/gtc/matrix_transform.hpp"
+
+namespace glint {
+namespace {
+
+// Tolerance for t, u, v: Embree's watertight intersection of these axis-aligned,
+// small-integer configurations is exact up to a few float ulps of values ~10.
+constexpr float kTol = 1e-5f;
+
+// Unit quad in the object XY plane, z = 0, counter-clockwise seen from +Z:
+// triangle 0 = (0,0) (1,0) (1,1) covers y <= x, triangle 1 = (0,0) (1,1) (0,1) covers
+// y >= x. On triangle 0, p = (u + v, v); on triangle 1, p = (u, u + v).
+RenderMesh make_quad(int32_t material, bool pad) {
+    RenderMesh mesh;
+    if (pad) mesh.positions.reserve(5);  // spare capacity: Embree may share it
+    mesh.positions = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+    if (!pad) mesh.positions.shrink_to_fit();
+    mesh.normals.assign(4, vec3(0, 0, 1));
+    mesh.indices = {0, 1, 2, 0, 2, 3};
+    mesh.material = material;
+    return mesh;
+}
+
+// Scene layout (world space):
+//  instance 0 (A): the quad translated to z = -5, facing +Z.
+//  instance 1: zero scale (an animated-away node); skipped, must not shift ids.
+//  instance 2 (B): T(10,0,0) * Ry(90 deg) * S(2): object (x, y, 0) -> (10, 2y, -2x),
+//                  object +Z -> world +X.
+//  instance 3: an empty prototype; skipped.
+//  baked 0: triangle (-3,0,2) (-1,0,2) (-3,2,2): p = (-3 + 2u, 2v, 2), Ng = +Z.
+FlatScene make_scene() {
+    FlatScene flat;
+    RenderPrototype quad;
+    quad.mesh = 0;
+    quad.primitives.push_back(make_quad(0, true));
+    flat.prototypes.push_back(quad);
+    flat.prototypes.push_back(RenderPrototype{});  // empty
+
+    RenderInstance a;
+    a.prototype = 0;
+    a.node = 10;
+    a.world_from_object = glm::translate(mat4(1.0f), vec3(0, 0, -5));
+    RenderInstance zero = a;
+    zero.node = 11;
+    zero.world_from_object = glm::scale(mat4(1.0f), vec3(0.0f));
+    RenderInstance b;
+    b.prototype = 0;
+    b.node = 12;
+    b.world_from_object = glm::translate(mat4(1.0f), vec3(10, 0, 0)) *
+                          glm::rotate(mat4(1.0f), 0.5f * kPi, vec3(0, 1, 0)) *
+                          glm::scale(mat4(1.0f), vec3(2.0f));
+    RenderInstance empty;
+    empty.prototype = 1;
+    flat.instances = {a, zero, b, empty};
+
+    RenderMesh tri;
+    tri.positions = {{-3, 0, 2}, {-1, 0, 2}, {-3, 2, 2}};
+    tri.normals.assign(3, vec3(0, 0, 1));
+    tri.indices = {0, 1, 2};
+    tri.mesh = 1;
+    flat.baked.push_back(tri);
+    return flat;
+}
+
+Ray make_ray(vec3 origin, vec3 direction) {
+    Ray ray;
+    ray.origin = origin;
+    ray.direction = direction;
+    return ray;
+}
+
+AccelScene build(const FlatScene& flat, const AccelOptions& options = {}) {
+    Diagnostics diagnostics;
+    Result<AccelScene> accel = build_accel(flat, options, diagnostics);
+    EXPECT_TRUE(accel.ok()) << accel.error().message;
+    EXPECT_TRUE(diagnostics.empty());
+    return std::move(accel).value();
+}
+
+TEST(Accel, InstancesAndBakedMeshHitAtKnownPoints) {
+    const FlatScene flat = make_scene();
+    const AccelScene accel = build(flat);
+    EXPECT_EQ(accel.stats().instances, 2u);
+    EXPECT_EQ(accel.stats().skipped_instances, 2u);
+    EXPECT_EQ(accel.stats().built_triangles, 3u);  // quad once + baked triangle
+    EXPECT_EQ(accel.stats().instanced_triangles, 4u);
+
+    // A from above at object (0.75, 0.25): triangle 0, v = 0.25, u = 0.5, t = 5.
+    Hit hit;
+    ASSERT_TRUE(intersect(accel, make_ray({0.75f, 0.25f, 0}, {0, 0, -1}), hit));
+    EXPECT_NEAR(hit.t, 5.0f, kTol);
+    EXPECT_NEAR(hit.u, 0.5f, kTol);
+    EXPECT_NEAR(hit.v, 0.25f, kTol);
+    EXPECT_EQ(hit.triangle, 0u);
+    EXPECT_EQ(hit.instance, 0);
+    EXPECT_EQ(hit.primitive, 0);
+    EXPECT_EQ(hit.mesh, &flat.prototypes[0].primitives[0]);
+    EXPECT_GT(hit.ng.z, 0.0f);
+    EXPECT_NEAR(hit.ng.x, 0.0f, kTol);
+    EXPECT_NEAR(hit.ng.y, 0.0f, kTol);
+
+    // A from below at (0.25, 0.75): triangle 1, u = 0.25, v = 0.5, t = 5; Ng still +Z
+    // (geometric normal follows the winding, not the ray).
+    ASSERT_TRUE(intersect(accel, make_ray({0.25f, 0.75f, -10}, {0, 0, 1}), hit));
+    EXPECT_NEAR(hit.t, 5.0f, kTol);
+    EXPECT_EQ(hit.triangle, 1u);
+    EXPECT_NEAR(hit.u, 0.25f, kTol);
+    EXPECT_NEAR(hit.v, 0.5f, kTol);
+    EXPECT_GT(hit.ng.z, 0.0f);
+
+    // t is in units of the (unnormalized) direction: |d| = 2 halves it.
+    ASSERT_TRUE(intersect(accel, make_ray({0.75f, 0.25f, 0}, {0, 0, -2}), hit));
+    EXPECT_NEAR(hit.t, 2.5f, kTol);
+
+    // B at world (10, 0.5, -1.5) = object (0.75, 0.25): triangle 0, u = 0.5, v = 0.25,
+    // from x = 20 along -X: t = 10. Ng in world space points along +X.
+    const Ray ray_b = make_ray({20, 0.5f, -1.5f}, {-1, 0, 0});
+    ASSERT_TRUE(intersect(accel, ray_b, hit));
+    EXPECT_NEAR(hit.t, 10.0f, kTol);
+    EXPECT_NEAR(hit.u, 0.5f, kTol);
+    EXPECT_NEAR(hit.v, 0.25f, kTol);
+    EXPECT_EQ(hit.triangle, 0u);
+    EXPECT_EQ(hit.instance, 2);  // FlatScene index, unaffected by the skipped instance
+    EXPECT_GT(hit.ng.x, 0.0f);
+    EXPECT_NEAR(hit.ng.y / hit.ng.x, 0.0f, kTol);
+    EXPECT_NEAR(hit.ng.z / hit.ng.x, 0.0f, kTol);
+    const mat4& m = world_from_object(accel, hit);
+    EXPECT_EQ(m, flat.instances[2].world_from_object);
+    const vec3 p = hit_position(accel, hit);
+    EXPECT_NEAR(glm::length(p - vec3(10, 0.5f, -1.5f)), 0.0f, 1e-5f);
+
+    // Baked triangle from z = 10: (-2.5, 0.5) -> u = 0.25, v = 0.25, t = 8.
+    ASSERT_TRUE(intersect(accel, make_ray({-2.5f, 0.5f, 10}, {0, 0, -1}), hit));
+    EXPECT_NEAR(hit.t, 8.0f, kTol);
+    EXPECT_NEAR(hit.u, 0.25f, kTol);
+    EXPECT_NEAR(hit.v, 0.25f, kTol);
+    EXPECT_EQ(hit.instance, kInvalidIndex);
+    EXPECT_EQ(hit.primitive, 0);
+    EXPECT_EQ(hit.mesh, &flat.baked[0]);
+    EXPECT_GT(hit.ng.z, 0.0f);
+    EXPECT_EQ(world_from_object(accel, hit), mat4(1.0f));
+
+    // Misses: beside everything, and the skipped zero-scale instance draws nothing.
+    EXPECT_FALSE(intersect(accel, make_ray({5, 5, 5}, {0, 1, 0}), hit));
+}
+
+TEST(Accel, RayIntervalAndOcclusionAgree) {
+    const FlatScene flat = make_scene();
+    const AccelScene accel = build(flat);
+    Ray ray = make_ray({0.75f, 0.25f, 0}, {0, 0, -1});  // hits A at t = 5
+    Hit hit;
+    ray.t_max = 4.0f;
+    EXPECT_FALSE(intersect(accel, ray, hit));
+    EXPECT_FALSE(occluded(accel, ray));
+    ray.t_max = 6.0f;
+    EXPECT_TRUE(intersect(accel, ray, hit));
+    EXPECT_TRUE(occluded(accel, ray));
+    ray.t_min = 5.5f;
+    EXPECT_FALSE(intersect(accel, ray, hit));
+    EXPECT_FALSE(occluded(accel, ray));
+
+    const std::vector<Ray> rays = {
+        make_ray({20, 0.5f, -1.5f}, {-1, 0, 0}), make_ray({-2.5f, 0.5f, 10}, {0, 0, -1}),
+        make_ray({5, 5, 5}, {0, 1, 0}), make_ray({0.5f, 0.9f, 3}, {0, 0, -1}),
+        make_ray({0.5f, 1.5f, 3}, {0, 0, -1})};
+    for (const Ray& r : rays) EXPECT_EQ(intersect(accel, r, hit), occluded(accel, r));
+}
+
+TEST(Accel, VertexBuffersSharedWhenPaddedElseCopied) {
+    FlatScene flat;
+    RenderPrototype p;
+    p.primitives.push_back(make_quad(0, true));
+    p.primitives.push_back(make_quad(0, false));
+    flat.prototypes.push_back(std::move(p));  // moved: a copy would drop the capacity
+    RenderInstance instance;
+    instance.prototype = 0;
+    flat.instances.push_back(instance);
+    // Whether shrink_to_fit really released the spare element is up to the library;
+    // count what the vectors actually hold.
+    uint32_t padded = 0;
+    for (const RenderMesh& m : flat.prototypes[0].primitives)
+        padded += m.positions.capacity() > m.positions.size();
+    EXPECT_EQ(padded, 1u);
+    const AccelScene accel = build(flat);
+    EXPECT_EQ(accel.stats().shared_vertex_buffers, padded);
+    EXPECT_EQ(accel.stats().copied_vertex_buffers, 2u - padded);
+    // Both copies of the quad are hit at the same point: the closest is either one.
+    Hit hit;
+    ASSERT_TRUE(intersect(accel, make_ray({0.75f, 0.25f, 1}, {0, 0, -1}), hit));
+    EXPECT_NEAR(hit.t, 1.0f, kTol);
+}
+
+TEST(Accel, EmptyAndDegenerateScenesBuildAndMiss) {
+    FlatScene flat;
+    AccelScene accel = build(flat);
+    Hit hit;
+    const Ray ray = make_ray({0, 0, 0}, {0, 0, -1});
+    EXPECT_FALSE(intersect(accel, ray, hit));
+    EXPECT_FALSE(occluded(accel, ray));
+    Ray rays[kPacketSize];
+    for (Ray& r : rays) r = ray;
+    Hit hits[kPacketSize];
+    EXPECT_EQ(intersect_packet16(accel, rays, kPacketSize, hits), 0u);
+    EXPECT_TRUE(accel.bounds().empty());
+
+    // Empty meshes, an instance of an empty prototype, a mesh with an out-of-range index
+    // (skipped with a warning), and a zero-direction ray.
+    flat.prototypes.resize(1);
+    flat.prototypes[0].primitives.resize(1);
+    flat.instances.resize(1);
+    flat.instances[0].prototype = 0;
+    flat.baked.resize(2);
+    flat.baked[1].positions = {{0, 0, -1}, {1, 0, -1}, {0, 1, -1}};
+    flat.baked[1].indices = {0, 1, 7};
+    Diagnostics diagnostics;
+    Result<AccelScene> built = build_accel(flat, AccelOptions{}, diagnostics);
+    ASSERT_TRUE(built.ok()) << built.error().message;
+    EXPECT_EQ(diagnostics.warnings.size(), 1u);
+    EXPECT_FALSE(intersect(*built, ray, hit));
+    EXPECT_FALSE(intersect(*built, make_ray({0, 0, 0}, {0, 0, 0}), hit));
+}
+
+TEST(Accel, PacketMatchesSingleRays) {
+    const FlatScene flat = make_scene();
+    const AccelScene accel = build(flat);
+    // A 4x4 grid of rays from above, covering instance A, the baked triangle's column
+    // and empty space; plus the same grid with only 11 active lanes.
+    Ray rays[kPacketSize];
+    for (uint32_t i = 0; i < kPacketSize; ++i) {
+        // Off every triangle edge: packet and single-ray kernels may resolve exact edge
+        // hits differently.
+        const float x = -2.8f + 1.1f * static_cast<float>(i % 4);
+        const float y = 0.15f + 0.3f * static_cast<float>(i / 4);
+        rays[i] = make_ray({x, y, 10}, {0.01f, 0, -1});
+        rays[i].seed = i;
+    }
+    for (uint32_t count : {kPacketSize, 11u}) {
+        Hit hits[kPacketSize];
+        const uint32_t mask = intersect_packet16(accel, rays, count, hits);
+        uint32_t expected_hits = 0;
+        for (uint32_t i = 0; i < count; ++i) {
+            Hit single;
+            const bool did_hit = intersect(accel, rays[i], single);
+            expected_hits += did_hit;
+            ASSERT_EQ(did_hit, ((mask >> i) & 1u) != 0) << "lane " << i;
+            if (!did_hit) continue;
+            EXPECT_EQ(hits[i].t, single.t);
+            EXPECT_EQ(hits[i].u, single.u);
+            EXPECT_EQ(hits[i].v, single.v);
+            EXPECT_EQ(hits[i].mesh, single.mesh);
+            EXPECT_EQ(hits[i].triangle, single.triangle);
+            EXPECT_EQ(hits[i].instance, single.instance);
+        }
+        EXPECT_EQ(mask >> count, 0u);
+        EXPECT_GT(expected_hits, 2u);  // the grid really crosses geometry
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// Alpha
+
+struct CoverageTable {
+    int32_t alpha_material = 7;
+    float coverage[2] = {0.0f, 1.0f};  // per triangle of the alpha quad
+    mutable int calls = 0;             // single-threaded tests only
+};
+
+bool needs_test(const void* user, const RenderMesh& mesh) {
+    return mesh.material == static_cast<const CoverageTable*>(user)->alpha_material;
+}
+
+float coverage_at(const void* user, const RenderMesh&, uint32_t triangle, float, float) {
+    const auto* table = static_cast<const CoverageTable*>(user);
+    ++table->calls;
+    return table->coverage[triangle];
+}
+
+// The unit quad at z = -5 (opaque, material 0) behind an alpha-tested copy at z = -2.
+FlatScene make_alpha_scene() {
+    FlatScene flat;
+    RenderPrototype opaque;
+    opaque.primitives.push_back(make_quad(0, true));
+    RenderPrototype cutout;
+    cutout.primitives.push_back(make_quad(7, true));
+    flat.prototypes = {opaque, cutout};
+    RenderInstance back;
+    back.prototype = 0;
+    back.world_from_object = glm::translate(mat4(1.0f), vec3(0, 0, -5));
+    RenderInstance front;
+    front.prototype = 1;
+    front.world_from_object = glm::translate(mat4(1.0f), vec3(0, 0, -2));
+    flat.instances = {back, front};
+    return flat;
+}
+
+TEST(Accel, AlphaFilterRejectsHitsForCameraAndShadowRays) {
+    const FlatScene flat = make_alpha_scene();
+    CoverageTable table;  // triangle 0 transparent, triangle 1 opaque
+    AccelOptions options;
+    options.alpha = AlphaTest{&table, needs_test, coverage_at};
+    const AccelScene accel = build(flat, options);
+    EXPECT_EQ(accel.stats().alpha_tested_geometries, 1u);
+
+    // Through triangle 0 of the cutout (coverage 0) to the opaque quad at t = 5.
+    Hit hit;
+    Ray through = make_ray({0.75f, 0.25f, 0}, {0, 0, -1});
+    ASSERT_TRUE(intersect(accel, through, hit));
+    EXPECT_NEAR(hit.t, 5.0f, kTol);
+    EXPECT_EQ(hit.instance, 0);
+    EXPECT_GT(table.calls, 0);
+    // A shadow ray ending before the opaque quad is not blocked by the cutout.
+    through.t_max = 4.0f;
+    EXPECT_FALSE(occluded(accel, through));
+
+    // Triangle 1 (coverage 1) stops both kinds of rays at t = 2.
+    Ray blocked = make_ray({0.25f, 0.75f, 0}, {0, 0, -1});
+    ASSERT_TRUE(intersect(accel, blocked, hit));
+    EXPECT_NEAR(hit.t, 2.0f, kTol);
+    EXPECT_EQ(hit.instance, 1);
+    blocked.t_max = 4.0f;
+    EXPECT_TRUE(occluded(accel, blocked));
+
+    // Packets go through the same filter.
+    Ray rays[2] = {make_ray({0.75f, 0.25f, 0}, {0, 0, -1}),
+                   make_ray({0.25f, 0.75f, 0}, {0, 0, -1})};
+    Hit hits[kPacketSize];
+    ASSERT_EQ(intersect_packet16(accel, rays, 2, hits), 3u);
+    EXPECT_NEAR(hits[0].t, 5.0f, kTol);
+    EXPECT_NEAR(hits[1].t, 2.0f, kTol);
+
+    // Without the hook the cutout is opaque everywhere (fast path, no filter).
+    const AccelScene plain = build(flat);
+    EXPECT_EQ(plain.stats().alpha_tested_geometries, 0u);
+    ASSERT_TRUE(intersect(plain, make_ray({0.75f, 0.25f, 0}, {0, 0, -1}), hit));
+    EXPECT_NEAR(hit.t, 2.0f, kTol);
+}
+
+TEST(Accel, StochasticCoverageIsDeterministicAndUnbiased) {
+    const FlatScene flat = make_alpha_scene();
+    CoverageTable table;
+    table.coverage[0] = 0.3f;
+    table.coverage[1] = 0.3f;
+    AccelOptions options;
+    options.alpha = AlphaTest{&table, needs_test, coverage_at};
+    const AccelScene accel = build(flat, options);
+
+    constexpr int kRays = 20000;
+    int stopped = 0;
+    Hit hit;
+    for (int i = 0; i < kRays; ++i) {
+        Ray ray = make_ray({0.75f, 0.25f, 0}, {0, 0, -1});
+        ray.seed = static_cast<uint32_t>(i);
+        ASSERT_TRUE(intersect(accel, ray, hit));
+        const bool front = hit.t < 3.0f;
+        stopped += front;
+        // Same seed, same decision: again, and for the shadow ray up to t = 4.
+        Hit again;
+        ASSERT_TRUE(intersect(accel, ray, again));
+        EXPECT_EQ(again.t, hit.t);
+        ray.t_max = 4.0f;
+        EXPECT_EQ(occluded(accel, ray), front);
+    }
+    // Binomial(20000, 0.3): standard deviation sqrt(n p (1-p)) / n = 0.0032; 5 sigma.
+    EXPECT_NEAR(static_cast<double>(stopped) / kRays, 0.3, 5 * 0.0032);
+}
+
+TEST(Accel, BuildQualityAutoAndExplicit) {
+    const FlatScene flat = make_scene();
+    EXPECT_EQ(build(flat).stats().quality, BuildQuality::High);  // 3 triangles < 300k
+    AccelOptions options;
+    options.auto_high_max_triangles = 2;
+    EXPECT_EQ(build(flat, options).stats().quality, BuildQuality::Medium);
+    for (BuildQuality q : {BuildQuality::Low, BuildQuality::Medium, BuildQuality::High}) {
+        options.quality = q;
+        options.robust = q != BuildQuality::Low;
+        const AccelScene accel = build(flat, options);
+        EXPECT_EQ(accel.stats().quality, q);
+        Hit hit;
+        ASSERT_TRUE(intersect(accel, make_ray({20, 0.5f, -1.5f}, {-1, 0, 0}), hit));
+        EXPECT_NEAR(hit.t, 10.0f, kTol);
+    }
+}
+
+}  // namespace
+}  // namespace glint
