@@ -1,0 +1,146 @@
+// SHA-256 from FIPS 180-4: message schedule (6.2.2 step 1), compression (step 3),
+// padding (5.1.1). Big-endian word order throughout, as the standard specifies.
+#include "core/sha256.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
+
+namespace glint {
+namespace {
+
+// FIPS 180-4, 4.2.2: first 32 bits of the fractional parts of the cube roots of the
+// first 64 primes.
+constexpr uint32_t kRoundConstants[64] = {
+    0x428a2f98, 0x71374491, 0xb5c0fbcf, 0xe9b5dba5, 0x3956c25b, 0x59f111f1, 0x923f82a4,
+    0xab1c5ed5, 0xd807aa98, 0x12835b01, 0x243185be, 0x550c7dc3, 0x72be5d74, 0x80deb1fe,
+    0x9bdc06a7, 0xc19bf174, 0xe49b69c1, 0xefbe4786, 0x0fc19dc6, 0x240ca1cc, 0x2de92c6f,
+    0x4a7484aa, 0x5cb0a9dc, 0x76f988da, 0x983e5152, 0xa831c66d, 0xb00327c8, 0xbf597fc7,
+    0xc6e00bf3, 0xd5a79147, 0x06ca6351, 0x14292967, 0x27b70a85, 0x2e1b2138, 0x4d2c6dfc,
+    0x53380d13, 0x650a7354, 0x766a0abb, 0x81c2c92e, 0x92722c85, 0xa2bfe8a1, 0xa81a664b,
+    0xc24b8b70, 0xc76c51a3, 0xd192e819, 0xd6990624, 0xf40e3585, 0x106aa070, 0x19a4c116,
+    0x1e376c08, 0x2748774c, 0x34b0bcb5, 0x391c0cb3, 0x4ed8aa4a, 0x5b9cca4f, 0x682e6ff3,
+    0x748f82ee, 0x78a5636f, 0x84c87814, 0x8cc70208, 0x90befffa, 0xa4506ceb, 0xbef9a3f7,
+    0xc67178f2};
+
+inline uint32_t rotr(uint32_t x, int n) { return (x >> n) | (x << (32 - n)); }
+
+}  // namespace
+
+Sha256::Sha256()
+    // FIPS 180-4, 5.3.3: initial hash value H(0).
+    : state_{0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a,
+             0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19} {}
+
+void Sha256::compress(const uint8_t* block) {
+    // Message schedule W[0..63] (6.2.2 step 1), functions from 4.1.2.
+    uint32_t w[64];
+    for (int t = 0; t < 16; ++t) {
+        w[t] = (uint32_t(block[4 * t]) << 24) | (uint32_t(block[4 * t + 1]) << 16) |
+               (uint32_t(block[4 * t + 2]) << 8) | uint32_t(block[4 * t + 3]);
+    }
+    for (int t = 16; t < 64; ++t) {
+        const uint32_t s0 = rotr(w[t - 15], 7) ^ rotr(w[t - 15], 18) ^ (w[t - 15] >> 3);
+        const uint32_t s1 = rotr(w[t - 2], 17) ^ rotr(w[t - 2], 19) ^ (w[t - 2] >> 10);
+        w[t] = w[t - 16] + s0 + w[t - 7] + s1;
+    }
+    // Compression rounds (6.2.2 steps 2-4).
+    uint32_t a = state_[0], b = state_[1], c = state_[2], d = state_[3];
+    uint32_t e = state_[4], f = state_[5], g = state_[6], h = state_[7];
+    for (int t = 0; t < 64; ++t) {
+        const uint32_t big_s1 = rotr(e, 6) ^ rotr(e, 11) ^ rotr(e, 25);
+        const uint32_t ch = (e & f) ^ (~e & g);
+        const uint32_t t1 = h + big_s1 + ch + kRoundConstants[t] + w[t];
+        const uint32_t big_s0 = rotr(a, 2) ^ rotr(a, 13) ^ rotr(a, 22);
+        const uint32_t maj = (a & b) ^ (a & c) ^ (b & c);
+        const uint32_t t2 = big_s0 + maj;
+        h = g;
+        g = f;
+        f = e;
+        e = d + t1;
+        d = c;
+        c = b;
+        b = a;
+        a = t1 + t2;
+    }
+    state_[0] += a;
+    state_[1] += b;
+    state_[2] += c;
+    state_[3] += d;
+    state_[4] += e;
+    state_[5] += f;
+    state_[6] += g;
+    state_[7] += h;
+}
+
+void Sha256::update(const void* data, size_t size) {
+    const auto* bytes = static_cast<const uint8_t*>(data);
+    total_bytes_ += size;
+    while (size > 0) {
+        const size_t take = std::min(size, buffer_.size() - buffered_);
+        std::memcpy(buffer_.data() + buffered_, bytes, take);
+        buffered_ += take;
+        bytes += take;
+        size -= take;
+        if (buffered_ == buffer_.size()) {
+            compress(buffer_.data());
+            buffered_ = 0;
+        }
+    }
+}
+
+std::array<uint8_t, 32> Sha256::finish() {
+    // Padding (5.1.1): a 1 bit, zeros up to 56 mod 64 bytes, then the 64-bit
+    // big-endian message length in bits.
+    const uint64_t bit_length = total_bytes_ * 8;
+    const uint8_t one = 0x80;
+    update(&one, 1);
+    const uint8_t zero = 0;
+    while (buffered_ != 56) update(&zero, 1);
+    uint8_t length_bytes[8];
+    for (int i = 0; i < 8; ++i)
+        length_bytes[i] = static_cast<uint8_t>(bit_length >> (56 - 8 * i));
+    update(length_bytes, 8);
+
+    std::array<uint8_t, 32> digest{};
+    for (int i = 0; i < 8; ++i) {
+        digest[4 * i] = static_cast<uint8_t>(state_[i] >> 24);
+        digest[4 * i + 1] = static_cast<uint8_t>(state_[i] >> 16);
+        digest[4 * i + 2] = static_cast<uint8_t>(state_[i] >> 8);
+        digest[4 * i + 3] = static_cast<uint8_t>(state_[i]);
+    }
+    return digest;
+}
+
+std::string to_hex(const std::array<uint8_t, 32>& digest) {
+    static const char kDigits[] = "0123456789abcdef";
+    std::string out;
+    out.reserve(64);
+    for (uint8_t byte : digest) {
+        out.push_back(kDigits[byte >> 4]);
+        out.push_back(kDigits[byte & 15]);
+    }
+    return out;
+}
+
+std::string sha256_hex(const void* data, size_t size) {
+    Sha256 hasher;
+    hasher.update(data, size);
+    return to_hex(hasher.finish());
+}
+
+Result<std::string> sha256_file_hex(const std::string& path) {
+    std::FILE* file = std::fopen(path.c_str(), "rb");
+    if (!file) return Error{path + ": cannot open for hashing"};
+    Sha256 hasher;
+    std::vector<uint8_t> chunk(1 << 16);
+    size_t got = 0;
+    while ((got = std::fread(chunk.data(), 1, chunk.size(), file)) > 0)
+        hasher.update(chunk.data(), got);
+    const bool failed = std::ferror(file) != 0;
+    std::fclose(file);
+    if (failed) return Error{path + ": read error while hashing"};
+    return to_hex(hasher.finish());
+}
+
+}  // namespace glint

@@ -1,0 +1,46 @@
+// SHA-256 (FIPS 180-4, section 6.2) of byte buffers and files, written from the standard.
+// Used for the source-asset hash in EXR metadata and thumbnail reports.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "glint/status.h"
+
+namespace glint {
+
+// Incremental hasher: update() any number of times, then finish() once.
+class Sha256 {
+public:
+    Sha256();
+    void update(const void* data, size_t size);
+    // Pads the message (FIPS 180-4, 5.1.1) and returns the 32-byte digest. The hasher
+    // must not be updated afterwards.
+    std::array<uint8_t, 32> finish();
+
+private:
+    void compress(const uint8_t* block);
+
+    std::array<uint32_t, 8> state_;
+    std::array<uint8_t, 64> buffer_{};
+    size_t buffered_ = 0;
+    uint64_t total_bytes_ = 0;
+};
+
+// Lower-case hexadecimal digest (64 characters).
+std::string to_hex(const std::array<uint8_t, 32>& digest);
+
+// Hex digest of a byte buffer.
+std::string sha256_hex(const void* data, size_t size);
+inline std::string sha256_hex(const std::string& bytes) {
+    return sha256_hex(bytes.data(), bytes.size());
+}
+
+// Hex digest of a file's contents, read in chunks. Error: the file cannot be opened or
+// read (message names the path).
+Result<std::string> sha256_file_hex(const std::string& path);
+
+}  // namespace glint
