@@ -1,0 +1,49 @@
+// glint's extension support table.
+#include "gltf/extensions.h"
+
+namespace glint::gltf {
+
+const std::vector<ExtensionSupport>& known_extensions() {
+    static const std::vector<ExtensionSupport> kTable = {
+        {"KHR_materials_emissive_strength", SupportLevel::Full, "emission scaled"},
+        {"KHR_materials_unlit", SupportLevel::Full, "surface emits its base colour"},
+        {"KHR_texture_transform", SupportLevel::Full, "UV offset, rotation, scale, texCoord"},
+        {"KHR_mesh_quantization", SupportLevel::Full, "integer attributes dequantized"},
+        {"KHR_draco_mesh_compression", SupportLevel::Full, "decoded with libdraco"},
+        {"EXT_meshopt_compression", SupportLevel::Full, "decoded with libmeshoptimizer"},
+        {"KHR_lights_punctual", SupportLevel::Full, "point, spot and directional lights"},
+        {"EXT_mesh_gpu_instancing", SupportLevel::Full, "instances placed"},
+        {"EXT_texture_webp", SupportLevel::Full, "WebP decoded with OpenImageIO"},
+        {"KHR_animation_pointer", SupportLevel::Partial,
+         "node translation/rotation/scale/weights pointers only"},
+        {"KHR_texture_basisu", SupportLevel::Ignored,
+         "no KTX2/Basis decoder in Debian 12; the fallback image or the factor is used"},
+        {"KHR_materials_transmission", SupportLevel::Ignored, "core material rendered"},
+        {"KHR_materials_volume", SupportLevel::Ignored, "core material rendered"},
+        {"KHR_materials_ior", SupportLevel::Ignored, "core material rendered"},
+        {"KHR_materials_specular", SupportLevel::Ignored, "core material rendered"},
+        {"KHR_materials_clearcoat", SupportLevel::Ignored, "core material rendered"},
+        {"KHR_materials_sheen", SupportLevel::Ignored, "core material rendered"},
+        {"KHR_materials_iridescence", SupportLevel::Ignored, "core material rendered"},
+        {"KHR_materials_anisotropy", SupportLevel::Ignored, "core material rendered"},
+        {"KHR_materials_dispersion", SupportLevel::Ignored, "core material rendered"},
+        {"KHR_materials_variants", SupportLevel::Ignored, "default materials rendered"},
+        {"KHR_materials_pbrSpecularGlossiness", SupportLevel::Ignored,
+         "archived extension; metallic-roughness fallback rendered"},
+        {"KHR_xmp_json_ld", SupportLevel::Ignored, "metadata only"},
+        {"KHR_xmp", SupportLevel::Ignored, "metadata only"},
+        {"MSFT_texture_dds", SupportLevel::Ignored, "DDS images not used; core source used"},
+        {"MSFT_lod", SupportLevel::Ignored, "highest level of detail rendered"},
+        {"EXT_lights_image_based", SupportLevel::Ignored, "use --env instead"},
+        {"EXT_texture_avif", SupportLevel::Ignored, "core source used"},
+    };
+    return kTable;
+}
+
+const ExtensionSupport* find_extension_support(const std::string& name) {
+    for (const ExtensionSupport& e : known_extensions())
+        if (name == e.name) return &e;
+    return nullptr;
+}
+
+}  // namespace glint::gltf
