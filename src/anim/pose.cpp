@@ -134,6 +134,8 @@ Pose evaluate_pose(const Scene& scene, const PoseOptions& options,
 
     // --- Animation channels -----------------------------------------------------------
     pose.animation = options.animation;
+    // The default selection (0) on an asset without animations is the rest pose, quietly.
+    if (pose.animation == 0 && scene.animations.empty()) pose.animation = kRestPose;
     if (pose.animation != kRestPose &&
         (pose.animation < 0 ||
          pose.animation >= static_cast<int32_t>(scene.animations.size()))) {
