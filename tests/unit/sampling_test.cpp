@@ -1,0 +1,276 @@
+// Tests of src/core/rng.h and sampling.h: PCG32 reference values, warps (moments with
+// closed forms), 1D/2D piecewise-constant distributions and the Owen-scrambled Sobol
+// pixel sampler (determinism and (0,m,2)-net stratification).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <vector>
+
+#include "core/rng.h"
+#include "core/sampling.h"
+
+namespace glint {
+namespace {
+
+TEST(Pcg32, MatchesReferenceSequence) {
+    // pcg32-demo of the PCG reference (pcg32_srandom_r(&rng, 42, 54)) prints these.
+    Pcg32 rng(42u, 54u);
+    const uint32_t expected[] = {0xa15c02b7u, 0x7b47f409u, 0xba1d3330u,
+                                 0x83d2f293u, 0xbfa4784bu, 0xcbed606eu};
+    for (uint32_t e : expected) EXPECT_EQ(rng.next_u32(), e);
+}
+
+TEST(Pcg32, FloatsInUnitInterval) {
+    Pcg32 rng(7u);
+    double sum = 0.0;
+    constexpr int kN = 100000;
+    for (int i = 0; i < kN; ++i) {
+        const float f = rng.next_float();
+        ASSERT_GE(f, 0.0f);
+        ASSERT_LT(f, 1.0f);
+        sum += f;
+    }
+    // Mean of U(0,1): 0.5 with standard error 1/sqrt(12 N) ~ 9e-4; 5 sigma.
+    EXPECT_NEAR(sum / kN, 0.5, 5e-3);
+}
+
+TEST(Hash, DistinctInputsGiveDistinctOutputs) {
+    std::set<uint32_t> seen;
+    for (uint32_t x = 0; x < 64; ++x)
+        for (uint32_t y = 0; y < 64; ++y) seen.insert(hash_u32(x, y, 1));
+    // 4096 values in 2^32: a collision has probability ~0.002.
+    EXPECT_GE(seen.size(), 4095u);
+    EXPECT_NE(hash_u32(1, 2), hash_u32(2, 1));
+    EXPECT_EQ(bits_to_unit_float(0xffffffffu) < 1.0f, true);
+}
+
+TEST(Warps, CosineHemisphereMoments) {
+    Pcg32 rng(1);
+    constexpr int kN = 200000;
+    double mean_z = 0.0;
+    for (int i = 0; i < kN; ++i) {
+        const vec3 d = sample_cosine_hemisphere(vec2(rng.next_float(), rng.next_float()));
+        ASSERT_NEAR(glm::length(d), 1.0f, 1e-5f);
+        ASSERT_GE(d.z, 0.0f);
+        mean_z += d.z;
+    }
+    // E[cos] under cos/pi: integral of cos^2 / pi over the hemisphere = 2/3.
+    // Var(cos) = 1/2 - 4/9; standard error ~5e-4; 5 sigma -> 3e-3.
+    EXPECT_NEAR(mean_z / kN, 2.0 / 3.0, 3e-3);
+    EXPECT_FLOAT_EQ(cosine_hemisphere_pdf(1.0f), kInvPi);
+    EXPECT_EQ(cosine_hemisphere_pdf(-0.1f), 0.0f);
+}
+
+TEST(Warps, UniformSphereAndConeMoments) {
+    Pcg32 rng(2);
+    constexpr int kN = 200000;
+    double z2 = 0.0, cone_z = 0.0;
+    const float cos_max = 0.8f;
+    for (int i = 0; i < kN; ++i) {
+        const vec2 u(rng.next_float(), rng.next_float());
+        const vec3 s = sample_uniform_sphere(u);
+        ASSERT_NEAR(glm::length(s), 1.0f, 1e-5f);
+        z2 += s.z * s.z;
+        const vec3 c = sample_uniform_cone(u, cos_max);
+        ASSERT_GE(c.z, cos_max - 1e-6f);
+        cone_z += c.z;
+    }
+    EXPECT_NEAR(z2 / kN, 1.0 / 3.0, 3e-3);            // E[z^2] = 1/3 on the sphere
+    EXPECT_NEAR(cone_z / kN, (1.0 + cos_max) / 2.0, 1e-3);  // z uniform in [cos_max, 1]
+    EXPECT_FLOAT_EQ(uniform_cone_pdf(cos_max), 1.0f / (2.0f * kPi * 0.2f));
+}
+
+TEST(Warps, DiskAndTriangle) {
+    Pcg32 rng(3);
+    constexpr int kN = 200000;
+    double r2 = 0.0, b0 = 0.0, b1 = 0.0;
+    for (int i = 0; i < kN; ++i) {
+        const vec2 u(rng.next_float(), rng.next_float());
+        const vec2 d = sample_uniform_disk_concentric(u);
+        ASSERT_LE(glm::dot(d, d), 1.0f + 1e-6f);
+        r2 += glm::dot(d, d);
+        const vec2 b = sample_uniform_triangle(u);
+        ASSERT_GE(b.x, 0.0f);
+        ASSERT_GE(b.y, 0.0f);
+        ASSERT_LE(b.x + b.y, 1.0f + 1e-6f);
+        b0 += b.x;
+        b1 += b.y;
+    }
+    EXPECT_NEAR(r2 / kN, 0.5, 3e-3);  // E[r^2] = 1/2 for the uniform unit disk
+    EXPECT_NEAR(b0 / kN, 1.0 / 3.0, 3e-3);  // centroid
+    EXPECT_NEAR(b1 / kN, 1.0 / 3.0, 3e-3);
+}
+
+TEST(Mis, PowerHeuristic) {
+    EXPECT_FLOAT_EQ(power_heuristic(1, 1.0f, 1, 1.0f), 0.5f);
+    EXPECT_FLOAT_EQ(power_heuristic(1, 3.0f, 1, 1.0f), 0.9f);
+    EXPECT_FLOAT_EQ(power_heuristic(1, 0.0f, 1, 1.0f), 0.0f);
+    EXPECT_FLOAT_EQ(power_heuristic(1, INFINITY, 1, 1.0f), 1.0f);
+}
+
+TEST(Distribution1D, PmfPdfAndSampling) {
+    const std::vector<float> f = {1.0f, 2.0f, 0.0f, 4.0f, 3.0f};
+    Distribution1D d(f);
+    EXPECT_FLOAT_EQ(d.integral(), 2.0f);  // mean of the values
+    EXPECT_FLOAT_EQ(d.pmf(0), 0.1f);
+    EXPECT_FLOAT_EQ(d.pmf(3), 0.4f);
+    EXPECT_FLOAT_EQ(d.pmf(2), 0.0f);
+    // cdf = 0, .1, .3, .3, .7, 1
+    EXPECT_EQ(d.sample_discrete(0.05f), 0u);
+    EXPECT_EQ(d.sample_discrete(0.299f), 1u);
+    EXPECT_EQ(d.sample_discrete(0.3f), 3u);  // the empty bin 2 is never chosen
+    float um = 0.0f;
+    EXPECT_EQ(d.sample_discrete(0.5f, nullptr, &um), 3u);
+    EXPECT_NEAR(um, 0.5f, 1e-6f);
+    float pdf = 0.0f;
+    uint32_t bin = 0;
+    const float x = d.sample_continuous(0.5f, &pdf, &bin);
+    EXPECT_EQ(bin, 3u);
+    EXPECT_NEAR(x, 0.7f, 1e-6f);  // halfway through bin 3 = [0.6, 0.8)
+    EXPECT_FLOAT_EQ(pdf, 2.0f);   // 4 / 2
+    EXPECT_FLOAT_EQ(d.pdf(x), pdf);
+
+    // Empirical frequencies follow the pmf (5 sigma of a binomial).
+    Pcg32 rng(4);
+    std::vector<int> counts(f.size(), 0);
+    constexpr int kN = 100000;
+    for (int i = 0; i < kN; ++i) counts[d.sample_discrete(rng.next_float())]++;
+    for (size_t i = 0; i < f.size(); ++i) {
+        const double p = d.pmf(i);
+        EXPECT_NEAR(counts[i], kN * p, 5.0 * std::sqrt(kN * p * (1 - p)) + 1e-9);
+    }
+}
+
+TEST(Distribution1D, AllZeroAndNonFinite) {
+    const std::vector<float> z = {0.0f, -1.0f, NAN};
+    Distribution1D d(z);
+    EXPECT_EQ(d.integral(), 0.0f);
+    float pdf = 1.0f;
+    const float x = d.sample_continuous(0.4f, &pdf);
+    EXPECT_EQ(pdf, 0.0f);
+    EXPECT_GE(x, 0.0f);
+    EXPECT_LT(x, 1.0f);
+    EXPECT_EQ(d.pmf(0), 0.0f);
+}
+
+TEST(Distribution2D, PdfNormalisedAndSamplesMatch) {
+    constexpr int kNu = 7, kNv = 5;
+    std::vector<float> f(kNu * kNv);
+    for (int y = 0; y < kNv; ++y)
+        for (int x = 0; x < kNu; ++x) f[y * kNu + x] = static_cast<float>((x + 1) * (y % 3));
+    Distribution2D d(f.data(), kNu, kNv);
+    double total = 0.0;
+    for (float v : f) total += v;
+    // Integral over the unit square = mean of the values.
+    EXPECT_NEAR(d.integral(), total / (kNu * kNv), 1e-5);
+    Pcg32 rng(5);
+    std::vector<int> counts(f.size(), 0);
+    constexpr int kN = 200000;
+    for (int i = 0; i < kN; ++i) {
+        float pdf = 0.0f;
+        const vec2 p = d.sample_continuous(vec2(rng.next_float(), rng.next_float()), &pdf);
+        ASSERT_GE(p.x, 0.0f);
+        ASSERT_LT(p.x, 1.0f);
+        ASSERT_LT(p.y, 1.0f);
+        ASSERT_NEAR(pdf, d.pdf(p), 1e-4f * pdf);
+        const int cx = std::min(static_cast<int>(p.x * kNu), kNu - 1);
+        const int cy = std::min(static_cast<int>(p.y * kNv), kNv - 1);
+        ASSERT_GT(f[cy * kNu + cx], 0.0f);  // never in a zero cell
+        counts[cy * kNu + cx]++;
+    }
+    for (size_t i = 0; i < f.size(); ++i) {
+        const double p = f[i] / total;
+        EXPECT_NEAR(counts[i], kN * p, 5.0 * std::sqrt(kN * p * (1 - p)) + 1e-9);
+    }
+}
+
+TEST(Sobol, OwenScrambleIsNestedPermutation) {
+    // The top k output bits depend only on the top k input bits and, for fixed
+    // lower-level choices, form a permutation: the 256 values i << 24 map to 256
+    // distinct top bytes.
+    for (uint32_t seed : {0u, 1u, 0xdeadbeefu}) {
+        std::set<uint32_t> tops;
+        for (uint32_t i = 0; i < 256; ++i)
+            tops.insert(nested_uniform_scramble(i << 24, seed) >> 24);
+        EXPECT_EQ(tops.size(), 256u);
+        const uint32_t a = nested_uniform_scramble(0x12345678u, seed) >> 24;
+        const uint32_t b = nested_uniform_scramble(0x12ffffffu, seed) >> 24;
+        EXPECT_EQ(a, b);
+    }
+    // Second Sobol dimension in natural (not Gray-code) index order, from its direction
+    // numbers 1/2, 3/4, 5/8 worked by hand.
+    const double expected[] = {0.0, 0.5, 0.75, 0.25, 0.625, 0.125, 0.375, 0.875};
+    for (uint32_t i = 0; i < 8; ++i)
+        EXPECT_DOUBLE_EQ(sobol_dimension1(i) * 0x1p-32, expected[i]) << i;
+}
+
+// Counts, for every elementary interval shape 2^-a x 2^-(m-a), how many of the n = 2^m
+// points fall into each interval; a (0,m,2)-net has exactly one in each.
+bool is_net(const std::vector<vec2>& pts, int m) {
+    for (int a = 0; a <= m; ++a) {
+        const int nx = 1 << a, ny = 1 << (m - a);
+        std::vector<int> c(static_cast<size_t>(nx * ny), 0);
+        for (const vec2& p : pts) {
+            const int ix = static_cast<int>(p.x * static_cast<float>(nx));
+            const int iy = static_cast<int>(p.y * static_cast<float>(ny));
+            if (++c[static_cast<size_t>(iy * nx + ix)] > 1) return false;
+        }
+    }
+    return true;
+}
+
+TEST(PixelSampler, DeterministicStratifiedAndDecorrelated) {
+    constexpr int kM = 6;  // 64 samples per pixel
+    for (uint32_t px : {0u, 17u, 511u}) {
+        for (uint32_t dim = 0; dim < 5; ++dim) {
+            std::vector<vec2> pts;
+            for (uint32_t s = 0; s < (1u << kM); ++s) {
+                PixelSampler a(px, 3, s, 42);
+                PixelSampler b(px, 3, s, 42);
+                a.set_dimension(dim);
+                b.set_dimension(dim);
+                const vec2 va = a.next_2d();
+                ASSERT_EQ(va, b.next_2d());
+                ASSERT_GE(va.x, 0.0f);
+                ASSERT_LT(va.y, 1.0f);
+                pts.push_back(va);
+            }
+            EXPECT_TRUE(is_net(pts, kM)) << "pixel " << px << " dim " << dim;
+            // The first 16 samples alone are a (0,4,2)-net as well (progressive).
+            EXPECT_TRUE(is_net(std::vector<vec2>(pts.begin(), pts.begin() + 16), 4));
+        }
+    }
+    // 1D: 64 samples fall one per 1/64 stratum.
+    std::set<int> strata;
+    for (uint32_t s = 0; s < 64; ++s) {
+        PixelSampler p(5, 6, s, 1);
+        strata.insert(static_cast<int>(p.next_1d() * 64.0f));
+    }
+    EXPECT_EQ(strata.size(), 64u);
+    // Different pixels, seeds and dimensions give different numbers.
+    PixelSampler p0(1, 2, 0, 0), p1(2, 1, 0, 0), p2(1, 2, 0, 1);
+    const vec2 a = p0.next_2d();
+    EXPECT_NE(a, p1.next_2d());
+    EXPECT_NE(a, p2.next_2d());
+    EXPECT_NE(a, p0.next_2d());
+}
+
+TEST(PixelSampler, MeanOfManyPixelsIsUniform) {
+    double sum = 0.0, sum_xy = 0.0;
+    int n = 0;
+    for (uint32_t y = 0; y < 64; ++y)
+        for (uint32_t x = 0; x < 64; ++x) {
+            PixelSampler p(x, y, 3, 9);
+            const vec2 v = p.next_2d();
+            sum += v.x + v.y;
+            sum_xy += (v.x - 0.5) * (v.y - 0.5);
+            n += 2;
+        }
+    EXPECT_NEAR(sum / n, 0.5, 0.01);       // 8192 values: sigma ~3e-3
+    EXPECT_NEAR(sum_xy / (n / 2), 0.0, 0.006);  // no x/y correlation: sigma ~1.3e-3
+}
+
+}  // namespace
+}  // namespace glint
