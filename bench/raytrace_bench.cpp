@@ -1,0 +1,300 @@
+// Raw Embree throughput of glint's acceleration structure, with no shading: incoherent
+// rtcIntersect1 / rtcOccluded1 rays, the same through glint's intersect() wrapper,
+// coherent 16-wide camera packets from the auto-framed camera, and BVH build times per
+// quality. Scenes: DamagedHelmet (imported, posed, flattened) and generated spheres.
+// All tracing runs on 2 TBB threads (tbb::global_control), matching the render figures.
+#include <benchmark/benchmark.h>
+#include <tbb/blocked_range.h>
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "accel/embree_handle.h"
+#include "accel/embree_scene.h"
+#include "accel/hit.h"
+#include "camera/camera.h"
+#include "glint/gltf_import.h"
+#include "glint/pose.h"
+
+namespace glint {
+namespace {
+
+constexpr int kThreads = 2;
+constexpr size_t kRayCount = 1u
+                             << 18;  // 262k rays: large enough to defeat caches of hits
+constexpr size_t kGrain = 1024;      // rays per TBB task: amortises scheduling
+constexpr int kImageSize = 512;
+
+// A UV sphere of radius 1 with about `triangles` triangles (2 per quad, no poles).
+FlatScene make_sphere_scene(uint64_t triangles) {
+    const auto n =
+        static_cast<uint32_t>(std::ceil(std::sqrt(static_cast<double>(triangles) / 2.0)));
+    RenderMesh mesh;
+    mesh.positions.reserve(static_cast<size_t>(n + 1) * (n + 1) + 1);  // +1: shareable
+    for (uint32_t i = 0; i <= n; ++i) {
+        const float theta =
+            kPi * (static_cast<float>(i) + 0.5f) / static_cast<float>(n + 1);
+        for (uint32_t j = 0; j <= n; ++j) {
+            const float phi = 2.0f * kPi * static_cast<float>(j) / static_cast<float>(n);
+            mesh.positions.emplace_back(std::sin(theta) * std::cos(phi), std::cos(theta),
+                                        std::sin(theta) * std::sin(phi));
+        }
+    }
+    mesh.normals = mesh.positions;
+    for (uint32_t i = 0; i < n; ++i) {
+        for (uint32_t j = 0; j < n; ++j) {
+            const uint32_t a = i * (n + 1) + j, b = a + 1, c = a + n + 1, d = c + 1;
+            mesh.indices.insert(mesh.indices.end(), {a, c, b, b, c, d});
+        }
+    }
+    FlatScene flat;
+    flat.bounds.extend(vec3(-1.0f));
+    flat.bounds.extend(vec3(1.0f));
+    flat.triangle_count = mesh.triangle_count();
+    flat.baked.push_back(std::move(mesh));
+    return flat;
+}
+
+struct BenchScene {
+    FlatScene flat;
+    AccelScene accel;
+    std::vector<Ray> random_rays;  // origins in the bounds, uniform directions
+    std::vector<Ray> camera_rays;  // 512x512, ordered by 4x4 tiles (packet order)
+    uint64_t triangles = 0;
+};
+
+std::unique_ptr<BenchScene> finish(FlatScene flat) {
+    auto scene = std::make_unique<BenchScene>();
+    scene->flat = std::move(flat);
+    Diagnostics diagnostics;
+    Result<AccelScene> accel = build_accel(scene->flat, AccelOptions{}, diagnostics);
+    if (!accel.ok()) {
+        std::fprintf(stderr, "build_accel: %s\n", accel.error().message.c_str());
+        return nullptr;
+    }
+    scene->accel = std::move(accel).value();
+    scene->triangles = scene->flat.triangle_count;
+    const Bounds3 bounds = scene->accel.bounds();
+
+    std::mt19937 rng(12345);  // fixed seed: the same rays every run
+    std::uniform_real_distribution<float> unit(0.0f, 1.0f);
+    scene->random_rays.resize(kRayCount);
+    for (Ray& ray : scene->random_rays) {
+        ray.origin = bounds.min + vec3(unit(rng), unit(rng), unit(rng)) * bounds.extent();
+        const float z = 1.0f - 2.0f * unit(rng);
+        const float r = std::sqrt(std::max(0.0f, 1.0f - z * z));
+        const float phi = 2.0f * kPi * unit(rng);
+        ray.direction = vec3(r * std::cos(phi), r * std::sin(phi), z);
+    }
+
+    // Frame on the posed vertices (tighter than the bounds' corners), as the renderer's
+    // --camera auto does.
+    std::vector<vec3> points;
+    for (const RenderInstance& instance : scene->flat.instances)
+        for (const RenderMesh& mesh :
+             scene->flat.prototypes[static_cast<size_t>(instance.prototype)].primitives)
+            for (const vec3& p : mesh.positions)
+                points.push_back(transform_point(instance.world_from_object, p));
+    for (const RenderMesh& mesh : scene->flat.baked)
+        points.insert(points.end(), mesh.positions.begin(), mesh.positions.end());
+    const RenderCamera camera =
+        make_auto_camera({bounds, points.data(), points.size()}, AutoFrameOptions{},
+                         kImageSize, kImageSize);
+    scene->camera_rays.reserve(static_cast<size_t>(kImageSize) * kImageSize);
+    for (int ty = 0; ty < kImageSize; ty += 4)
+        for (int tx = 0; tx < kImageSize; tx += 4)
+            for (int k = 0; k < 16; ++k)
+                scene->camera_rays.push_back(
+                    generate_ray(camera, static_cast<float>(tx + k % 4) + 0.5f,
+                                 static_cast<float>(ty + k / 4) + 0.5f));
+    return scene;
+}
+
+std::unique_ptr<BenchScene> load_helmet() {
+    const std::string path =
+        std::string(GLINT_SHARED_ASSETS) + "/DamagedHelmet/glTF-Binary/DamagedHelmet.glb";
+    Diagnostics diagnostics;
+    ImportOptions import_options;
+    import_options.load_images = false;
+    Result<Scene> scene = import_gltf(path, import_options, diagnostics);
+    if (!scene.ok()) return nullptr;
+    PoseOptions pose_options;
+    pose_options.animation = kRestPose;
+    const Pose pose = evaluate_pose(*scene, pose_options, diagnostics);
+    return finish(flatten_scene(*scene, pose, FlattenOptions{}, diagnostics));
+}
+
+// Scenes are built once per process and shared by the benchmarks.
+BenchScene* get_scene(const std::string& name) {
+    static std::map<std::string, std::unique_ptr<BenchScene>> cache;
+    auto it = cache.find(name);
+    if (it != cache.end()) return it->second.get();
+    std::unique_ptr<BenchScene> scene;
+    if (name == "helmet") scene = load_helmet();
+    if (name == "sphere15k") scene = finish(make_sphere_scene(15'000));
+    if (name == "sphere1M") scene = finish(make_sphere_scene(1'000'000));
+    return (cache[name] = std::move(scene)).get();
+}
+
+tbb::global_control& two_threads() {
+    static tbb::global_control control(tbb::global_control::max_allowed_parallelism,
+                                       kThreads);
+    return control;
+}
+
+RTCRay to_rtc(const Ray& ray) {
+    RTCRay r;
+    r.org_x = ray.origin.x;
+    r.org_y = ray.origin.y;
+    r.org_z = ray.origin.z;
+    r.tnear = ray.t_min;
+    r.dir_x = ray.direction.x;
+    r.dir_y = ray.direction.y;
+    r.dir_z = ray.direction.z;
+    r.time = 0.0f;
+    r.tfar = ray.t_max;
+    r.mask = 0xffffffffu;
+    r.id = 0;
+    r.flags = 0;
+    return r;
+}
+
+enum class Query { RawIntersect1, RawOccluded1, GlintIntersect, GlintOccluded, Packet16 };
+
+void trace(benchmark::State& state, const std::string& name, Query query) {
+    two_threads();
+    BenchScene* scene = get_scene(name);
+    if (!scene) {
+        state.SkipWithError("scene unavailable (asset missing or import failed)");
+        return;
+    }
+    const RTCScene native = native_scene(scene->accel);
+    const std::vector<Ray>& rays =
+        query == Query::Packet16 ? scene->camera_rays : scene->random_rays;
+    std::atomic<uint64_t> hits{0};
+    for (auto _ : state) {
+        tbb::parallel_for(
+            tbb::blocked_range<size_t>(0, rays.size(), kGrain),
+            [&](const tbb::blocked_range<size_t>& range) {
+                uint64_t local = 0;
+                RTCIntersectContext context;
+                rtcInitIntersectContext(&context);
+                switch (query) {
+                    case Query::RawIntersect1:
+                        for (size_t i = range.begin(); i != range.end(); ++i) {
+                            RTCRayHit rh;
+                            rh.ray = to_rtc(rays[i]);
+                            rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+                            rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+                            rtcIntersect1(native, &context, &rh);
+                            local += rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+                        }
+                        break;
+                    case Query::RawOccluded1:
+                        for (size_t i = range.begin(); i != range.end(); ++i) {
+                            RTCRay r = to_rtc(rays[i]);
+                            rtcOccluded1(native, &context, &r);
+                            local += r.tfar < 0.0f;
+                        }
+                        break;
+                    case Query::GlintIntersect:
+                        for (size_t i = range.begin(); i != range.end(); ++i) {
+                            Hit hit;
+                            local += intersect(scene->accel, rays[i], hit);
+                        }
+                        break;
+                    case Query::GlintOccluded:
+                        for (size_t i = range.begin(); i != range.end(); ++i)
+                            local += occluded(scene->accel, rays[i]);
+                        break;
+                    case Query::Packet16: {
+                        // kGrain is a multiple of 16 and so is the ray count.
+                        Hit packet_hits[kPacketSize];
+                        for (size_t i = range.begin(); i < range.end();
+                             i += kPacketSize) {
+                            const uint32_t mask = intersect_packet16(
+                                scene->accel, &rays[i], kPacketSize, packet_hits);
+                            local += static_cast<uint64_t>(__builtin_popcount(mask));
+                        }
+                        break;
+                    }
+                }
+                hits += local;
+            });
+    }
+    state.counters["rays/s"] = benchmark::Counter(
+        static_cast<double>(rays.size()) * static_cast<double>(state.iterations()),
+        benchmark::Counter::kIsRate);
+    state.counters["hit_fraction"] =
+        static_cast<double>(hits.load()) /
+        static_cast<double>(rays.size() * state.iterations());
+    state.counters["triangles"] = static_cast<double>(scene->triangles);
+}
+
+void build(benchmark::State& state, uint64_t triangles, BuildQuality quality) {
+    two_threads();
+    const FlatScene flat = make_sphere_scene(triangles);
+    AccelOptions options;
+    options.quality = quality;
+    for (auto _ : state) {
+        Diagnostics diagnostics;
+        Result<AccelScene> accel = build_accel(flat, options, diagnostics);
+        if (!accel.ok()) {
+            state.SkipWithError(accel.error().message.c_str());
+            return;
+        }
+        benchmark::DoNotOptimize(accel->stats().built_triangles);
+    }
+    state.counters["triangles"] = static_cast<double>(flat.baked[0].triangle_count());
+}
+
+void register_all() {
+    for (const char* name : {"helmet", "sphere15k", "sphere1M"}) {
+        const std::string n = name;
+        const std::pair<const char*, Query> queries[] = {
+            {"raw_rtcIntersect1", Query::RawIntersect1},
+            {"raw_rtcOccluded1", Query::RawOccluded1},
+            {"glint_intersect", Query::GlintIntersect},
+            {"glint_occluded", Query::GlintOccluded},
+            {"glint_packet16_camera", Query::Packet16}};
+        for (const auto& [label, query] : queries) {
+            benchmark::RegisterBenchmark(
+                (std::string("trace/") + n + "/" + label).c_str(),
+                [n, q = query](benchmark::State& s) { trace(s, n, q); })
+                ->UseRealTime()
+                ->Unit(benchmark::kMillisecond);
+        }
+    }
+    for (uint64_t tris : {15'000ull, 1'000'000ull}) {
+        for (BuildQuality q :
+             {BuildQuality::Low, BuildQuality::Medium, BuildQuality::High}) {
+            benchmark::RegisterBenchmark(
+                (std::string("build/sphere") + (tris < 100'000 ? "15k/" : "1M/") +
+                 to_string(q))
+                    .c_str(),
+                [tris, q](benchmark::State& s) { build(s, tris, q); })
+                ->UseRealTime()
+                ->Unit(benchmark::kMillisecond);
+        }
+    }
+}
+
+}  // namespace
+}  // namespace glint
+
+int main(int argc, char** argv) {
+    glint::register_all();
+    benchmark::Initialize(&argc, argv);
+    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    return 0;
+}
