@@ -82,6 +82,7 @@ struct ImageFileInfo {
     std::string color_space;      // the file's declared colour space, if any ("sRGB",
                                   // "Linear", ...)
     ImageMetadata metadata;       // every string attribute of the file
+    int subimages = 1;            // frames of an animation (GIF), parts of a multi-part EXR
 };
 
 // Reads the first subimage of any file OpenImageIO can read (EXR, HDR, PNG, JPEG, ...)

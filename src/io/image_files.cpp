@@ -123,6 +123,11 @@ Result<FloatImage> read_image(const std::string& path, ImageFileInfo* info) {
             for (const ParamValue& p : spec.extra_attribs)
                 if (p.type() == TypeDesc::STRING)
                     info->metadata.set(p.name().string(), p.get_string());
+            // Count subimages (animation frames); capped because only "more than one"
+            // and small counts matter to callers, and each seek parses a header.
+            int count = 1;
+            while (count < 100000 && input->seek_subimage(count, 0)) ++count;
+            info->subimages = count;
         }
         input->close();
         return image;
