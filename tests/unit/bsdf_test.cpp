@@ -1,0 +1,489 @@
+// Tests of the glTF metallic-roughness BRDF (src/material/bsdf.h) in the pbrt-v4 /
+// mitsuba3 style: closed forms, an independent double-precision transcription of glTF 2.0
+// Appendix B, chi-square tests of sample() against pdf(), pdf normalisation, white
+// furnace (energy <= 1), reciprocity and robustness (no NaN, roughness 0, back faces).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <functional>
+#include <iterator>
+#include <cmath>
+#include <vector>
+
+#include "core/rng.h"
+#include "core/sampling.h"
+#include "material/bsdf.h"
+
+namespace glint {
+namespace {
+
+vec3 spherical(float theta, float phi) {
+    return vec3(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi),
+                std::cos(theta));
+}
+
+// ---------------------------------------------------------------------------------------
+// Chi-square machinery (pbrt-v4 bsdfs_test.cpp idea; own implementation)
+
+// Regularised upper incomplete gamma Q(a, x): series for x < a + 1, Lentz's continued
+// fraction otherwise.
+double gamma_q(double a, double x) {
+    if (x <= 0.0) return 1.0;
+    const double log_prefix = -x + a * std::log(x) - std::lgamma(a);
+    if (x < a + 1.0) {
+        double ap = a, sum = 1.0 / a, del = sum;
+        for (int i = 0; i < 100000; ++i) {
+            ap += 1.0;
+            del *= x / ap;
+            sum += del;
+            if (std::abs(del) < std::abs(sum) * 1e-15) break;
+        }
+        return 1.0 - sum * std::exp(log_prefix);
+    }
+    const double tiny = 1e-300;
+    double b = x + 1.0 - a, c = 1.0 / tiny, d = 1.0 / b, h = d;
+    for (int i = 1; i < 100000; ++i) {
+        const double an = -i * (i - a);
+        b += 2.0;
+        d = an * d + b;
+        if (std::abs(d) < tiny) d = tiny;
+        c = b + an / c;
+        if (std::abs(c) < tiny) c = tiny;
+        d = 1.0 / d;
+        const double del = d * c;
+        h *= del;
+        if (std::abs(del - 1.0) < 1e-15) break;
+    }
+    return std::exp(log_prefix) * h;
+}
+
+TEST(ChiSquare, GammaQReference) {
+    // Q(1, x) = exp(-x); chi-square with 2 dof at 5.991 has p = 0.05.
+    EXPECT_NEAR(gamma_q(1.0, 2.0), std::exp(-2.0), 1e-12);
+    EXPECT_NEAR(gamma_q(1.0, 5.991 / 2.0), 0.05, 1e-4);
+    // chi-square with 10 dof: 18.307 is the 0.95 quantile.
+    EXPECT_NEAR(gamma_q(5.0, 18.307 / 2.0), 0.05, 1e-4);
+}
+
+constexpr int kThetaBins = 16;
+constexpr int kPhiBins = 32;
+
+struct ChiSquareResult {
+    double p_value = 0.0;
+    double chi2 = 0.0;
+    int dof = 0;
+};
+
+// Histogram of sample() over (theta, phi) bins of the upper hemisphere plus one bin for
+// "no sample", against the pdf integrated over each bin with 2D Simpson quadrature.
+// `b` is sampled, `judge` provides the pdf (the same BSDF except in the self-test).
+ChiSquareResult chi_square_bsdf(const MetalRoughBsdf& b, const MetalRoughBsdf& judge,
+                                const vec3& wo, int n_samples, uint64_t seed) {
+    const int bins = kThetaBins * kPhiBins;
+    std::vector<double> observed(static_cast<size_t>(bins) + 1, 0.0);
+    Pcg32 rng(seed);
+    for (int i = 0; i < n_samples; ++i) {
+        const float ul = rng.next_float();
+        const vec2 u(rng.next_float(), rng.next_float());
+        const BsdfSample s = sample_bsdf(b, wo, ul, u);
+        if (!s.valid) {
+            observed[static_cast<size_t>(bins)] += 1.0;
+            continue;
+        }
+        const float theta = std::acos(std::clamp(s.wi.z, -1.0f, 1.0f));
+        float phi = std::atan2(s.wi.y, s.wi.x);
+        if (phi < 0.0f) phi += 2.0f * kPi;
+        const int it = std::min(static_cast<int>(theta / (0.5f * kPi) * kThetaBins),
+                                kThetaBins - 1);
+        const int ip = std::min(static_cast<int>(phi / (2.0f * kPi) * kPhiBins), kPhiBins - 1);
+        observed[static_cast<size_t>(it * kPhiBins + ip)] += 1.0;
+    }
+    std::vector<double> expected(static_cast<size_t>(bins) + 1, 0.0);
+    // Midpoint rule with 16 x 16 points per bin: unlike Simpson it never evaluates the
+    // pdf exactly on the horizon, where it drops to 0 discontinuously.
+    constexpr int kSub = 16;
+    const double dtheta = 0.5 * kPi / kThetaBins, dphi = 2.0 * kPi / kPhiBins;
+    double total = 0.0;
+    for (int it = 0; it < kThetaBins; ++it)
+        for (int ip = 0; ip < kPhiBins; ++ip) {
+            double sum = 0.0;
+            for (int i = 0; i < kSub; ++i) {
+                const double th = (it + (i + 0.5) / kSub) * dtheta;
+                for (int j = 0; j < kSub; ++j) {
+                    const double ph = (ip + (j + 0.5) / kSub) * dphi;
+                    const vec3 wi = spherical(static_cast<float>(th), static_cast<float>(ph));
+                    sum += pdf_bsdf(judge, wo, wi) * std::sin(th);
+                }
+            }
+            const double integral = sum * (dtheta / kSub) * (dphi / kSub);
+            expected[static_cast<size_t>(it * kPhiBins + ip)] = integral * n_samples;
+            total += integral;
+        }
+    expected[static_cast<size_t>(bins)] = std::max(0.0, 1.0 - total) * n_samples;
+
+    // Pool cells with small expectations (the chi-square approximation needs >= 5).
+    ChiSquareResult r;
+    double pooled_e = 0.0, pooled_o = 0.0;
+    int cells = 0;
+    for (size_t i = 0; i < expected.size(); ++i) {
+        if (expected[i] < 5.0) {
+            pooled_e += expected[i];
+            pooled_o += observed[i];
+            continue;
+        }
+        const double d = observed[i] - expected[i];
+        r.chi2 += d * d / expected[i];
+        ++cells;
+    }
+    if (pooled_e >= 5.0) {
+        const double d = pooled_o - pooled_e;
+        r.chi2 += d * d / pooled_e;
+        ++cells;
+    } else if (pooled_o > 0.0) {
+        r.chi2 += pooled_o;  // samples where the pdf says there should be (almost) none
+    }
+    r.dof = cells - 1;
+    r.p_value = gamma_q(0.5 * r.dof, 0.5 * r.chi2);
+    return r;
+}
+
+struct Config {
+    vec3 base_color;
+    float metallic;
+    float roughness;
+};
+
+const Config kConfigs[] = {
+    {vec3(1.0f), 0.0f, 1.0f},          {vec3(0.8f, 0.2f, 0.1f), 0.0f, 0.6f},
+    {vec3(0.5f), 0.0f, 0.35f},         {vec3(1.0f, 0.8f, 0.3f), 1.0f, 0.35f},
+    {vec3(0.9f), 1.0f, 0.7f},          {vec3(0.6f, 0.6f, 0.9f), 0.5f, 0.5f},
+};
+const float kViewThetaDeg[] = {5.0f, 45.0f, 80.0f};
+
+TEST(Bsdf, ChiSquareSamplingMatchesPdf) {
+    const int tests = static_cast<int>(std::size(kConfigs) * std::size(kViewThetaDeg));
+    // Significance 1% for the whole family (Sidak correction).
+    const double alpha = 1.0 - std::pow(1.0 - 0.01, 1.0 / tests);
+    uint64_t seed = 1;
+    for (const Config& c : kConfigs)
+        for (float deg : kViewThetaDeg) {
+            const MetalRoughBsdf b = make_metal_rough_bsdf(c.base_color, c.metallic,
+                                                           c.roughness);
+            const vec3 wo = spherical(deg * kPi / 180.0f, 0.3f);
+            const ChiSquareResult r = chi_square_bsdf(b, b, wo, 300000, seed++);
+            EXPECT_GT(r.p_value, alpha)
+                << "metallic " << c.metallic << " roughness " << c.roughness << " view "
+                << deg << " deg: chi2 " << r.chi2 << " dof " << r.dof;
+        }
+}
+
+TEST(Bsdf, ChiSquareDetectsAWrongPdf) {
+    // The test must be able to fail: samples of alpha 0.25 judged by the pdf of alpha
+    // 0.3 are rejected, while the right pdf passes.
+    const MetalRoughBsdf b = make_metal_rough_bsdf(vec3(0.9f), 1.0f, 0.5f);
+    MetalRoughBsdf wrong = b;
+    wrong.alpha = 0.3f;
+    const vec3 wo = spherical(0.6f, 0.0f);
+    EXPECT_GT(chi_square_bsdf(b, b, wo, 300000, 99).p_value, 1e-3);
+    EXPECT_LT(chi_square_bsdf(b, wrong, wo, 300000, 99).p_value, 1e-6);
+}
+
+TEST(Bsdf, SampleReturnsConsistentValues) {
+    Pcg32 rng(3);
+    for (const Config& c : kConfigs) {
+        const MetalRoughBsdf b = make_metal_rough_bsdf(c.base_color, c.metallic, c.roughness);
+        for (int i = 0; i < 2000; ++i) {
+            const vec3 wo = sample_cosine_hemisphere(vec2(rng.next_float(), rng.next_float()));
+            const BsdfSample s =
+                sample_bsdf(b, wo, rng.next_float(), vec2(rng.next_float(), rng.next_float()));
+            if (!s.valid) continue;
+            ASSERT_NEAR(glm::length(s.wi), 1.0f, 1e-5f);
+            ASSERT_GT(s.wi.z, 0.0f);
+            ASSERT_NEAR(s.pdf, pdf_bsdf(b, wo, s.wi), 1e-4f * s.pdf);
+            const vec3 f = eval_bsdf(b, wo, s.wi);
+            ASSERT_NEAR(s.f.x, f.x, 1e-5f * f.x + 1e-12f);
+            const vec3 w = f * s.wi.z / s.pdf;
+            ASSERT_NEAR(s.weight.y, w.y, 1e-4f * w.y + 1e-12f);
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// Closed forms and an independent transcription of Appendix B
+
+TEST(Bsdf, ClosedFormsAtNormalIncidence) {
+    const vec3 z(0.0f, 0.0f, 1.0f);
+    // At wo = wi = n: h = n, V.H = 1 so Fresnel = f0; D = 1 / (pi a^2);
+    // V = 0.5 / (2 a) ... with n.l = n.v = 1: 0.5 / (1 + 1) = 0.25.
+    for (float r : {0.3f, 0.7f, 1.0f}) {
+        const float a = r * r;
+        const float spec = 0.25f / (kPi * a * a);
+        const vec3 c(0.7f, 0.5f, 0.2f);
+        const vec3 fd = eval_bsdf(make_metal_rough_bsdf(c, 0.0f, r), z, z);
+        const vec3 fd_expected = 0.96f * c * kInvPi + vec3(0.04f * spec);
+        EXPECT_NEAR(fd.x, fd_expected.x, 1e-5f * fd_expected.x);
+        EXPECT_NEAR(fd.z, fd_expected.z, 1e-5f * fd_expected.z);
+        const vec3 fm = eval_bsdf(make_metal_rough_bsdf(c, 1.0f, r), z, z);
+        EXPECT_NEAR(fm.y, c.y * spec, 1e-5f * c.y * spec);
+    }
+    // Lambert pieces: the cosine warp's pdf is cos/pi.
+    EXPECT_FLOAT_EQ(cosine_hemisphere_pdf(0.5f), 0.5f / kPi);
+}
+
+// glTF 2.0, Appendix B, transcribed in double precision straight from the text.
+dvec3 reference_brdf(const dvec3& c, double metallic, double roughness, const dvec3& v,
+                     const dvec3& l) {
+    const dvec3 h = glm::normalize(v + l);
+    const double a = roughness * roughness;
+    const double nh = h.z, nl = l.z, nv = v.z, vh = glm::dot(v, h);
+    const double d = a * a / (kPi * std::pow(nh * nh * (a * a - 1.0) + 1.0, 2.0));
+    const double vis = 0.5 / (nl * std::sqrt(nv * nv * (1 - a * a) + a * a) +
+                              nv * std::sqrt(nl * nl * (1 - a * a) + a * a));
+    const double spec = vis * d;
+    const dvec3 metal = spec * (c + (dvec3(1.0) - c) * std::pow(1.0 - std::abs(vh), 5.0));
+    const double f = 0.04 + 0.96 * std::pow(1.0 - std::abs(vh), 5.0);
+    const dvec3 dielectric = glm::mix(c / static_cast<double>(kPi), dvec3(spec), f);
+    return glm::mix(dielectric, metal, metallic);
+}
+
+TEST(Bsdf, MatchesAppendixBTranscription) {
+    Pcg32 rng(11);
+    for (int i = 0; i < 5000; ++i) {
+        const vec3 c(rng.next_float(), rng.next_float(), rng.next_float());
+        const float m = rng.next_float();
+        const float r = 0.05f + 0.95f * rng.next_float();  // alpha above the clamp
+        const vec3 wo = sample_uniform_hemisphere(vec2(rng.next_float(), rng.next_float()));
+        const vec3 wi = sample_uniform_hemisphere(vec2(rng.next_float(), rng.next_float()));
+        if (wo.z < 1e-3f || wi.z < 1e-3f) continue;
+        const vec3 f = eval_bsdf(make_metal_rough_bsdf(c, m, r), wo, wi);
+        const dvec3 e = reference_brdf(dvec3(c), m, r, dvec3(wo), dvec3(wi));
+        for (int k = 0; k < 3; ++k)
+            ASSERT_NEAR(f[k], e[k], 2e-4 * e[k] + 1e-7) << i;
+    }
+}
+
+TEST(Bsdf, GgxDistributionIsNormalised) {
+    // Integral of D(h) cos(theta_h) over the hemisphere is 1 (projected microfacet area).
+    for (float a : {0.05f, 0.2f, 0.5f, 1.0f}) {
+        const int n = 200000;
+        double sum = 0.0;
+        const double dt = 0.5 * kPi / n;
+        for (int i = 0; i < n; ++i) {
+            const double t = (i + 0.5) * dt;
+            const auto ct = static_cast<float>(std::cos(t)), st = static_cast<float>(std::sin(t));
+            sum += ggx_d(ct, st * st, a) * ct * st * dt * 2.0 * kPi;
+        }
+        EXPECT_NEAR(sum, 1.0, 2e-3) << a;
+    }
+}
+
+double integrate_hemisphere(const std::function<double(const vec3&)>& g, int nt, int np) {
+    // Midpoint rule in (cos theta, phi): d omega = d cos d phi.
+    double sum = 0.0;
+    for (int i = 0; i < nt; ++i) {
+        const double ct = (i + 0.5) / nt;
+        const double st = std::sqrt(1.0 - ct * ct);
+        for (int j = 0; j < np; ++j) {
+            const double ph = (j + 0.5) * 2.0 * kPi / np;
+            sum += g(vec3(static_cast<float>(st * std::cos(ph)), static_cast<float>(st * std::sin(ph)),
+                          static_cast<float>(ct)));
+        }
+    }
+    return sum * (1.0 / nt) * (2.0 * kPi / np);
+}
+
+TEST(Bsdf, PdfIntegratesToAtMostOne) {
+    for (const Config& c : kConfigs) {
+        const MetalRoughBsdf b = make_metal_rough_bsdf(c.base_color, c.metallic, c.roughness);
+        for (float deg : kViewThetaDeg) {
+            const vec3 wo = spherical(deg * kPi / 180.0f, 1.0f);
+            const double total = integrate_hemisphere(
+                [&](const vec3& wi) { return pdf_bsdf(b, wo, wi); }, 400, 400);
+            const double ps = specular_lobe_probability(b, wo);
+            // <= 1 (mass reflected below the horizon is lost), >= the cosine lobe's share.
+            EXPECT_LE(total, 1.0 + 5e-3) << c.roughness << " " << deg;
+            EXPECT_GE(total, (1.0 - ps) - 5e-3);
+        }
+    }
+    // alpha = 1 seen from above: D = 1/pi, so the visible normals are cosine distributed
+    // and the reflection stays above the horizon iff theta_h < 45 degrees, probability
+    // sin^2(45 deg) = 1/2. The total is (1 - ps) + ps / 2.
+    const MetalRoughBsdf diffuse = make_metal_rough_bsdf(vec3(1.0f), 0.0f, 1.0f);
+    const vec3 up(0.0f, 0.0f, 1.0f);
+    const double t = integrate_hemisphere(
+        [&](const vec3& wi) { return pdf_bsdf(diffuse, up, wi); }, 400, 400);
+    const double ps_up = specular_lobe_probability(diffuse, up);
+    EXPECT_NEAR(t, (1.0 - ps_up) + 0.5 * ps_up, 2e-3);
+    // The GGX lobe alone at moderate roughness seen from above: ~1.
+    const vec3 wo = spherical(0.1f, 0.0f);
+    const double g = integrate_hemisphere(
+        [&](const vec3& wi) { return pdf_ggx_reflection(wo, wi, 0.1f); }, 2000, 200);
+    EXPECT_NEAR(g, 1.0, 0.01);
+}
+
+// ---------------------------------------------------------------------------------------
+// Energy, reciprocity, robustness
+
+// Directional albedo: MC mean of the sample weights, with its standard error.
+std::pair<double, double> albedo(const MetalRoughBsdf& b, const vec3& wo, int n,
+                                 uint64_t seed, int channel) {
+    Pcg32 rng(seed);
+    double sum = 0.0, sum2 = 0.0;
+    for (int i = 0; i < n; ++i) {
+        const BsdfSample s =
+            sample_bsdf(b, wo, rng.next_float(), vec2(rng.next_float(), rng.next_float()));
+        const double w = s.valid ? s.weight[channel] : 0.0;
+        sum += w;
+        sum2 += w * w;
+    }
+    const double mean = sum / n;
+    return {mean, std::sqrt(std::max(0.0, sum2 / n - mean * mean) / n)};
+}
+
+TEST(Bsdf, AlbedoEstimateMatchesQuadratureOfAppendixB) {
+    // The sampler's estimate of the directional albedo (mean of f cos / pdf) equals a
+    // deterministic quadrature of the independent Appendix B transcription: sampling is
+    // unbiased wherever the BRDF is non-zero.
+    uint64_t seed = 300;
+    for (const Config& c : kConfigs)
+        for (float deg : kViewThetaDeg) {
+            const MetalRoughBsdf b = make_metal_rough_bsdf(c.base_color, c.metallic,
+                                                           c.roughness);
+            const vec3 wo = spherical(deg * kPi / 180.0f, 0.0f);
+            const auto [mean, err] = albedo(b, wo, 200000, seed++, 0);
+            const double q = integrate_hemisphere(
+                [&](const vec3& wi) {
+                    return reference_brdf(dvec3(c.base_color), c.metallic, c.roughness,
+                                          dvec3(wo), dvec3(wi)).x * wi.z;
+                },
+                1000, 400);
+            // 5 sigma of the MC estimate plus 0.5% for the quadrature of peaked lobes.
+            EXPECT_NEAR(mean, q, 5.0 * err + 5e-3 * q)
+                << "metallic " << c.metallic << " roughness " << c.roughness << " view " << deg;
+        }
+}
+
+TEST(Bsdf, WhiteFurnaceEnergyAtMostOne) {
+    uint64_t seed = 100;
+    auto check = [&](float metallic, float roughness, float deg) {
+        const MetalRoughBsdf b = make_metal_rough_bsdf(vec3(1.0f), metallic, roughness);
+        const vec3 wo = spherical(deg * kPi / 180.0f, 0.0f);
+        const auto [mean, err] = albedo(b, wo, 100000, seed++, 1);
+        EXPECT_LE(mean, 1.0 + 5.0 * err + 1e-3)
+            << "metallic " << metallic << " roughness " << roughness << " view " << deg;
+        EXPECT_GT(mean, 0.3);  // and it does reflect
+    };
+    // Metals: single-scattering GGX only loses energy, at every roughness and angle.
+    for (float roughness : {0.0f, 0.1f, 0.3f, 0.6f, 1.0f})
+        for (float deg : {0.0f, 30.0f, 60.0f, 85.0f}) check(1.0f, roughness, deg);
+    // Dielectrics and mixes: views up to 30 degrees at every roughness, and the rough
+    // white dielectric (the furnace sphere) at every angle.
+    for (float metallic : {0.0f, 0.5f})
+        for (float roughness : {0.0f, 0.1f, 0.3f, 0.6f, 1.0f})
+            for (float deg : {0.0f, 30.0f}) check(metallic, roughness, deg);
+    for (float deg : {45.0f, 60.0f, 75.0f, 85.0f}) check(0.0f, 1.0f, deg);
+}
+
+TEST(Bsdf, SpecFresnelMixGainsEnergyAtGrazingForSmoothDielectrics) {
+    // A property of glTF 2.0 Appendix B itself, pinned so nobody "fixes" it by accident:
+    // the diffuse base is weighted by 1 - F(V.H) per direction, not by the specular
+    // layer's directional albedo, so a smooth white dielectric seen at grazing angles
+    // reflects its ~65% mirror Fresnel on top of an almost undiminished Lambert term.
+    // The independent transcription shows the same gain, so it is the model, not the
+    // sampler (see AlbedoEstimateMatchesQuadratureOfAppendixB).
+    const MetalRoughBsdf b = make_metal_rough_bsdf(vec3(1.0f), 0.0f, 0.0f);
+    const auto [mean, err] = albedo(b, spherical(85.0f * kPi / 180.0f, 0.0f), 100000, 1, 0);
+    EXPECT_GT(mean, 1.3);
+    EXPECT_LT(mean, 1.7);
+    (void)err;
+}
+
+TEST(Bsdf, WhiteFurnaceCloseToOneForRoughWhiteDielectric) {
+    // Lambert's share (1 - F) plus the Fresnel-weighted specular lobe: the glTF model
+    // loses only the GGX single-scattering deficit of the 4%-ish specular part.
+    const MetalRoughBsdf b = make_metal_rough_bsdf(vec3(1.0f), 0.0f, 1.0f);
+    const auto [mean, err] = albedo(b, vec3(0.0f, 0.0f, 1.0f), 200000, 7, 0);
+    EXPECT_NEAR(mean, 1.0, 0.04 + 5.0 * err);
+    // Deterministic quadrature of f cos agrees with the sampler's estimate.
+    const double q = integrate_hemisphere(
+        [&](const vec3& wi) { return eval_bsdf(b, vec3(0, 0, 1), wi).x * wi.z; }, 400, 100);
+    EXPECT_NEAR(q, mean, 5.0 * err + 1e-3);
+    // A white Lambertian (the diffuse warp on f = 1/pi) has weight exactly 1.
+    const vec3 wi = sample_cosine_hemisphere(vec2(0.3f, 0.7f));
+    EXPECT_NEAR(kInvPi * wi.z / cosine_hemisphere_pdf(wi.z), 1.0, 1e-6);
+}
+
+TEST(Bsdf, MetalEnergyAtMostOneAndColoured) {
+    const MetalRoughBsdf gold = make_metal_rough_bsdf(vec3(1.0f, 0.78f, 0.34f), 1.0f, 0.4f);
+    const vec3 wo = spherical(0.5f, 0.0f);
+    for (int ch = 0; ch < 3; ++ch) {
+        const auto [mean, err] = albedo(gold, wo, 100000, 50 + ch, ch);
+        EXPECT_LE(mean, 1.0 + 5.0 * err);
+    }
+    const double r = albedo(gold, wo, 50000, 1, 0).first;
+    const double b = albedo(gold, wo, 50000, 1, 2).first;
+    EXPECT_GT(r, b);  // tinted by the base colour (metal f0 = base colour)
+}
+
+TEST(Bsdf, Reciprocity) {
+    Pcg32 rng(21);
+    for (int i = 0; i < 5000; ++i) {
+        const MetalRoughBsdf b = make_metal_rough_bsdf(
+            vec3(rng.next_float(), rng.next_float(), rng.next_float()), rng.next_float(),
+            rng.next_float());
+        const vec3 wo = sample_uniform_hemisphere(vec2(rng.next_float(), rng.next_float()));
+        const vec3 wi = sample_uniform_hemisphere(vec2(rng.next_float(), rng.next_float()));
+        const vec3 a = eval_bsdf(b, wo, wi), c = eval_bsdf(b, wi, wo);
+        for (int k = 0; k < 3; ++k) ASSERT_NEAR(a[k], c[k], 1e-4f * std::max(a[k], c[k]) + 1e-9f);
+    }
+}
+
+TEST(Bsdf, RobustBelowHorizonGrazingAndRoughnessZero) {
+    const MetalRoughBsdf b = make_metal_rough_bsdf(vec3(0.8f), 0.3f, 0.5f);
+    const vec3 below(0.3f, 0.0f, -0.95f);
+    const vec3 up(0.0f, 0.0f, 1.0f);
+    EXPECT_EQ(eval_bsdf(b, below, up), vec3(0.0f));
+    EXPECT_EQ(eval_bsdf(b, up, below), vec3(0.0f));
+    EXPECT_EQ(pdf_bsdf(b, below, up), 0.0f);
+    EXPECT_FALSE(sample_bsdf(b, below, 0.5f, vec2(0.5f)).valid);
+    // Opposite directions (h undefined) and grazing directions stay finite.
+    EXPECT_EQ(eval_bsdf(b, vec3(1, 0, 0), vec3(-1, 0, 0)), vec3(0.0f));
+    Pcg32 rng(5);
+    for (float roughness : {0.0f, 0.02f, 0.5f, 1.0f}) {
+        const MetalRoughBsdf g = make_metal_rough_bsdf(vec3(0.9f), 0.5f, roughness);
+        for (int i = 0; i < 20000; ++i) {
+            const float z = std::pow(rng.next_float(), 8.0f);  // many grazing views
+            const float phi = 2.0f * kPi * rng.next_float();
+            const float s = std::sqrt(std::max(0.0f, 1.0f - z * z));
+            const vec3 wo(s * std::cos(phi), s * std::sin(phi), z);
+            const BsdfSample smp =
+                sample_bsdf(g, wo, rng.next_float(), vec2(rng.next_float(), rng.next_float()));
+            if (smp.valid) {
+                ASSERT_TRUE(is_finite(smp.weight));
+                ASSERT_TRUE(is_finite(smp.pdf));
+            }
+            ASSERT_TRUE(is_finite(eval_bsdf(g, wo, smp.valid ? smp.wi : up)));
+        }
+    }
+    // Roughness 0 behaves as a mirror: the sampled direction is the reflection of wo and
+    // the weight is the Fresnel reflectance (~1 for a white metal).
+    const MetalRoughBsdf mirror = make_metal_rough_bsdf(vec3(1.0f), 1.0f, 0.0f);
+    EXPECT_FLOAT_EQ(mirror.alpha, kMinGgxAlpha);
+    const vec3 wo = glm::normalize(vec3(0.3f, -0.2f, 1.0f));
+    const BsdfSample m = sample_bsdf(mirror, wo, 0.5f, vec2(0.37f, 0.81f));
+    ASSERT_TRUE(m.valid);
+    const vec3 reflected(-wo.x, -wo.y, wo.z);
+    EXPECT_GT(glm::dot(m.wi, reflected), std::cos(0.01f));  // within ~0.6 degrees
+    EXPECT_NEAR(m.weight.x, 1.0f, 0.02f);
+}
+
+TEST(Bsdf, InputsAreClamped) {
+    const MetalRoughBsdf b = make_metal_rough_bsdf(vec3(2.0f, -1.0f, NAN), 3.0f, NAN);
+    EXPECT_EQ(b.base_color, vec3(1.0f, 0.0f, 0.0f));
+    EXPECT_EQ(b.metallic, 1.0f);
+    EXPECT_EQ(b.roughness, 1.0f);
+    EXPECT_EQ(b.alpha, 1.0f);
+}
+
+}  // namespace
+}  // namespace glint
