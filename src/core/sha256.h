@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "glint/hash.h"  // sha256_hex, sha256_file_hex
 #include "glint/status.h"
 
 namespace glint {
@@ -32,15 +33,5 @@ private:
 
 // Lower-case hexadecimal digest (64 characters).
 std::string to_hex(const std::array<uint8_t, 32>& digest);
-
-// Hex digest of a byte buffer.
-std::string sha256_hex(const void* data, size_t size);
-inline std::string sha256_hex(const std::string& bytes) {
-    return sha256_hex(bytes.data(), bytes.size());
-}
-
-// Hex digest of a file's contents, read in chunks. Error: the file cannot be opened or
-// read (message names the path).
-Result<std::string> sha256_file_hex(const std::string& path);
 
 }  // namespace glint

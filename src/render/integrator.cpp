@@ -1,0 +1,232 @@
+// Unidirectional path tracing with next-event estimation and MIS; see integrator.h.
+#include "render/integrator.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/rng.h"
+#include "core/sampling.h"
+#include "material/bsdf.h"
+
+namespace glint {
+
+namespace {
+
+// A camera or indirect ray may pass through this many culled back faces (single-sided
+// materials, glTF 2.0 3.9.5) before the path is ended; bounds the work on degenerate
+// stacks of coplanar faces.
+constexpr int kMaxPassThrough = 64;
+
+// Russian roulette starts after this many bounces and never kills with probability
+// above 95% (a path that survives then carries at most 20x its throughput).
+constexpr int kRouletteStart = 3;
+constexpr float kRouletteMinSurvival = 0.05f;
+
+// Sampler dimensions consumed per bounce (light select, light point, lobe, direction,
+// roulette), fixed so that pass-through surfaces never shift later numbers.
+constexpr uint32_t kDimensionsPerBounce = 8;
+
+float max_abs_component(const vec3& p) {
+    return std::max(std::fabs(p.x), std::max(std::fabs(p.y), std::fabs(p.z)));
+}
+
+// Moves a ray origin off the surface along the geometric normal, on the side the new
+// ray leaves toward. The offset is relative to the coordinate magnitude: float keeps
+// about 7 significant digits, and 1e-5 relative clears the rounding of hit_position()
+// for any scene scale while staying far below visible detail.
+vec3 offset_origin(const vec3& p, const vec3& ng, const vec3& dir) {
+    const float eps = 1e-5f * (1.0f + max_abs_component(p));
+    return glm::dot(ng, dir) >= 0.0f ? p + eps * ng : p - eps * ng;
+}
+
+float max_component(const vec3& v) { return std::max(v.x, std::max(v.y, v.z)); }
+
+template <typename T>
+T barycentric(const T& a, const T& b, const T& c, float u, float v) {
+    return (1.0f - u - v) * a + u * b + v * c;
+}
+
+}  // namespace
+
+SurfaceAttributes interpolate_hit(const AccelScene& accel, const Hit& hit) {
+    SurfaceAttributes a;
+    const RenderMesh& mesh = *hit.mesh;
+    const uint32_t i0 = mesh.indices[3 * hit.triangle + 0];
+    const uint32_t i1 = mesh.indices[3 * hit.triangle + 1];
+    const uint32_t i2 = mesh.indices[3 * hit.triangle + 2];
+    const float u = hit.u, v = hit.v;
+
+    const float ng_len = glm::length(hit.ng);
+    a.geometric_normal = ng_len > 0.0f ? hit.ng / ng_len : vec3(0.0f, 0.0f, 1.0f);
+    const mat3& nm = normal_world_from_object(accel, hit);
+    if (!mesh.normals.empty()) {
+        const vec3 n = barycentric(mesh.normals[i0], mesh.normals[i1], mesh.normals[i2], u, v);
+        a.shading_normal = nm * n;
+    }
+    if (!mesh.tangents.empty()) {
+        const vec4& t0 = mesh.tangents[i0];
+        const vec3 t = barycentric(vec3(t0), vec3(mesh.tangents[i1]), vec3(mesh.tangents[i2]),
+                                   u, v);
+        // Tangents lie in the surface: they transform with the object-to-world matrix
+        // itself, not its inverse transpose.
+        a.tangent = vec4(mat3(world_from_object(accel, hit)) * t, t0.w < 0.0f ? -1.0f : 1.0f);
+    }
+    a.uv_count = static_cast<int>(std::min<size_t>(mesh.texcoords.size(), kMaxUvSets));
+    for (int s = 0; s < a.uv_count; ++s) {
+        const auto& set = mesh.texcoords[static_cast<size_t>(s)];
+        if (set.empty()) continue;
+        a.uv[static_cast<size_t>(s)] = barycentric(set[i0], set[i1], set[i2], u, v);
+    }
+    if (!mesh.colors.empty())
+        a.color = barycentric(mesh.colors[i0], mesh.colors[i1], mesh.colors[i2], u, v);
+    return a;
+}
+
+FilmSample trace_camera_sample(const IntegratorContext& ctx, uint32_t px, uint32_t py,
+                               uint32_t sample_index, PathCounters& counters,
+                               vec3* background) {
+    const Scene& scene = *ctx.scene;
+    const AccelScene& accel = *ctx.accel;
+    const LightSampler& lights = *ctx.lights;
+    PixelSampler sampler(px, py, sample_index, ctx.seed);
+
+    FilmSample out;
+    if (background) *background = vec3(0.0f);
+    const vec2 jitter = sampler.next_2d();
+    Ray ray = generate_ray(*ctx.camera, static_cast<float>(px) + jitter.x,
+                           static_cast<float>(py) + jitter.y);
+    ray.seed = hash_u32(px, py, sample_index, ctx.seed);
+
+    vec3 radiance(0.0f);
+    vec3 beta(1.0f);
+    float prev_bsdf_pdf = 0.0f;
+    vec3 prev_point(0.0f);
+    bool camera_ray = true;
+    int passes = 0;
+
+    for (int bounce = 0;;) {
+        Hit hit;
+        ++counters.segments;
+        if (!intersect(accel, ray, hit)) {
+            // Escaped: the environment. Seen directly it is background, not part of the
+            // beauty (transparent background; the caller composites it if asked).
+            const vec3 dir = glm::normalize(ray.direction);
+            if (ctx.environment) {
+                const vec3 le = ctx.environment->eval(dir);
+                if (camera_ray) {
+                    if (background) *background = le;
+                } else {
+                    const float light_pdf = lights.pdf_environment(dir);
+                    const float w = light_pdf > 0.0f
+                                        ? power_heuristic(1.0f, prev_bsdf_pdf, 1.0f, light_pdf)
+                                        : 1.0f;
+                    radiance += beta * le * w;
+                }
+            }
+            break;
+        }
+
+        const SurfaceAttributes attributes = interpolate_hit(accel, hit);
+        const vec3 wo = -glm::normalize(ray.direction);
+        const Material& material = material_or_default(scene, hit.mesh->material);
+        const vec3 p = hit_position(accel, hit);
+
+        // glTF 2.0, 3.9.5: single-sided materials are invisible from behind (back-face
+        // culling). The ray continues through without spending a bounce.
+        if (!material.double_sided && glm::dot(attributes.geometric_normal, wo) < 0.0f) {
+            if (++passes > kMaxPassThrough) break;
+            ray.origin = offset_origin(p, attributes.geometric_normal, ray.direction);
+            if (std::isfinite(ray.t_max)) ray.t_max = std::max(0.0f, ray.t_max - hit.t);
+            ray.t_min = 0.0f;
+            continue;
+        }
+
+        sampler.set_dimension(2 + static_cast<uint32_t>(bounce) * kDimensionsPerBounce);
+        const ShadingPoint sp = compute_shading_point(scene, hit.mesh->material, attributes, wo);
+
+        if (camera_ray) {
+            out.hit = true;
+            out.alpha = 1.0f;
+            out.albedo = sp.base_color;
+            out.normal = sp.frame.n;
+            out.depth = std::max(1e-6f, glm::dot(p - ctx.camera->position(),
+                                                 ctx.camera->forward()));
+        }
+
+        // Emission, MIS-weighted against next-event estimation of the same triangle.
+        if (sp.emission.x > 0.0f || sp.emission.y > 0.0f || sp.emission.z > 0.0f) {
+            float w = 1.0f;
+            if (!camera_ray && !sp.unlit) {
+                const int32_t light = ctx.emitters->lookup(hit);
+                if (light >= 0) {
+                    const float light_pdf =
+                        lights.pdf_triangle(static_cast<uint32_t>(light), prev_point, p);
+                    if (light_pdf > 0.0f)
+                        w = power_heuristic(1.0f, prev_bsdf_pdf, 1.0f, light_pdf);
+                }
+            }
+            radiance += beta * sp.emission * w;
+        }
+        // KHR_materials_unlit: the surface shows its colour and scatters nothing.
+        if (sp.unlit) break;
+        if (bounce >= ctx.max_bounces) break;
+
+        const vec3& ng = sp.geometric_normal;  // on wo's side
+        const vec3 wo_local = sp.frame.to_local(wo);
+
+        // Next-event estimation: one light sample, one shadow ray.
+        const float u_light = sampler.next_1d();
+        const vec2 u_point = sampler.next_2d();
+        const LightSample ls = lights.sample(p, u_light, u_point);
+        if (ls.valid && ls.pdf > 0.0f && glm::dot(ls.wi, ng) > 0.0f) {
+            const vec3 wi_local = sp.frame.to_local(ls.wi);
+            const vec3 f = eval_bsdf(sp.bsdf, wo_local, wi_local);
+            if (f.x > 0.0f || f.y > 0.0f || f.z > 0.0f) {
+                Ray shadow;
+                shadow.origin = offset_origin(p, ng, ls.wi);
+                shadow.direction = ls.wi;
+                // Stop just short of the sampled light point so that the emitter's own
+                // triangle does not occlude it (relative: distances vary with scale).
+                shadow.t_max = std::isfinite(ls.distance) ? ls.distance * (1.0f - 1e-4f)
+                                                          : std::numeric_limits<float>::infinity();
+                shadow.seed = hash_u32(px, py, sample_index, 0x9e3779b9u + static_cast<uint32_t>(bounce));
+                ++counters.shadow_rays;
+                if (!occluded(accel, shadow)) {
+                    const float w = ls.delta ? 1.0f
+                                             : power_heuristic(1.0f, ls.pdf, 1.0f,
+                                                               pdf_bsdf(sp.bsdf, wo_local, wi_local));
+                    radiance += beta * f * ls.li * std::fabs(wi_local.z) * (w / ls.pdf);
+                }
+            }
+        }
+
+        // BSDF sampling for the next segment.
+        const float u_lobe = sampler.next_1d();
+        const vec2 u_dir = sampler.next_2d();
+        const BsdfSample bs = sample_bsdf(sp.bsdf, wo_local, u_lobe, u_dir);
+        if (!bs.valid || !(bs.pdf > 0.0f)) break;
+        const vec3 wi = sp.frame.to_world(bs.wi);
+        // A direction below the geometric surface would leak light through it.
+        if (glm::dot(wi, ng) <= 0.0f) break;
+        beta *= bs.weight;
+        prev_bsdf_pdf = bs.pdf;
+        prev_point = p;
+        ++bounce;
+
+        if (bounce >= kRouletteStart) {
+            const float survive = std::clamp(max_component(beta), kRouletteMinSurvival, 1.0f);
+            if (sampler.next_1d() >= survive) break;
+            beta /= survive;
+        }
+        ray = Ray{};
+        ray.origin = offset_origin(p, ng, wi);
+        ray.direction = wi;
+        ray.seed = hash_u32(px, py, sample_index, ctx.seed + 0x632be5abu * static_cast<uint32_t>(bounce));
+        camera_ray = false;
+        passes = 0;
+    }
+    out.radiance = radiance;
+    return out;
+}
+
+}  // namespace glint

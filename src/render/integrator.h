@@ -1,0 +1,69 @@
+// The path integrator: unidirectional path tracing with next-event estimation and
+// multiple importance sampling (power heuristic) over the environment, emissive
+// triangles and punctual lights, Russian roulette, and alpha handled inside traversal
+// (so transparent surfaces never consume the bounce budget).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "accel/hit.h"
+#include "camera/camera.h"
+#include "geom/render_mesh.h"
+#include "glint/film.h"
+#include "glint/scene.h"
+#include "light/environment.h"
+#include "light/light_sampler.h"
+#include "material/shading_point.h"
+
+namespace glint {
+
+// Maps a hit (instance or baked mesh, primitive, triangle) to its emissive-triangle
+// index in the LightSampler, for MIS when a BSDF-sampled ray hits an emitter.
+struct EmitterIndex {
+    std::vector<std::vector<int32_t>> instance_base;  // [instance][primitive] -> base or -1
+    std::vector<int32_t> baked_base;                  // [baked mesh] -> base or -1
+
+    int32_t lookup(const Hit& hit) const {
+        int32_t base = -1;
+        if (hit.instance >= 0) {
+            const auto& v = instance_base[static_cast<size_t>(hit.instance)];
+            if (hit.primitive >= 0 && static_cast<size_t>(hit.primitive) < v.size())
+                base = v[static_cast<size_t>(hit.primitive)];
+        } else if (hit.primitive >= 0 &&
+                   static_cast<size_t>(hit.primitive) < baked_base.size()) {
+            base = baked_base[static_cast<size_t>(hit.primitive)];
+        }
+        return base < 0 ? -1 : base + static_cast<int32_t>(hit.triangle);
+    }
+};
+
+// Everything one frame's integration reads. All members borrowed and immutable.
+struct IntegratorContext {
+    const Scene* scene = nullptr;
+    const FlatScene* flat = nullptr;
+    const AccelScene* accel = nullptr;
+    const LightSampler* lights = nullptr;
+    const Environment* environment = nullptr;  // null: black
+    const EmitterIndex* emitters = nullptr;
+    const RenderCamera* camera = nullptr;
+    int32_t max_bounces = 8;
+    uint32_t seed = 0;
+};
+
+struct PathCounters {
+    uint64_t segments = 0;
+    uint64_t shadow_rays = 0;
+};
+
+// Interpolated vertex data at a hit, in world space (normals unit, front side by winding).
+SurfaceAttributes interpolate_hit(const AccelScene& accel, const Hit& hit);
+
+// Traces one camera sample of pixel (px, py) with sample index `sample_index`.
+// `background` receives the environment radiance seen by the camera ray when it misses
+// (0 when it hits).
+FilmSample trace_camera_sample(const IntegratorContext& ctx, uint32_t px, uint32_t py,
+                               uint32_t sample_index, PathCounters& counters,
+                               vec3* background);
+
+}  // namespace glint

@@ -1,0 +1,365 @@
+// render_frame: the pipeline in one function. Posed scene -> flatten (morph, skin,
+// normals, tangents) -> Embree build -> lights -> integrate per tile -> film.
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+
+#include <fmt/format.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "accel/embree_scene.h"
+#include "accel/hit.h"
+#include "camera/camera.h"
+#include "geom/render_mesh.h"
+#include "glint/film.h"
+#include "glint/render.h"
+#include "light/emissive.h"
+#include "light/environment.h"
+#include "light/light_sampler.h"
+#include "light/punctual.h"
+#include "material/shading_point.h"
+#include "render/integrator.h"
+
+namespace glint {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+    return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// 16 x 16 pixel tiles: 256 paths share cache-warm BVH nodes and textures, and a
+// 512 x 512 image gives 1024 tiles, plenty for TBB to balance two to many cores.
+constexpr int kTileSize = 16;
+
+// --- alpha test hook for the Embree filter (MASK and BLEND, glTF 2.0 3.9.4) -----------
+
+bool alpha_needs_test(const void* user, const RenderMesh& mesh) {
+    const Scene& scene = *static_cast<const Scene*>(user);
+    return material_or_default(scene, mesh.material).alpha_mode != AlphaMode::Opaque;
+}
+
+float alpha_coverage(const void* user, const RenderMesh& mesh, uint32_t triangle, float u,
+                     float v) {
+    const Scene& scene = *static_cast<const Scene*>(user);
+    const Material& material = material_or_default(scene, mesh.material);
+    SurfaceAttributes a;
+    const uint32_t i0 = mesh.indices[3 * triangle + 0];
+    const uint32_t i1 = mesh.indices[3 * triangle + 1];
+    const uint32_t i2 = mesh.indices[3 * triangle + 2];
+    const float w = 1.0f - u - v;
+    a.uv_count = static_cast<int>(std::min<size_t>(mesh.texcoords.size(), kMaxUvSets));
+    for (int s = 0; s < a.uv_count; ++s) {
+        const auto& set = mesh.texcoords[static_cast<size_t>(s)];
+        if (!set.empty()) a.uv[static_cast<size_t>(s)] = w * set[i0] + u * set[i1] + v * set[i2];
+    }
+    if (!mesh.colors.empty())
+        a.color = w * mesh.colors[i0] + u * mesh.colors[i1] + v * mesh.colors[i2];
+    return eval_coverage(scene, material, a);
+}
+
+// --- camera ------------------------------------------------------------------------
+
+std::vector<vec3> world_points(const FlatScene& flat) {
+    std::vector<vec3> points;
+    for (const RenderInstance& inst : flat.instances) {
+        if (inst.prototype < 0) continue;
+        for (const RenderMesh& m : flat.prototypes[static_cast<size_t>(inst.prototype)].primitives)
+            for (const vec3& p : m.positions) points.push_back(transform_point(inst.world_from_object, p));
+    }
+    for (const RenderMesh& m : flat.baked) points.insert(points.end(), m.positions.begin(), m.positions.end());
+    return points;
+}
+
+Result<RenderCamera> make_camera(const Scene& scene, const FlatScene& flat,
+                                 const RenderSettings& s, Diagnostics& diagnostics,
+                                 std::string* description) {
+    const CameraSpec& c = s.camera;
+    switch (c.mode) {
+        case CameraMode::Gltf: {
+            for (const PlacedCamera& pc : flat.cameras) {
+                if (pc.camera != c.gltf_index) continue;
+                *description = fmt::format("glTF camera {} (node {})", c.gltf_index, pc.node);
+                return make_gltf_camera(scene.cameras[static_cast<size_t>(pc.camera)], pc.camera,
+                                        pc.world_from_camera, s.width, s.height, diagnostics);
+            }
+            if (c.gltf_index < 0 || c.gltf_index >= static_cast<int32_t>(scene.cameras.size()))
+                return Error{fmt::format("camera {} does not exist (the asset has {})",
+                                         c.gltf_index, scene.cameras.size())};
+            return Error{fmt::format("camera {} is not placed by any node of the scene",
+                                     c.gltf_index)};
+        }
+        case CameraMode::LookAt:
+            *description = fmt::format("look-at from ({:.4g},{:.4g},{:.4g}) to ({:.4g},{:.4g},{:.4g}), "
+                                       "fov {:.4g}", c.position.x, c.position.y, c.position.z,
+                                       c.target.x, c.target.y, c.target.z, c.yfov_deg);
+            return make_look_at_camera(c.position, c.target, c.up, c.yfov_deg, s.width, s.height);
+        case CameraMode::Orbit: {
+            OrbitFraming f;
+            f.target = c.orbit_target;
+            f.distance = c.orbit_distance;
+            f.znear = c.orbit_znear;
+            f.zfar = c.orbit_zfar;
+            AutoFrameOptions o;
+            o.elevation_deg = c.elevation_deg;
+            o.fill = c.fill;
+            o.yfov_deg = c.yfov_deg;
+            *description = fmt::format("orbit azimuth {:.4g} elevation {:.4g} distance {:.4g}",
+                                       c.azimuth_deg, c.elevation_deg, c.orbit_distance);
+            return make_orbit_camera(f, c.azimuth_deg, o, s.width, s.height);
+        }
+        case CameraMode::Auto:
+        default: {
+            const std::vector<vec3> points = world_points(flat);
+            FramingTarget target;
+            target.bounds = flat.bounds;
+            target.points = points.data();
+            target.point_count = points.size();
+            AutoFrameOptions o;
+            o.azimuth_deg = c.azimuth_deg;
+            o.elevation_deg = c.elevation_deg;
+            o.fill = c.fill;
+            o.yfov_deg = c.yfov_deg;
+            *description = fmt::format("auto azimuth {:.4g} elevation {:.4g} fill {:.3g}",
+                                       c.azimuth_deg, c.elevation_deg, c.fill);
+            return make_auto_camera(target, o, s.width, s.height);
+        }
+    }
+}
+
+// --- lights --------------------------------------------------------------------------
+
+struct FrameLights {
+    std::vector<PunctualLight> punctual;
+    std::vector<EmissiveTriangle> triangles;
+    EmitterIndex index;
+};
+
+// Appends the emissive triangles of one mesh placed by `world_from_object`; returns the
+// index of its first triangle, or -1 when its material does not emit.
+int32_t add_emitters(const Scene& scene, const RenderMesh& mesh, const mat4& world_from_object,
+                     FrameLights& out) {
+    const Material& material = material_or_default(scene, mesh.material);
+    if (!material_is_emissive(material) || material.unlit) return -1;
+    const int32_t base = static_cast<int32_t>(out.triangles.size());
+    const int set = material.emissive_texture.tex_coord;
+    const bool has_uv = set >= 0 && static_cast<size_t>(set) < mesh.texcoords.size() &&
+                        !mesh.texcoords[static_cast<size_t>(set)].empty();
+    for (size_t t = 0; t < mesh.triangle_count(); ++t) {
+        EmissiveTriangle e;
+        const uint32_t i0 = mesh.indices[3 * t], i1 = mesh.indices[3 * t + 1],
+                       i2 = mesh.indices[3 * t + 2];
+        e.p0 = transform_point(world_from_object, mesh.positions[i0]);
+        e.p1 = transform_point(world_from_object, mesh.positions[i1]);
+        e.p2 = transform_point(world_from_object, mesh.positions[i2]);
+        // glTF 2.0, 3.7.4: a mirroring transform flips the winding; keep the emitter's
+        // front (normal) on the same side as the shading code sees it.
+        if (glm::determinant(mat3(world_from_object)) < 0.0f) std::swap(e.p1, e.p2);
+        e.material = mesh.material;
+        if (has_uv) {
+            const auto& uv = mesh.texcoords[static_cast<size_t>(set)];
+            e.uv0 = uv[i0];
+            e.uv1 = uv[i1];
+            e.uv2 = uv[i2];
+            if (glm::determinant(mat3(world_from_object)) < 0.0f) std::swap(e.uv1, e.uv2);
+        }
+        out.triangles.push_back(e);
+    }
+    return base;
+}
+
+FrameLights collect_lights(const Scene& scene, const FlatScene& flat) {
+    FrameLights out;
+    for (const PlacedLight& pl : flat.lights)
+        if (pl.light >= 0)
+            out.punctual.push_back(make_punctual_light(scene.lights[static_cast<size_t>(pl.light)],
+                                                       pl.position, pl.direction));
+    out.index.instance_base.resize(flat.instances.size());
+    for (size_t i = 0; i < flat.instances.size(); ++i) {
+        const RenderInstance& inst = flat.instances[i];
+        if (inst.prototype < 0) continue;
+        const RenderPrototype& proto = flat.prototypes[static_cast<size_t>(inst.prototype)];
+        out.index.instance_base[i].assign(proto.primitives.size(), -1);
+        for (size_t p = 0; p < proto.primitives.size(); ++p)
+            out.index.instance_base[i][p] =
+                add_emitters(scene, proto.primitives[p], inst.world_from_object, out);
+    }
+    out.index.baked_base.assign(flat.baked.size(), -1);
+    for (size_t b = 0; b < flat.baked.size(); ++b)
+        out.index.baked_base[b] = add_emitters(scene, flat.baked[b], mat4(1.0f), out);
+    return out;
+}
+
+std::optional<Environment> make_environment(const EnvironmentSpec& e, Diagnostics& diagnostics,
+                                            Error* error) {
+    const float rotation = glm::radians(e.rotation_deg);
+    switch (e.mode) {
+        case EnvironmentMode::None: return std::nullopt;
+        case EnvironmentMode::Uniform: return Environment::make_uniform(e.color * e.intensity);
+        case EnvironmentMode::Map: {
+            if (!e.map) {
+                *error = Error{"environment map mode without an image"};
+                return std::nullopt;
+            }
+            Result<Environment> env = Environment::make_from_image(*e.map, rotation, e.intensity,
+                                                                   diagnostics);
+            if (!env) {
+                *error = env.error();
+                return std::nullopt;
+            }
+            return std::move(*env);
+        }
+        case EnvironmentMode::Studio:
+        default: return Environment::make_studio(rotation, e.intensity);
+    }
+}
+
+}  // namespace
+
+FramingInfo compute_framing_info(const Scene& scene, const Pose& pose, Diagnostics& diagnostics) {
+    FlattenOptions options;
+    options.generate_tangents = false;
+    const FlatScene flat = flatten_scene(scene, pose, options, diagnostics);
+    FramingInfo info;
+    info.bounds = flat.bounds;
+    info.points = world_points(flat);
+    return info;
+}
+
+Result<RenderResult> render_frame(const Scene& scene, const Pose& pose,
+                                  const RenderSettings& settings, Diagnostics& diagnostics) {
+    if (settings.width < 1 || settings.height < 1 || settings.width > 32768 ||
+        settings.height > 32768)
+        return Error{fmt::format("image size {}x{} is outside 1..32768", settings.width,
+                                 settings.height)};
+    if (settings.spp < 1) return Error{"spp must be at least 1"};
+    RenderResult result;
+    RenderStats& stats = result.stats;
+
+    // Flatten: morph, skin, normals, tangents -> render meshes.
+    auto t0 = Clock::now();
+    const FlatScene flat = flatten_scene(scene, pose, FlattenOptions{}, diagnostics);
+    stats.flatten_s = seconds_since(t0);
+    stats.triangles = flat.triangle_count;
+
+    // Embree build, with the alpha test as an intersection filter.
+    t0 = Clock::now();
+    AccelOptions accel_options;
+    accel_options.alpha.user = &scene;
+    accel_options.alpha.needs_test = alpha_needs_test;
+    accel_options.alpha.coverage = alpha_coverage;
+    Result<AccelScene> accel = build_accel(flat, accel_options, diagnostics);
+    if (!accel) return accel.error();
+    stats.build_bvh_s = seconds_since(t0);
+    stats.bvh_quality = to_string(accel->stats().quality);
+
+    // Camera.
+    Result<RenderCamera> camera = make_camera(scene, flat, settings, diagnostics, &stats.camera);
+    if (!camera) return camera.error();
+
+    // Lights: environment, punctual lights, emissive triangles.
+    t0 = Clock::now();
+    Error env_error;
+    std::optional<Environment> environment =
+        make_environment(settings.environment, diagnostics, &env_error);
+    if (!env_error.message.empty()) return env_error;
+    FrameLights frame_lights = collect_lights(scene, flat);
+    LightSampler lights;
+    lights.build(scene, environment ? &*environment : nullptr, std::move(frame_lights.punctual),
+                 std::move(frame_lights.triangles), flat.bounds);
+    stats.light_setup_s = seconds_since(t0);
+
+    // Integrate, tile by tile.
+    IntegratorContext ctx;
+    ctx.scene = &scene;
+    ctx.flat = &flat;
+    ctx.accel = &*accel;
+    ctx.lights = &lights;
+    ctx.environment = environment ? &*environment : nullptr;
+    ctx.emitters = &frame_lights.index;
+    ctx.camera = &*camera;
+    ctx.max_bounces = std::max(0, settings.max_bounces);
+    ctx.seed = settings.seed;
+
+    const int w = settings.width, h = settings.height;
+    Film film(w, h);
+    FloatImage background;
+    if (settings.record_background) background = FloatImage(w, h, {"R", "G", "B"});
+    const int tiles_x = (w + kTileSize - 1) / kTileSize;
+    const int tiles_y = (h + kTileSize - 1) / kTileSize;
+    std::atomic<uint64_t> segments{0}, shadow_rays{0}, dropped{0}, samples{0};
+
+    t0 = Clock::now();
+    auto render_tile = [&](int tile) {
+        PathCounters counters;
+        uint64_t tile_dropped = 0, tile_samples = 0;
+        const int x0 = (tile % tiles_x) * kTileSize, y0 = (tile / tiles_x) * kTileSize;
+        const int x1 = std::min(w, x0 + kTileSize), y1 = std::min(h, y0 + kTileSize);
+        for (int y = y0; y < y1; ++y)
+            for (int x = x0; x < x1; ++x) {
+                vec3 bg_sum(0.0f);
+                uint32_t s = 0;
+                for (; s < settings.spp; ++s) {
+                    vec3 bg;
+                    const FilmSample sample =
+                        trace_camera_sample(ctx, static_cast<uint32_t>(x), static_cast<uint32_t>(y),
+                                            s, counters, settings.record_background ? &bg : nullptr);
+                    if (settings.record_background) bg_sum += bg;
+                    ++tile_samples;
+                    if (!film.add_sample(x, y, sample)) ++tile_dropped;
+                    // Adaptive sampling: at power-of-two counts from 16 on, stop when the
+                    // relative standard error of the pixel's luminance is below the
+                    // threshold. Only this pixel's own samples decide, so the result does
+                    // not depend on scheduling.
+                    const uint32_t n = s + 1;
+                    if (settings.noise_threshold > 0.0f && n >= 16 && (n & (n - 1)) == 0) {
+                        const float mean = film.mean_luminance(x, y);
+                        const float err = std::sqrt(film.variance_of_mean(x, y));
+                        // 1e-3: below this luminance a pixel is black for any display.
+                        if (err <= settings.noise_threshold * std::max(mean, 1e-3f)) {
+                            ++s;
+                            break;
+                        }
+                    }
+                }
+                if (settings.record_background) {
+                    const vec3 bg = bg_sum / static_cast<float>(std::max(1u, s));
+                    for (int c = 0; c < 3; ++c) background.at(x, y, c) = bg[c];
+                }
+            }
+        segments += counters.segments;
+        shadow_rays += counters.shadow_rays;
+        dropped += tile_dropped;
+        samples += tile_samples;
+    };
+    const int threads = settings.threads > 0 ? settings.threads : tbb::this_task_arena::max_concurrency();
+    tbb::task_arena arena(threads);
+    arena.execute([&] {
+        tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y, 1),
+                          [&](const tbb::blocked_range<int>& r) {
+                              for (int t = r.begin(); t != r.end(); ++t) render_tile(t);
+                          });
+    });
+    stats.render_s = seconds_since(t0);
+    stats.path_segments = segments;
+    stats.shadow_rays = shadow_rays;
+    stats.dropped_samples = dropped;
+    stats.camera_samples = samples;
+    stats.spp_used = settings.spp;
+    if (stats.dropped_samples > 0)
+        diagnostics.warn(fmt::format("render: {} non-finite samples were dropped (NaN/Inf guard)",
+                                     stats.dropped_samples));
+
+    FilmOutputOptions film_options;
+    film_options.include_variance = true;
+    result.image = film.to_float_image(film_options);
+    result.background = std::move(background);
+    return result;
+}
+
+}  // namespace glint
