@@ -78,6 +78,9 @@ struct RenderSettings {
     // the budget picks the number of sample passes from a timed first pass, and the
     // image depends only on that count, which the statistics report.
     float time_budget_s = 0.0f;
+    // Next-event estimation with MIS (default). Off: BSDF sampling only, which is
+    // unbiased too but noisier; kept for tests that check the two agree.
+    bool next_event_estimation = true;
 };
 
 struct RenderStats {

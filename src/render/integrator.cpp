@@ -116,7 +116,8 @@ FilmSample trace_camera_sample(const IntegratorContext& ctx, uint32_t px, uint32
                 if (camera_ray) {
                     if (background) *background = le;
                 } else {
-                    const float light_pdf = lights.pdf_environment(dir);
+                    const float light_pdf =
+                        ctx.next_event_estimation ? lights.pdf_environment(dir) : 0.0f;
                     const float w = light_pdf > 0.0f
                                         ? power_heuristic(1.0f, prev_bsdf_pdf, 1.0f, light_pdf)
                                         : 1.0f;
@@ -156,7 +157,7 @@ FilmSample trace_camera_sample(const IntegratorContext& ctx, uint32_t px, uint32
         // Emission, MIS-weighted against next-event estimation of the same triangle.
         if (sp.emission.x > 0.0f || sp.emission.y > 0.0f || sp.emission.z > 0.0f) {
             float w = 1.0f;
-            if (!camera_ray && !sp.unlit) {
+            if (!camera_ray && !sp.unlit && ctx.next_event_estimation) {
                 const int32_t light = ctx.emitters->lookup(hit);
                 if (light >= 0) {
                     const float light_pdf =
@@ -178,7 +179,8 @@ FilmSample trace_camera_sample(const IntegratorContext& ctx, uint32_t px, uint32
         const float u_light = sampler.next_1d();
         const vec2 u_point = sampler.next_2d();
         const LightSample ls = lights.sample(p, u_light, u_point);
-        if (ls.valid && ls.pdf > 0.0f && glm::dot(ls.wi, ng) > 0.0f) {
+        if (ctx.next_event_estimation && ls.valid && ls.pdf > 0.0f &&
+            glm::dot(ls.wi, ng) > 0.0f) {
             const vec3 wi_local = sp.frame.to_local(ls.wi);
             const vec3 f = eval_bsdf(sp.bsdf, wo_local, wi_local);
             if (f.x > 0.0f || f.y > 0.0f || f.z > 0.0f) {

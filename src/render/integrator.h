@@ -49,6 +49,7 @@ struct IntegratorContext {
     const RenderCamera* camera = nullptr;
     int32_t max_bounces = 8;
     uint32_t seed = 0;
+    bool next_event_estimation = true;
 };
 
 struct PathCounters {
