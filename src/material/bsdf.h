@@ -18,6 +18,12 @@ constexpr float kMinGgxAlpha = 1e-3f;
 // Dielectric reflectance at normal incidence for ior 1.5 (glTF 2.0, Appendix B.3.2).
 constexpr float kDielectricF0 = 0.04f;
 
+// Energy: the spec's fresnel_mix weights the diffuse base by 1 - F(V.H) per direction,
+// so the model is not energy conserving everywhere: metals and rough dielectrics reflect
+// at most what they receive, but a smooth white dielectric seen at grazing angles
+// reflects up to ~1.6x (mirror Fresnel on top of an undiminished Lambert term). glint
+// follows the spec rather than correcting this (bsdf_test pins the behaviour).
+
 // Parameters of one BRDF instance, all linear. Build with make_metal_rough_bsdf().
 struct MetalRoughBsdf {
     vec3 base_color{1.0f};   // linear RGB in [0,1]
