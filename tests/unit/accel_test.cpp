@@ -5,11 +5,13 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 #include <vector>
 
 #include "accel/embree_scene.h"
 #include "accel/hit.h"
 #include "glm/gtc/matrix_transform.hpp"
+#include "tbb/global_control.h"
 
 namespace glint {
 namespace {
@@ -390,6 +392,60 @@ TEST(Accel, BuildQualityAutoAndExplicit) {
         ASSERT_TRUE(intersect(accel, make_ray({20, 0.5f, -1.5f}, {-1, 0, 0}), hit));
         EXPECT_NEAR(hit.t, 10.0f, kTol);
     }
+}
+
+// Determinism is a product rule: the BVH Embree builds with 1 and with 2 TBB threads
+// must answer every ray identically (same t bits, same triangle), including rays aimed
+// at shared edges and vertices, where a different tree could pick the other triangle.
+TEST(Accel, HitsIdenticalForOneAndTwoBuildThreads) {
+    // A 128 x 128 grid of quads on z = 0 (32768 triangles), enough for a deep tree.
+    FlatScene flat;
+    RenderMesh grid;
+    constexpr uint32_t kN = 128;
+    for (uint32_t j = 0; j <= kN; ++j)
+        for (uint32_t i = 0; i <= kN; ++i)
+            grid.positions.emplace_back(static_cast<float>(i), static_cast<float>(j),
+                                        0.01f * static_cast<float>((i * 7 + j * 3) % 5));
+    for (uint32_t j = 0; j < kN; ++j) {
+        for (uint32_t i = 0; i < kN; ++i) {
+            const uint32_t a = j * (kN + 1) + i, b = a + 1, c = a + kN + 1, d = c + 1;
+            grid.indices.insert(grid.indices.end(), {a, b, d, a, d, c});
+        }
+    }
+    flat.baked.push_back(grid);
+
+    std::vector<Ray> rays;
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<float> coord(0.0f, static_cast<float>(kN));
+    for (int k = 0; k < 4000; ++k)
+        rays.push_back(make_ray({coord(rng), coord(rng), 5}, {0.1f, -0.05f, -1}));
+    for (uint32_t k = 0; k < 1000; ++k) {  // exactly through vertices and diagonals
+        const float x = static_cast<float>(k % kN), y = static_cast<float>((k * 37) % kN);
+        rays.push_back(make_ray({x, y, 5}, {0, 0, -1}));
+        rays.push_back(make_ray({x + 0.5f, y + 0.5f, 5}, {0, 0, -1}));
+    }
+    auto trace_all = [&](int threads) {
+        tbb::global_control control(tbb::global_control::max_allowed_parallelism,
+                                    static_cast<size_t>(threads));
+        const AccelScene accel = build(flat);
+        std::vector<std::pair<float, uint32_t>> out;
+        for (const Ray& r : rays) {
+            Hit hit;
+            out.emplace_back(intersect(accel, r, hit) ? hit.t : -1.0f,
+                             intersect(accel, r, hit) ? hit.triangle : ~0u);
+        }
+        return out;
+    };
+    const auto one = trace_all(1);
+    const auto two = trace_all(2);
+    ASSERT_EQ(one.size(), two.size());
+    size_t hits = 0;
+    for (size_t i = 0; i < one.size(); ++i) {
+        EXPECT_EQ(one[i].first, two[i].first) << "ray " << i;
+        EXPECT_EQ(one[i].second, two[i].second) << "ray " << i;
+        hits += one[i].first >= 0.0f;
+    }
+    EXPECT_GT(hits, 4000u);
 }
 
 }  // namespace
