@@ -3,6 +3,9 @@
 // 3(2), 2020), written from the paper: a colour pipeline (YyCxCz, CSF filtering, Hunt-
 // adjusted L*a*b*, HyAB distance, error redistribution) and a feature pipeline (edge and
 // point detectors on the achromatic channel), combined per pixel.
+// Scope and simplifications: LDR-FLIP only (no HDR-FLIP exposure bracketing); filters
+// truncated at 3 standard deviations and applied separably with edge clamping; single
+// precision; no pooling beyond the per-pixel map (callers take the mean).
 #include <algorithm>
 #include <cmath>
 #include <vector>

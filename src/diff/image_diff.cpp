@@ -161,8 +161,9 @@ Result<FloatImage> compute_abs_error_map(const FloatImage& a, const FloatImage& 
 }
 
 std::vector<uint8_t> make_diff_image(const FloatImage& error_map, float max_value) {
-    // A magma-like ramp: nine sRGB control points sampled by eye from matplotlib's
-    // "magma" (perceptually ordered, dark = no error), interpolated linearly.
+    // A magma-like ramp: nine sRGB control points approximating matplotlib's "magma"
+    // at evenly spaced positions (perceptually ordered, dark = no error), linearly
+    // interpolated. Approximate by design: only the ordering matters for a heatmap.
     static const float kRamp[9][3] = {
         {0.001f, 0.000f, 0.014f}, {0.107f, 0.067f, 0.270f}, {0.316f, 0.071f, 0.485f},
         {0.513f, 0.148f, 0.508f}, {0.716f, 0.215f, 0.475f}, {0.904f, 0.312f, 0.392f},

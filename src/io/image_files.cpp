@@ -148,6 +148,9 @@ Status write_exr(const std::string& path, const FloatImage& image,
         spec.alpha_channel = image.find_channel("A");
         spec.z_channel = -1;
         spec.attribute("compression", "zip");
+        // OpenImageIO stamps the current time as the EXR capDate unless DateTime is
+        // set; an empty value suppresses it, keeping output bit-identical across runs.
+        spec.attribute("DateTime", "");
         add_metadata(spec, meta);
         const std::string tmp = temporary_path_for(path);
         std::unique_ptr<ImageOutput> out = ImageOutput::create("openexr");

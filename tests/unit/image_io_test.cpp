@@ -10,6 +10,8 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <thread>
+#include <chrono>
 #include <vector>
 
 #include "glint/film.h"
@@ -161,6 +163,24 @@ TEST(WriteExr, ChannelsAndMetadataRoundTrip) {
     EXPECT_EQ(*info.metadata.find("glint:source_sha256"), std::string(64, 'a'));
     ASSERT_NE(info.metadata.find("compression"), nullptr);
     EXPECT_EQ(*info.metadata.find("compression"), "zip");
+}
+
+TEST(WriteExr, OutputIsBitIdenticalAcrossRuns) {
+    // No time stamp may enter the file: write, wait past the 1 s resolution of EXR
+    // capDate, write again, compare bytes.
+    const fs::path dir = output_dir("exr_repeat");
+    FloatImage image(4, 4, {"R", "G", "B", "A"});
+    for (size_t i = 0; i < image.data.size(); ++i) image.data[i] = float(i);
+    ImageMetadata meta;
+    meta.set("glint:seed", "7");
+    ASSERT_TRUE(write_exr((dir / "a.exr").string(), image, meta).ok());
+    std::this_thread::sleep_for(std::chrono::milliseconds(1100));
+    ASSERT_TRUE(write_exr((dir / "b.exr").string(), image, meta).ok());
+    EXPECT_EQ(read_bytes(dir / "a.exr"), read_bytes(dir / "b.exr"));
+    const std::vector<uint8_t> rgba(16 * 4, 99);
+    ASSERT_TRUE(write_png((dir / "a.png").string(), rgba, 4, 4, meta).ok());
+    ASSERT_TRUE(write_png((dir / "b.png").string(), rgba, 4, 4, meta).ok());
+    EXPECT_EQ(read_bytes(dir / "a.png"), read_bytes(dir / "b.png"));
 }
 
 TEST(WriteExr, RejectsInconsistentImage) {
