@@ -11,6 +11,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <map>
 #include <memory>
 #include <random>
@@ -71,11 +72,13 @@ struct BenchScene {
     uint64_t triangles = 0;
 };
 
-std::unique_ptr<BenchScene> finish(FlatScene flat) {
+std::unique_ptr<BenchScene> finish(FlatScene flat, bool robust = true) {
     auto scene = std::make_unique<BenchScene>();
     scene->flat = std::move(flat);
     Diagnostics diagnostics;
-    Result<AccelScene> accel = build_accel(scene->flat, AccelOptions{}, diagnostics);
+    AccelOptions options;
+    options.robust = robust;
+    Result<AccelScene> accel = build_accel(scene->flat, options, diagnostics);
     if (!accel.ok()) {
         std::fprintf(stderr, "build_accel: %s\n", accel.error().message.c_str());
         return nullptr;
@@ -118,7 +121,7 @@ std::unique_ptr<BenchScene> finish(FlatScene flat) {
     return scene;
 }
 
-std::unique_ptr<BenchScene> load_helmet() {
+std::unique_ptr<BenchScene> load_helmet(bool robust) {
     const std::string path =
         std::string(GLINT_SHARED_ASSETS) + "/DamagedHelmet/glTF-Binary/DamagedHelmet.glb";
     Diagnostics diagnostics;
@@ -129,7 +132,7 @@ std::unique_ptr<BenchScene> load_helmet() {
     PoseOptions pose_options;
     pose_options.animation = kRestPose;
     const Pose pose = evaluate_pose(*scene, pose_options, diagnostics);
-    return finish(flatten_scene(*scene, pose, FlattenOptions{}, diagnostics));
+    return finish(flatten_scene(*scene, pose, FlattenOptions{}, diagnostics), robust);
 }
 
 // Scenes are built once per process and shared by the benchmarks.
@@ -138,9 +141,12 @@ BenchScene* get_scene(const std::string& name) {
     auto it = cache.find(name);
     if (it != cache.end()) return it->second.get();
     std::unique_ptr<BenchScene> scene;
-    if (name == "helmet") scene = load_helmet();
+    // "-norobust": RTC_SCENE_FLAG_ROBUST off, to measure what the default costs.
+    if (name == "helmet") scene = load_helmet(true);
+    if (name == "helmet-norobust") scene = load_helmet(false);
     if (name == "sphere15k") scene = finish(make_sphere_scene(15'000));
     if (name == "sphere1M") scene = finish(make_sphere_scene(1'000'000));
+    if (name == "sphere1M-norobust") scene = finish(make_sphere_scene(1'000'000), false);
     return (cache[name] = std::move(scene)).get();
 }
 
@@ -180,6 +186,9 @@ void trace(benchmark::State& state, const std::string& name, Query query) {
     const std::vector<Ray>& rays =
         query == Query::Packet16 ? scene->camera_rays : scene->random_rays;
     std::atomic<uint64_t> hits{0};
+    // Process CPU time of all threads: on a shared, loaded machine, rays per CPU-second
+    // is the stable figure; times 2 it estimates the uncontended 2-thread rate.
+    const std::clock_t cpu_start = std::clock();
     for (auto _ : state) {
         tbb::parallel_for(
             tbb::blocked_range<size_t>(0, rays.size(), kGrain),
@@ -233,6 +242,10 @@ void trace(benchmark::State& state, const std::string& name, Query query) {
     state.counters["rays/s"] = benchmark::Counter(
         static_cast<double>(rays.size()) * static_cast<double>(state.iterations()),
         benchmark::Counter::kIsRate);
+    const double cpu_s = static_cast<double>(std::clock() - cpu_start) /
+                         static_cast<double>(CLOCKS_PER_SEC);
+    state.counters["rays/cpu_s"] = static_cast<double>(rays.size()) *
+                                   static_cast<double>(state.iterations()) / cpu_s;
     state.counters["hit_fraction"] =
         static_cast<double>(hits.load()) /
         static_cast<double>(rays.size() * state.iterations());
@@ -257,7 +270,8 @@ void build(benchmark::State& state, uint64_t triangles, BuildQuality quality) {
 }
 
 void register_all() {
-    for (const char* name : {"helmet", "sphere15k", "sphere1M"}) {
+    for (const char* name :
+         {"helmet", "helmet-norobust", "sphere15k", "sphere1M", "sphere1M-norobust"}) {
         const std::string n = name;
         const std::pair<const char*, Query> queries[] = {
             {"raw_rtcIntersect1", Query::RawIntersect1},

@@ -174,6 +174,13 @@ struct Builder {
     AccelData& data;
     RTCBuildQuality quality = RTC_BUILD_QUALITY_HIGH;
 
+    // "<asset>: meshes[m].primitives[p]", the message prefix for one RenderMesh.
+    std::string mesh_path(const RenderMesh& mesh) const {
+        return options.asset + (options.asset.empty() ? "" : ": ") + "meshes[" +
+               std::to_string(mesh.mesh) + "].primitives[" +
+               std::to_string(mesh.primitive) + "]";
+    }
+
     // Message of the first pending Embree error, or empty.
     std::string pending_error() {
         std::vector<std::string> messages = data.errors->take();
@@ -304,9 +311,7 @@ Result<AccelScene> build_accel(const FlatScene& flat, const AccelOptions& option
         for (size_t k = 0; k < prototype.primitives.size(); ++k) {
             const RenderMesh& mesh = prototype.primitives[k];
             if (mesh.triangle_count() == 0) continue;
-            const std::string where = "prototypes[" + std::to_string(p) +
-                                      "].primitives[" + std::to_string(k) + "] (mesh " +
-                                      std::to_string(mesh.mesh) + ")";
+            const std::string where = builder.mesh_path(mesh);
             if (!builder.mesh_is_valid(mesh, where)) continue;
             if (!proto.scene) proto.scene = builder.make_scene();
             if (!proto.scene) break;
@@ -343,7 +348,8 @@ Result<AccelScene> build_accel(const FlatScene& flat, const AccelOptions& option
             instance.prototype >= 0 &&
             instance.prototype < static_cast<int32_t>(flat.prototypes.size());
         if (!in_range) {
-            diagnostics.warn("instances[" + std::to_string(i) + "]: prototype " +
+            diagnostics.warn(options.asset + (options.asset.empty() ? "" : ": ") +
+                             "instances[" + std::to_string(i) + "]: prototype " +
                              std::to_string(instance.prototype) +
                              " is out of range; instance skipped");
             ++data.stats.skipped_instances;
@@ -361,9 +367,9 @@ Result<AccelScene> build_accel(const FlatScene& flat, const AccelOptions& option
         placed.flat_instance = static_cast<int32_t>(i);
         placed.world_from_object = instance.world_from_object;
         if (!is_finite(instance.world_from_object)) {
-            diagnostics.warn("instances[" + std::to_string(i) + "] (node " +
-                             std::to_string(instance.node) +
-                             "): non-finite transform; instance skipped");
+            diagnostics.warn(options.asset + (options.asset.empty() ? "" : ": ") +
+                             "nodes[" + std::to_string(instance.node) +
+                             "]: non-finite world transform; instance skipped");
             ++data.stats.skipped_instances;
             continue;
         }
@@ -397,9 +403,7 @@ Result<AccelScene> build_accel(const FlatScene& flat, const AccelOptions& option
     for (size_t b = 0; b < flat.baked.size(); ++b) {
         const RenderMesh& mesh = flat.baked[b];
         if (mesh.triangle_count() == 0) continue;
-        const std::string where = "baked[" + std::to_string(b) + "] (mesh " +
-                                  std::to_string(mesh.mesh) + ", primitive " +
-                                  std::to_string(mesh.primitive) + ")";
+        const std::string where = builder.mesh_path(mesh);
         if (!builder.mesh_is_valid(mesh, where)) continue;
         GeometryRecord& record = data.baked[b];
         record.geom_id = first_baked + static_cast<uint32_t>(b);

@@ -47,6 +47,8 @@ struct AccelOptions {
     // percent of trace speed. On by default.
     bool robust = true;
     AlphaTest alpha;
+    // Asset name that prefixes warnings ("<asset>: meshes[m].primitives[p]: ...").
+    std::string asset;
     // Embree device configuration string ("" = defaults, e.g. "verbose=1").
     std::string device_config;
 };
@@ -98,9 +100,12 @@ private:
 };
 
 // Builds the scene. Embree device errors (reported through the device error callback)
-// turn into the Result error; meshes with out-of-range indices and instances with
-// singular or non-finite transforms are skipped with a warning (flatten_scene should
-// never produce them). An empty FlatScene builds an empty scene that every ray misses.
+// turn into the Result error (further ones into warnings). Meshes with out-of-range
+// indices and instances with non-finite transforms are skipped with a warning
+// (flatten_scene never produces them); instances with a singular transform (a node
+// animated to scale 0) or of an empty prototype draw nothing and are skipped silently,
+// counted in AccelStats::skipped_instances. An empty FlatScene builds an empty scene
+// that every ray misses.
 Result<AccelScene> build_accel(const FlatScene& flat, const AccelOptions& options,
                                Diagnostics& diagnostics);
 
