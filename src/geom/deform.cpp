@@ -2,6 +2,7 @@
 #include "geom/deform.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
 #include <tbb/blocked_range.h>
@@ -59,22 +60,32 @@ struct ActiveTarget {
     float weight;
 };
 
-// Per-vertex matrix pieces: the 3x3 part, its cofactor matrix (det * inverse-transpose)
-// and the sign of its determinant.
-struct LinearPart {
-    mat3 m;
-    mat3 cofactor;
+// An affine matrix as three rows (x, y, z outputs) of 4: the blend of 8 influences then
+// costs 8 x 12 multiply-adds instead of 8 x 16.
+struct Affine {
+    vec4 r[3];
+};
+
+Affine to_affine(const mat4& m) {
+    const mat4 t = glm::transpose(m);
+    return {{t[0], t[1], t[2]}};
+}
+
+// Per-vertex matrix pieces: the cofactor matrix (det * inverse-transpose, as rows) of the
+// 3x3 part, and the sign of its determinant.
+struct Cofactor {
+    vec3 c[3];
     float det_sign;
 };
 
-LinearPart linear_part(const mat4& m4) {
-    LinearPart lp;
-    lp.m = mat3(m4);
-    lp.cofactor = mat3(glm::cross(lp.m[1], lp.m[2]), glm::cross(lp.m[2], lp.m[0]),
-                       glm::cross(lp.m[0], lp.m[1]));
-    const float det = glm::dot(lp.m[0], lp.cofactor[0]);
-    lp.det_sign = det < 0.0f ? -1.0f : 1.0f;
-    return lp;
+Cofactor cofactor_of(const Affine& a) {
+    const vec3 a0(a.r[0]), a1(a.r[1]), a2(a.r[2]);
+    Cofactor k;
+    k.c[0] = glm::cross(a1, a2);
+    k.c[1] = glm::cross(a2, a0);
+    k.c[2] = glm::cross(a0, a1);
+    k.det_sign = glm::dot(a0, k.c[0]) < 0.0f ? -1.0f : 1.0f;
+    return k;
 }
 
 vec3 safe_normalize(const vec3& v) {
@@ -85,9 +96,11 @@ vec3 safe_normalize(const vec3& v) {
 
 }  // namespace
 
-void deform_primitive(const Primitive& primitive, const std::vector<float>& morph_weights,
-                      const std::vector<mat4>* joint_matrices, const mat4& world_from_object,
-                      RenderMesh& out, std::vector<uint8_t>& mirrored) {
+DeformReport deform_primitive(const Primitive& primitive,
+                              const std::vector<float>& morph_weights,
+                              const std::vector<mat4>* joint_matrices,
+                              const mat4& world_from_object, RenderMesh& out,
+                              std::vector<uint8_t>& mirrored) {
     const size_t n = primitive.vertex_count();
     const bool has_normals = primitive.normals.size() == n;
     const bool has_tangents = primitive.tangents.size() == n;
@@ -100,11 +113,18 @@ void deform_primitive(const Primitive& primitive, const std::vector<float>& morp
     for (size_t i = 0; i < primitive.targets.size() && i < morph_weights.size(); ++i)
         if (morph_weights[i] != 0.0f) active.push_back({&primitive.targets[i], morph_weights[i]});
 
-    const LinearPart rigid = linear_part(world_from_object);
+    const Affine rigid = to_affine(world_from_object);
+    const Cofactor rigid_cof = cofactor_of(rigid);
     const size_t sets = joint_matrices
                             ? std::min(primitive.joints.size(), primitive.weights.size())
                             : 0;
     const bool skinned = joint_matrices != nullptr && sets > 0;
+    std::vector<Affine> joints;
+    if (skinned)
+        for (const mat4& m : *joint_matrices) joints.push_back(to_affine(m));
+    const size_t joint_count = joints.size();
+    std::atomic<bool> bad_joint{false};
+    std::atomic<size_t> unweighted{0};
 
     // Grain: a few thousand vertices amortize the task overhead; the split does not
     // change results because each vertex is computed on its own.
@@ -125,39 +145,61 @@ void deform_primitive(const Primitive& primitive, const std::vector<float>& morp
             }
 
             // Skin: sum of weight * joint matrix over all influence sets (3.7.3.3).
-            mat4 m = world_from_object;
-            bool blended = false;
+            const Affine* m = &rigid;
+            const Cofactor* cof = &rigid_cof;
+            Affine blend;
+            Cofactor blend_cof;
             if (skinned) {
-                mat4 acc(0.0f);
+                vec4 r0(0.0f), r1(0.0f), r2(0.0f);
                 float sum = 0.0f;
                 for (size_t s = 0; s < sets; ++s) {
                     const uvec4 j = primitive.joints[s][v];
                     const vec4 w = primitive.weights[s][v];
                     for (int k = 0; k < 4; ++k) {
                         if (w[k] == 0.0f) continue;
-                        const mat4& jm = (*joint_matrices)[j[k]];
-                        acc[0] += w[k] * jm[0];
-                        acc[1] += w[k] * jm[1];
-                        acc[2] += w[k] * jm[2];
-                        acc[3] += w[k] * jm[3];
+                        if (j[k] >= joint_count) {
+                            bad_joint.store(true, std::memory_order_relaxed);
+                            continue;
+                        }
+                        const Affine& jm = joints[j[k]];
+                        r0 += w[k] * jm.r[0];
+                        r1 += w[k] * jm.r[1];
+                        r2 += w[k] * jm.r[2];
                         sum += w[k];
                     }
                 }
                 if (sum > 0.0f) {
                     const float inv = 1.0f / sum;
-                    m = acc * inv;
-                    blended = true;
+                    blend = {{r0 * inv, r1 * inv, r2 * inv}};
+                    blend_cof = cofactor_of(blend);
+                    m = &blend;
+                    cof = &blend_cof;
+                } else {
+                    unweighted.fetch_add(1, std::memory_order_relaxed);
                 }
             }
-            const LinearPart lp = blended ? linear_part(m) : rigid;
 
-            out.positions[v] = vec3(m * vec4(p, 1.0f));
-            if (has_normals) out.normals[v] = safe_normalize(lp.cofactor * nrm * lp.det_sign);
-            if (has_tangents)
-                out.tangents[v] = vec4(safe_normalize(lp.m * vec3(tan)), tan.w * lp.det_sign);
-            mirrored[v] = lp.det_sign < 0.0f ? 1 : 0;
+            const vec4 p1(p, 1.0f);
+            out.positions[v] = vec3(glm::dot(m->r[0], p1), glm::dot(m->r[1], p1),
+                                    glm::dot(m->r[2], p1));
+            if (has_normals) {
+                const vec3 nn(glm::dot(cof->c[0], nrm), glm::dot(cof->c[1], nrm),
+                              glm::dot(cof->c[2], nrm));
+                out.normals[v] = safe_normalize(nn * cof->det_sign);
+            }
+            if (has_tangents) {
+                const vec4 t0(vec3(tan), 0.0f);
+                const vec3 tt(glm::dot(m->r[0], t0), glm::dot(m->r[1], t0),
+                              glm::dot(m->r[2], t0));
+                out.tangents[v] = vec4(safe_normalize(tt), tan.w * cof->det_sign);
+            }
+            mirrored[v] = cof->det_sign < 0.0f ? 1 : 0;
         }
     });
+    DeformReport report;
+    report.bad_joint = bad_joint.load();
+    report.unweighted_vertices = unweighted.load();
+    return report;
 }
 
 }  // namespace glint

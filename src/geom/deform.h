@@ -24,6 +24,14 @@ std::vector<mat4> compute_joint_matrices(const Skin& skin, const Pose& pose);
 std::string check_skin_influences(const Primitive& primitive, size_t joint_count,
                                   size_t* unweighted_vertices);
 
+// What deform_primitive found while skinning.
+struct DeformReport {
+    bool bad_joint = false;          // a weighted influence named a joint past the list;
+                                     // the output is unusable (call check_skin_influences
+                                     // for the message and deform again without joints)
+    size_t unweighted_vertices = 0;  // weights summing to zero: placed by world_from_object
+};
+
 // Writes into `out` the primitive's positions, normals (when the primitive has them) and
 // tangents (when it has them) after morphing by `morph_weights` (missing or zero
 // weights skip a target) and then:
@@ -38,8 +46,9 @@ std::string check_skin_influences(const Primitive& primitive, size_t joint_count
 // perpendicular to the normal under non-uniform scale, and their w flips where the
 // matrix mirrors. `mirrored` (resized to the vertex count) flags vertices whose matrix
 // has a negative determinant. Non-finite results are left for the caller to drop.
-void deform_primitive(const Primitive& primitive, const std::vector<float>& morph_weights,
-                      const std::vector<mat4>* joint_matrices, const mat4& world_from_object,
-                      RenderMesh& out, std::vector<uint8_t>& mirrored);
+DeformReport deform_primitive(const Primitive& primitive, const std::vector<float>& morph_weights,
+                              const std::vector<mat4>* joint_matrices,
+                              const mat4& world_from_object, RenderMesh& out,
+                              std::vector<uint8_t>& mirrored);
 
 }  // namespace glint

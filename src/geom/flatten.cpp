@@ -65,26 +65,29 @@ void finish_mesh(const Primitive& prim, const Material& material, bool flip_all,
 
     // --- Triangles: winding, then drop non-finite and degenerate ones -------------------
     std::vector<uint8_t> keep(tri_count, 0);
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, tri_count, 8192),
-                      [&](const tbb::blocked_range<size_t>& r) {
-        for (size_t t = r.begin(); t != r.end(); ++t) {
-            const uint32_t* ix = &prim.indices[3 * t];
-            keep[t] = triangle_ok(mesh.positions[ix[0]], mesh.positions[ix[1]],
-                                  mesh.positions[ix[2]]);
-        }
-    });
-    mesh.indices.clear();
-    mesh.indices.reserve(3 * tri_count);
+    const size_t kept = tbb::parallel_reduce(
+        tbb::blocked_range<size_t>(0, tri_count, 8192), size_t{0},
+        [&](const tbb::blocked_range<size_t>& r, size_t count) {
+            for (size_t t = r.begin(); t != r.end(); ++t) {
+                const uint32_t* ix = &prim.indices[3 * t];
+                keep[t] = triangle_ok(mesh.positions[ix[0]], mesh.positions[ix[1]],
+                                      mesh.positions[ix[2]]);
+                count += keep[t];
+            }
+            return count;
+        },
+        [](size_t a, size_t b) { return a + b; });  // integer sum: order-independent
+    mesh.dropped_triangles += tri_count - kept;
+    mesh.indices.resize(3 * kept);
+    uint32_t* dst = mesh.indices.data();
     for (size_t t = 0; t < tri_count; ++t) {
-        if (!keep[t]) {
-            ++mesh.dropped_triangles;
-            continue;
-        }
+        if (!keep[t]) continue;
         const uint32_t* ix = &prim.indices[3 * t];
         const bool flip = flip_all || (mirrored && (*mirrored)[ix[0]]);
-        mesh.indices.push_back(ix[0]);
-        mesh.indices.push_back(flip ? ix[2] : ix[1]);
-        mesh.indices.push_back(flip ? ix[1] : ix[2]);
+        dst[0] = ix[0];
+        dst[1] = flip ? ix[2] : ix[1];
+        dst[2] = flip ? ix[1] : ix[2];
+        dst += 3;
     }
     std::vector<uint8_t>().swap(keep);
 
@@ -120,18 +123,23 @@ void finish_mesh(const Primitive& prim, const Material& material, bool flip_all,
         // --- Supplied normals: unit length; a zero or non-finite one (e.g. a zero normal
         // in the asset) takes the face normal of a triangle that uses the vertex. -------
         std::vector<uint8_t> bad(n, 0);
-        bool any_bad = false;
-        for (size_t v = 0; v < n; ++v) {
-            vec3& nv = mesh.normals[v];
-            const float len2 = glm::dot(nv, nv);
-            if (len2 > 0.0f && std::isfinite(len2)) {
-                nv *= 1.0f / std::sqrt(len2);
-            } else {
-                bad[v] = 1;
-                any_bad = true;
-                nv = vec3(0.0f, 0.0f, 1.0f);  // unused vertices keep this
-            }
-        }
+        const bool any_bad = tbb::parallel_reduce(
+            tbb::blocked_range<size_t>(0, n, 16384), false,
+            [&](const tbb::blocked_range<size_t>& r, bool found) {
+                for (size_t v = r.begin(); v != r.end(); ++v) {
+                    vec3& nv = mesh.normals[v];
+                    const float len2 = glm::dot(nv, nv);
+                    if (len2 > 0.0f && std::isfinite(len2)) {
+                        nv *= 1.0f / std::sqrt(len2);
+                    } else {
+                        bad[v] = 1;
+                        found = true;
+                        nv = vec3(0.0f, 0.0f, 1.0f);  // unused vertices keep this
+                    }
+                }
+                return found;
+            },
+            [](bool a, bool b) { return a || b; });
         for (size_t t = 0; any_bad && 3 * t < mesh.indices.size(); ++t)
             for (int c = 0; c < 3; ++c) {
                 const uint32_t v = mesh.indices[3 * t + c];
@@ -327,21 +335,6 @@ FlatScene flatten_scene(const Scene& scene, const Pose& pose, const FlattenOptio
                                      "] but the primitive has no JOINTS_0/WEIGHTS_0; drawn "
                                      "unskinned with the node's transform");
                     prim_joints = nullptr;
-                } else {
-                    size_t unweighted = 0;
-                    const std::string problem =
-                        check_skin_influences(prim, prim_joints->size(), &unweighted);
-                    if (!problem.empty()) {
-                        diagnostics.warn(where + ".attributes." + problem + " (skins[" +
-                                         std::to_string(node.skin) +
-                                         "]); skin ignored, drawn with the node's transform");
-                        prim_joints = nullptr;
-                    } else if (unweighted > 0) {
-                        diagnostics.warn(where + ".attributes.WEIGHTS_0: " +
-                                         std::to_string(unweighted) +
-                                         " vertices have all weights zero; they follow the "
-                                         "node's transform");
-                    }
                 }
             }
             const size_t copies = prim_joints ? 1 : placements.size();
@@ -351,7 +344,22 @@ FlatScene flatten_scene(const Scene& scene, const Pose& pose, const FlattenOptio
                 rm.mesh = node.mesh;
                 rm.primitive = static_cast<int32_t>(pi);
                 rm.node = node_index;
-                deform_primitive(prim, weights, prim_joints, placements[c], rm, mirrored);
+                DeformReport report =
+                    deform_primitive(prim, weights, prim_joints, placements[c], rm, mirrored);
+                if (report.bad_joint) {
+                    // Rare: name the problem, then redo the primitive unskinned.
+                    diagnostics.warn(where + ".attributes." +
+                                     check_skin_influences(prim, prim_joints->size(), nullptr) +
+                                     " (skins[" + std::to_string(node.skin) +
+                                     "]); skin ignored, drawn with the node's transform");
+                    prim_joints = nullptr;
+                    report = deform_primitive(prim, weights, nullptr, placements[c], rm, mirrored);
+                } else if (report.unweighted_vertices > 0) {
+                    diagnostics.warn(where + ".attributes.WEIGHTS_0: " +
+                                     std::to_string(report.unweighted_vertices) +
+                                     " vertices have all weights zero; they follow the "
+                                     "node's transform");
+                }
                 const bool flip_all = !prim_joints && determinant3(placements[c]) < 0.0f;
                 finish_mesh(prim, *material_of(scene, prim.material), flip_all,
                             prim_joints ? &mirrored : nullptr, options, rm);
