@@ -163,7 +163,8 @@ float Environment::pdf(const vec3& dir) const {
     vec2 uv = direction_to_equirect(local);
     uv.x -= std::floor(uv.x);
     uv = glm::min(uv, vec2(kOneMinusEpsilon));
-    const float sin_theta = std::sqrt(std::max(0.0f, 1.0f - local.y * local.y));
+    // sin(theta) from x and z: exact near the poles, where 1 - y^2 cancels.
+    const float sin_theta = std::sqrt(local.x * local.x + local.z * local.z);
     if (!(sin_theta > 0.0f)) return 0.0f;
     return distribution_.pdf(uv) / (2.0f * kPi * kPi * sin_theta);
 }

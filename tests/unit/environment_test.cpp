@@ -1,0 +1,222 @@
+// Tests of src/light/environment.h: the documented equirectangular mapping (-Z at the
+// centre column, +Y the top row), rotation, importance sampling (pdf consistency,
+// normalisation, unbiased integral of the map), uniform and studio environments.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "core/color.h"
+#include "core/rng.h"
+#include "core/sampling.h"
+#include "light/environment.h"
+
+namespace glint {
+namespace {
+
+TEST(Equirect, DocumentedMapping) {
+    auto uv = direction_to_equirect(vec3(0, 0, -1));
+    EXPECT_NEAR(uv.x, 0.5f, 1e-6f);  // -Z: centre column
+    EXPECT_NEAR(uv.y, 0.5f, 1e-6f);
+    EXPECT_NEAR(direction_to_equirect(vec3(0, 1, 0)).y, 0.0f, 1e-6f);   // +Y: top row
+    EXPECT_NEAR(direction_to_equirect(vec3(0, -1, 0)).y, 1.0f, 1e-6f);  // -Y: bottom row
+    EXPECT_NEAR(direction_to_equirect(vec3(1, 0, 0)).x, 0.75f, 1e-6f);
+    EXPECT_NEAR(direction_to_equirect(vec3(-1, 0, 0)).x, 0.25f, 1e-6f);
+    EXPECT_NEAR(std::fmod(direction_to_equirect(vec3(0, 0, 1)).x, 1.0f), 0.0f, 1e-6f);
+    Pcg32 rng(1);
+    for (int i = 0; i < 1000; ++i) {
+        const vec3 d = sample_uniform_sphere(vec2(rng.next_float(), rng.next_float()));
+        const vec3 back = equirect_to_direction(direction_to_equirect(d));
+        EXPECT_NEAR(glm::length(back - d), 0.0f, 1e-5f);
+    }
+}
+
+// 9 x 5 map: grey 0.1, the centre column (4) red, the top row green.
+Environment make_marked(float rotation) {
+    constexpr int w = 9, h = 5;
+    std::vector<float> rgb(w * h * 3, 0.1f);
+    for (int y = 0; y < h; ++y) {
+        float* p = &rgb[(y * w + 4) * 3];
+        p[0] = 5.0f, p[1] = 0.0f, p[2] = 0.0f;
+    }
+    for (int x = 0; x < w; ++x) {
+        float* p = &rgb[x * 3];
+        p[0] = 0.0f, p[1] = 3.0f, p[2] = 0.0f;
+    }
+    return Environment::make_from_rgb(w, h, rgb, rotation, 1.0f);
+}
+
+TEST(Environment, EvalFollowsTheMappingAndRotation) {
+    const Environment env = make_marked(0.0f);
+    EXPECT_EQ(env.eval(vec3(0, 0, -1)), vec3(5, 0, 0));
+    EXPECT_EQ(env.eval(vec3(0, 1, 0)), vec3(0, 3, 0));
+    EXPECT_EQ(env.eval(vec3(1, 0, 0)), vec3(0.1f));
+    // Rotating by +90 degrees about +Y carries what was toward -Z to -X.
+    const Environment rot = make_marked(0.5f * kPi);
+    EXPECT_EQ(rot.eval(vec3(-1, 0, 0)), vec3(5, 0, 0));
+    EXPECT_EQ(rot.eval(vec3(0, 0, -1)), vec3(0.1f));
+    // Intensity scales.
+    const Environment bright = Environment::make_from_rgb(1, 1, {1, 2, 3}, 0.0f, 2.0f);
+    EXPECT_EQ(bright.eval(vec3(0.3f, 0.4f, 0.866f)), vec3(2, 4, 6));
+}
+
+// A smooth but strongly varying map with one bright "sun" texel.
+Environment make_test_map(int w, int h, float rotation) {
+    std::vector<float> rgb(static_cast<size_t>(w * h * 3));
+    Pcg32 rng(5);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            float* p = &rgb[static_cast<size_t>((y * w + x) * 3)];
+            const float base = 0.2f + 0.8f * rng.next_float();
+            p[0] = base * (1.0f + static_cast<float>(x) / static_cast<float>(w));
+            p[1] = base;
+            p[2] = base * (1.0f + static_cast<float>(y) / static_cast<float>(h));
+        }
+    float* sun = &rgb[static_cast<size_t>(((h / 4) * w + w / 3) * 3)];
+    sun[0] = sun[1] = sun[2] = 500.0f;
+    return Environment::make_from_rgb(w, h, rgb, rotation, 1.0f);
+}
+
+TEST(Environment, SamplePdfMatchesPdfAndEval) {
+    const Environment env = make_test_map(64, 32, 0.7f);
+    Pcg32 rng(2);
+    int checked = 0;
+    for (int i = 0; i < 20000; ++i) {
+        const EnvironmentSample s = env.sample(vec2(rng.next_float(), rng.next_float()));
+        ASSERT_GT(s.pdf, 0.0f);
+        ASSERT_NEAR(glm::length(s.wi), 1.0f, 1e-5f);
+        // Away from texel borders the recomputed texel is the sampled one.
+        const vec3 local(std::cos(0.7f) * s.wi.x - std::sin(0.7f) * s.wi.z, s.wi.y,
+                         std::sin(0.7f) * s.wi.x + std::cos(0.7f) * s.wi.z);
+        vec2 uv = direction_to_equirect(local);
+        uv.x -= std::floor(uv.x);
+        const float fx = uv.x * 64.0f, fy = uv.y * 32.0f;
+        if (std::abs(fx - std::round(fx)) < 1e-3f || std::abs(fy - std::round(fy)) < 1e-3f)
+            continue;
+        ++checked;
+        EXPECT_NEAR(env.pdf(s.wi), s.pdf, 1e-3f * s.pdf);
+        EXPECT_EQ(env.eval(s.wi), s.radiance);
+    }
+    EXPECT_GT(checked, 19000);
+}
+
+TEST(Environment, PdfIntegratesToOne) {
+    const Environment env = make_test_map(64, 32, 0.3f);
+    // Midpoint quadrature in (theta, phi) with the sin(theta) Jacobian, 8x finer than
+    // the map in each direction (the pdf has a 1 / sin(theta) factor that a grid in
+    // cos(theta) would resolve poorly at the poles).
+    const int nt = 256, np = 512;
+    double sum = 0.0;
+    for (int i = 0; i < nt; ++i) {
+        const double theta = kPi * (i + 0.5) / nt;
+        const double y = std::cos(theta), r = std::sin(theta);
+        for (int j = 0; j < np; ++j) {
+            const double phi = 2.0 * kPi * (j + 0.5) / np;
+            sum += r * env.pdf(vec3(static_cast<float>(r * std::cos(phi)),
+                                    static_cast<float>(y),
+                                    static_cast<float>(r * std::sin(phi))));
+        }
+    }
+    EXPECT_NEAR(sum * (kPi / nt) * (2.0 * kPi / np), 1.0, 1e-3);
+}
+
+TEST(Environment, ImportanceSampledIntegralMatchesTheMap) {
+    constexpr int w = 64, h = 32;
+    const Environment env = make_test_map(w, h, 0.0f);
+    // The exact integral of the piecewise-constant map: texel solid angle
+    // (2 pi / w) (cos theta0 - cos theta1).
+    std::vector<float> rgb(w * h * 3);
+    dvec3 exact(0.0);
+    for (int y = 0; y < h; ++y) {
+        const double pi = kPi;
+        const double t0 = pi * y / h, t1 = pi * (y + 1) / h;
+        const double omega = 2.0 * kPi / w * (std::cos(t0) - std::cos(t1));
+        for (int x = 0; x < w; ++x) {
+            const vec3 d = equirect_to_direction(
+                vec2((static_cast<float>(x) + 0.5f) / w, (static_cast<float>(y) + 0.5f) / h));
+            exact += dvec3(env.eval(d)) * omega;
+        }
+    }
+    Pcg32 rng(8);
+    dvec3 sum(0.0), sum2(0.0);
+    constexpr int kN = 400000;
+    for (int i = 0; i < kN; ++i) {
+        const EnvironmentSample s = env.sample(vec2(rng.next_float(), rng.next_float()));
+        const dvec3 v = dvec3(s.radiance) / static_cast<double>(s.pdf);
+        sum += v;
+        sum2 += v * v;
+    }
+    const dvec3 mean = sum / double(kN);
+    for (int c = 0; c < 3; ++c) {
+        const double err = std::sqrt((sum2[c] / kN - mean[c] * mean[c]) / kN);
+        EXPECT_NEAR(mean[c], exact[c], 5.0 * err + 1e-4 * exact[c]) << c;
+    }
+    // Luminance integral used for light selection (texel-centre sin theta): within 0.2%.
+    const double lum_exact = 0.2126 * exact.x + 0.7152 * exact.y + 0.0722 * exact.z;
+    EXPECT_NEAR(env.luminance_integral(), lum_exact, 2e-3 * lum_exact);
+}
+
+TEST(Environment, UniformEnvironment) {
+    const Environment env = Environment::make_uniform(vec3(0.5f, 1.0f, 2.0f));
+    EXPECT_EQ(env.kind(), Environment::Kind::Uniform);
+    EXPECT_EQ(env.eval(vec3(0, -1, 0)), vec3(0.5f, 1.0f, 2.0f));
+    EXPECT_FLOAT_EQ(env.pdf(vec3(1, 0, 0)), 1.0f / (4.0f * kPi));
+    const EnvironmentSample s = env.sample(vec2(0.2f, 0.9f));
+    EXPECT_FLOAT_EQ(s.pdf, 1.0f / (4.0f * kPi));
+    EXPECT_EQ(s.radiance, vec3(0.5f, 1.0f, 2.0f));
+    EXPECT_NEAR(env.luminance_integral(), 4.0f * kPi * luminance(vec3(0.5f, 1.0f, 2.0f)), 1e-4f);
+    EXPECT_TRUE(Environment::make_uniform(vec3(0.0f)).is_black());
+    const Environment black_map = Environment::make_from_rgb(4, 2, std::vector<float>(24, 0.0f),
+                                                             0.0f, 1.0f);
+    EXPECT_TRUE(black_map.is_black());
+    EXPECT_EQ(black_map.sample(vec2(0.5f)).pdf, 0.0f);
+    EXPECT_EQ(black_map.pdf(vec3(0, 0, -1)), 0.0f);
+}
+
+TEST(Environment, FromImageChannelsWarningsAndErrors) {
+    FloatImage img(2, 1, {"B", "G", "R", "A"});
+    img.at(0, 0, 0) = 3.0f, img.at(0, 0, 1) = 2.0f, img.at(0, 0, 2) = 1.0f;
+    img.at(1, 0, 0) = -1.0f, img.at(1, 0, 1) = NAN, img.at(1, 0, 2) = 4.0f;
+    Diagnostics diag;
+    auto env = Environment::make_from_image(img, 0.0f, 1.0f, diag);
+    ASSERT_TRUE(env.ok());
+    ASSERT_EQ(diag.warnings.size(), 1u);
+    // Column 0 covers u in [0, 0.5): toward -X (u = 0.25).
+    EXPECT_EQ(env->eval(vec3(-1, 0, 0)), vec3(1, 2, 3));
+    EXPECT_EQ(env->eval(vec3(1, 0, 0)), vec3(4, 0, 0));
+    Diagnostics d2;
+    EXPECT_FALSE(Environment::make_from_image(FloatImage(), 0.0f, 1.0f, d2).ok());
+}
+
+TEST(Environment, StudioIsSoftNeutralAndNormalised) {
+    const Environment env = Environment::make_studio();
+    ASSERT_EQ(env.kind(), Environment::Kind::Map);
+    ASSERT_FALSE(env.is_black());
+    const vec3 key = glm::normalize(vec3(-0.55f, 0.60f, 0.60f));
+    const vec3 l_key = env.eval(key);
+    const vec3 l_floor = env.eval(vec3(0, -1, 0));
+    const vec3 l_top = env.eval(vec3(0, 1, 0));
+    EXPECT_GT(luminance(l_key), 5.0f * luminance(l_top));
+    EXPECT_GT(luminance(l_top), luminance(l_floor));
+    // Neutral: the key is only slightly warm.
+    EXPECT_NEAR(l_key.x / l_key.z, 1.0f, 0.1f);
+    // Irradiance / pi on a white Lambertian facing the key is ~1 (the normalisation).
+    const int nt = 400, np = 800;
+    double e = 0.0;
+    for (int i = 0; i < nt; ++i) {
+        const double y = 1.0 - 2.0 * (i + 0.5) / nt;
+        const double r = std::sqrt(1.0 - y * y);
+        for (int j = 0; j < np; ++j) {
+            const double phi = 2.0 * kPi * (j + 0.5) / np;
+            const vec3 d(static_cast<float>(r * std::cos(phi)), static_cast<float>(y),
+                         static_cast<float>(r * std::sin(phi)));
+            e += luminance(env.eval(d)) * std::max(0.0f, glm::dot(d, key));
+        }
+    }
+    e *= (2.0 / nt) * (2.0 * kPi / np);
+    EXPECT_NEAR(e / kPi, 1.0, 0.02);
+    for (float v : make_studio_image(64, 32)) ASSERT_TRUE(is_finite(v) && v >= 0.0f);
+}
+
+}  // namespace
+}  // namespace glint
