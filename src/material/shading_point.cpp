@@ -51,9 +51,18 @@ vec3 bend_shading_normal(const vec3& ns, const vec3& ng, const vec3& wo) {
     const vec3 r = 2.0f * glm::dot(wo, ns) * ns - wo;
     const float r_dot_ng = glm::dot(r, ng);
     if (r_dot_ng >= kMinReflectedCos && glm::dot(ns, wo) > 0.0f) return ns;
-    // Move r up along ng to the threshold, then take the half vector with wo: a normal
-    // that mirrors wo exactly onto the corrected direction.
-    const vec3 r_fixed = glm::normalize(r + (kMinReflectedCos - r_dot_ng) * ng);
+    // Lift r to exactly the threshold elevation (keeping its azimuth), then take the
+    // half vector with wo: a normal that mirrors wo onto the corrected direction.
+    vec3 r_t = r - r_dot_ng * ng;
+    float t_len2 = glm::dot(r_t, r_t);
+    if (!(t_len2 > 1e-12f)) {  // r along -ng: use wo's azimuth instead (1e-12: zero)
+        r_t = -(wo - glm::dot(wo, ng) * ng);
+        t_len2 = glm::dot(r_t, r_t);
+        if (!(t_len2 > 1e-12f)) return ng;  // wo along ng: ng itself mirrors wo upward
+    }
+    const vec3 r_fixed = r_t * (std::sqrt(1.0f - kMinReflectedCos * kMinReflectedCos) /
+                                std::sqrt(t_len2)) +
+                         kMinReflectedCos * ng;
     const vec3 h = wo + r_fixed;
     const float len2 = glm::dot(h, h);
     // Degenerate only if wo == -r_fixed, impossible while both are above the surface;

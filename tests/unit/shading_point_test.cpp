@@ -1,0 +1,195 @@
+// Tests of src/material/shading_point.h: glTF 2.0 section 3.9 inputs (factors x
+// textures x COLOR_0, B = metal / G = rough), emission with KHR_materials_emissive_strength,
+// normal mapping with scale and handedness, back faces, shading-normal bending, unlit,
+// the default material and alpha coverage.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "material/shading_point.h"
+#include "material/texture.h"
+
+namespace glint {
+namespace {
+
+Image solid(uint8_t r, uint8_t g, uint8_t b, uint8_t a) {
+    Image img;
+    img.width = img.height = 1;
+    img.pixels = {r, g, b, a};
+    return img;
+}
+
+// Textures: 0 base colour (sRGB 188, alpha 128), 1 metallic-roughness (G 51, B 204),
+// 2 emissive (sRGB 188), 3 a normal map tilted toward +x: (0.5 + 0.5 sin, 0.5, ...).
+Scene make_scene() {
+    Scene s;
+    s.images = {solid(188, 188, 188, 128), solid(0, 51, 204, 255), solid(188, 188, 188, 255),
+                solid(218, 128, 221, 255)};
+    for (int i = 0; i < 4; ++i) {
+        Texture t;
+        t.image = i;
+        s.textures.push_back(t);
+    }
+    Material m;
+    m.base_color_factor = vec4(0.5f, 1.0f, 1.0f, 0.8f);
+    m.base_color_texture.texture = 0;
+    m.metallic_factor = 0.5f;
+    m.roughness_factor = 1.0f;
+    m.metallic_roughness_texture.texture = 1;
+    m.emissive_factor = vec3(1.0f, 0.5f, 0.0f);
+    m.emissive_texture.texture = 2;
+    m.emissive_strength = 4.0f;
+    s.materials.push_back(m);
+    Material normal_mapped;
+    normal_mapped.normal_texture.texture = 3;
+    s.materials.push_back(normal_mapped);
+    Material unlit;
+    unlit.unlit = true;
+    unlit.base_color_factor = vec4(0.2f, 0.4f, 0.6f, 1.0f);
+    unlit.emissive_factor = vec3(9.0f);
+    s.materials.push_back(unlit);
+    return s;
+}
+
+SurfaceAttributes flat_up() {
+    SurfaceAttributes a;
+    a.geometric_normal = vec3(0, 0, 1);
+    a.shading_normal = vec3(0, 0, 1);
+    a.tangent = vec4(1, 0, 0, 1);
+    a.uv_count = 1;
+    return a;
+}
+
+TEST(ShadingPoint, FactorsTexturesAndVertexColour) {
+    const Scene scene = make_scene();
+    SurfaceAttributes a = flat_up();
+    a.color = vec4(1.0f, 0.5f, 1.0f, 0.5f);
+    const ShadingPoint sp = compute_shading_point(scene, 0, a, vec3(0, 0, 1));
+    const float tex = 0.5029f;  // sRGB code 188
+    EXPECT_NEAR(sp.base_color.x, 0.5f * tex, 2e-4f);
+    EXPECT_NEAR(sp.base_color.y, 1.0f * tex * 0.5f, 2e-4f);
+    EXPECT_NEAR(sp.alpha, 0.8f * (128.0f / 255.0f) * 0.5f, 1e-5f);  // alpha is linear
+    EXPECT_NEAR(sp.metallic, 0.5f * 204.0f / 255.0f, 1e-5f);        // B channel
+    EXPECT_NEAR(sp.roughness, 51.0f / 255.0f, 1e-5f);               // G channel
+    EXPECT_NEAR(sp.bsdf.alpha, sp.roughness * sp.roughness, 1e-6f);
+    // Emission: factor x sRGB texture x strength.
+    EXPECT_NEAR(sp.emission.x, 4.0f * tex, 1e-3f);
+    EXPECT_NEAR(sp.emission.y, 2.0f * tex, 1e-3f);
+    EXPECT_EQ(sp.emission.z, 0.0f);
+    EXPECT_FALSE(sp.unlit);
+    EXPECT_FALSE(sp.back_face);
+}
+
+TEST(ShadingPoint, DefaultMaterial) {
+    const Scene scene;
+    const ShadingPoint sp = compute_shading_point(scene, kInvalidIndex, flat_up(),
+                                                  vec3(0, 0, 1));
+    // glTF 2.0, 3.9.6: base colour 1, metallic 1, roughness 1, no emission.
+    EXPECT_EQ(sp.base_color, vec3(1.0f));
+    EXPECT_EQ(sp.metallic, 1.0f);
+    EXPECT_EQ(sp.roughness, 1.0f);
+    EXPECT_EQ(sp.emission, vec3(0.0f));
+    EXPECT_EQ(&material_or_default(scene, 42), &default_material());
+}
+
+TEST(ShadingPoint, NormalMapScaleAndHandedness) {
+    Scene scene = make_scene();
+    // Texel (218, 128, 221) decodes to about (0.710, 0.004, 0.733): tilted toward +T.
+    const vec3 t = vec3(218, 128, 221) / 255.0f * 2.0f - vec3(1.0f);
+    SurfaceAttributes a = flat_up();
+    const vec3 wo(0, 0, 1);
+    const ShadingPoint sp = compute_shading_point(scene, 1, a, wo);
+    const vec3 expected = glm::normalize(t);
+    EXPECT_NEAR(glm::length(sp.frame.n - expected), 0.0f, 1e-5f);
+    // Scale applies to X and Y only (glTF 2.0, 3.9.3).
+    scene.materials[1].normal_texture.scale = 0.5f;
+    const ShadingPoint half = compute_shading_point(scene, 1, a, wo);
+    EXPECT_NEAR(glm::length(half.frame.n -
+                            glm::normalize(vec3(0.5f * t.x, 0.5f * t.y, t.z))), 0.0f, 1e-5f);
+    scene.materials[1].normal_texture.scale = 1.0f;
+    // Tangent along +y with w = -1: bitangent = -(N x T) = +x; the map's X follows T,
+    // its Y follows B.
+    a.tangent = vec4(0, 1, 0, -1);
+    const ShadingPoint rotated = compute_shading_point(scene, 1, a, wo);
+    EXPECT_NEAR(glm::length(rotated.frame.n - glm::normalize(vec3(t.y, t.x, t.z))), 0.0f,
+                1e-5f);
+    // Without a tangent the normal map is skipped.
+    a.tangent = vec4(0.0f);
+    EXPECT_NEAR(glm::length(compute_shading_point(scene, 1, a, wo).frame.n - vec3(0, 0, 1)),
+                0.0f, 1e-6f);
+}
+
+TEST(ShadingPoint, BackFacesFlipAndSingleSidedDoNotEmit) {
+    Scene scene = make_scene();
+    SurfaceAttributes a = flat_up();
+    const vec3 wo = glm::normalize(vec3(0.2f, 0.0f, -1.0f));  // below: the back side
+    const ShadingPoint sp = compute_shading_point(scene, 0, a, wo);
+    EXPECT_TRUE(sp.back_face);
+    EXPECT_EQ(sp.geometric_normal, vec3(0, 0, -1));
+    EXPECT_GT(glm::dot(sp.frame.n, wo), 0.0f);
+    EXPECT_EQ(sp.emission, vec3(0.0f));  // single-sided: front face only
+    scene.materials[0].double_sided = true;
+    EXPECT_GT(compute_shading_point(scene, 0, a, wo).emission.x, 0.0f);
+}
+
+TEST(ShadingPoint, BendsShadingNormalsThatHideTheViewer) {
+    const Scene scene;
+    SurfaceAttributes a = flat_up();
+    // An interpolated normal leaning far away from a grazing viewer.
+    a.shading_normal = glm::normalize(vec3(-1.0f, 0.0f, 0.3f));
+    const vec3 wo = glm::normalize(vec3(1.0f, 0.0f, 0.1f));
+    const ShadingPoint sp = compute_shading_point(scene, kInvalidIndex, a, wo);
+    EXPECT_GT(glm::dot(sp.frame.n, wo), 0.0f);
+    // The mirror direction of wo about the bent normal is just above the surface.
+    const vec3 n = sp.frame.n;
+    const vec3 r = 2.0f * glm::dot(wo, n) * n - wo;
+    EXPECT_NEAR(r.z, 0.01f, 1e-4f);
+    // In the local frame wo is above the horizon, so the BRDF can be sampled.
+    const vec3 wo_local = sp.frame.to_local(wo);
+    EXPECT_GT(wo_local.z, 0.0f);
+    EXPECT_TRUE(sample_bsdf(sp.bsdf, wo_local, 0.5f, vec2(0.5f)).valid);
+    // A well-behaved normal is left alone.
+    a.shading_normal = glm::normalize(vec3(0.1f, 0.0f, 1.0f));
+    const ShadingPoint ok = compute_shading_point(scene, kInvalidIndex, a, vec3(0, 0, 1));
+    EXPECT_NEAR(glm::length(ok.frame.n - a.shading_normal), 0.0f, 1e-6f);
+    // Random shading normals never produce a frame facing away from wo.
+    for (int i = 0; i < 200; ++i) {
+        const float ang = 0.05f * static_cast<float>(i);
+        a.shading_normal = vec3(std::cos(ang), std::sin(1.7f * ang), std::cos(0.3f * ang));
+        const vec3 v = glm::normalize(vec3(std::sin(ang), 0.3f, 0.05f + 0.5f * std::abs(std::cos(ang))));
+        const ShadingPoint p = compute_shading_point(scene, kInvalidIndex, a, v);
+        ASSERT_GT(glm::dot(p.frame.n, v), 0.0f) << i;
+        ASSERT_NEAR(glm::length(p.frame.n), 1.0f, 1e-5f);
+        ASSERT_NEAR(glm::dot(p.frame.n, p.frame.t), 0.0f, 1e-5f);
+    }
+    // Degenerate inputs fall back to the geometric normal.
+    a.shading_normal = vec3(NAN);
+    EXPECT_EQ(compute_shading_point(scene, kInvalidIndex, a, vec3(0, 0, 1)).frame.n,
+              vec3(0, 0, 1));
+}
+
+TEST(ShadingPoint, UnlitEmitsBaseColour) {
+    const Scene scene = make_scene();
+    const ShadingPoint sp = compute_shading_point(scene, 2, flat_up(), vec3(0, 0, 1));
+    EXPECT_TRUE(sp.unlit);
+    EXPECT_NEAR(glm::length(sp.emission - vec3(0.2f, 0.4f, 0.6f)), 0.0f, 1e-6f);
+}
+
+TEST(ShadingPoint, AlphaCoverage) {
+    Scene scene = make_scene();
+    SurfaceAttributes a = flat_up();
+    Material& m = scene.materials[0];
+    const float alpha = 0.8f * 128.0f / 255.0f;  // ~0.4
+    EXPECT_NEAR(eval_base_alpha(scene, m, a), alpha, 1e-6f);
+    m.alpha_mode = AlphaMode::Opaque;
+    EXPECT_EQ(eval_coverage(scene, m, a), 1.0f);
+    m.alpha_mode = AlphaMode::Mask;  // default cutoff 0.5
+    EXPECT_EQ(eval_coverage(scene, m, a), 0.0f);
+    m.alpha_cutoff = 0.4f;
+    EXPECT_EQ(eval_coverage(scene, m, a), 1.0f);
+    m.alpha_mode = AlphaMode::Blend;
+    EXPECT_NEAR(eval_coverage(scene, m, a), alpha, 1e-6f);
+}
+
+}  // namespace
+}  // namespace glint
