@@ -16,6 +16,7 @@
 
 #include "glint/film.h"
 #include "glint/image_io.h"
+#include "io/image_header.h"
 
 namespace glint {
 namespace {
@@ -476,6 +477,66 @@ TEST(DecodeImages, ImagesWithoutBytesAreLeftAlone) {
     decode_images(scene, ImageDecodeOptions{}, diagnostics);
     EXPECT_TRUE(diagnostics.empty());
     EXPECT_FALSE(scene.images[0].decode_failed);
+}
+
+// --- Header sniffing (the sizes checked before decoding) -----------------------------
+
+std::vector<uint8_t> riff_webp(const char* chunk, std::vector<uint8_t> payload) {
+    const std::string head = std::string("RIFF\0\0\0\0WEBP", 12) + std::string(chunk, 4);
+    std::vector<uint8_t> out;
+    for (char c : head) out.push_back(static_cast<uint8_t>(c));
+    const uint32_t n = uint32_t(payload.size());
+    for (int i = 0; i < 4; ++i) out.push_back(uint8_t(n >> (8 * i)));
+    for (uint8_t b : payload) out.push_back(b);
+    out.resize(std::max<size_t>(out.size(), 40), 0);
+    return out;
+}
+
+TEST(EncodedHeader, WebPVariants) {
+    // VP8L: signature 0x2f, 14-bit (width - 1), 14-bit (height - 1), little-endian
+    // bit-packed: width 300, height 200.
+    const uint32_t bits = (300 - 1) | ((200 - 1) << 14);
+    const auto lossless = riff_webp("VP8L", {0x2f, uint8_t(bits), uint8_t(bits >> 8),
+                                             uint8_t(bits >> 16), uint8_t(bits >> 24)});
+    EncodedHeader h = read_encoded_header(lossless.data(), lossless.size());
+    EXPECT_EQ(h.format, EncodedFormat::WebP);
+    EXPECT_EQ(h.width, 300);
+    EXPECT_EQ(h.height, 200);
+    // VP8X: flags + 3 reserved bytes, then 24-bit (width - 1) and (height - 1).
+    const auto extended = riff_webp("VP8X", {0x10, 0, 0, 0, 0x0f, 0, 0, 0x1f, 0, 0});
+    h = read_encoded_header(extended.data(), extended.size());
+    EXPECT_EQ(h.width, 16);
+    EXPECT_EQ(h.height, 32);
+    // VP8 (lossy): 3-byte frame tag, start code 9d 01 2a, 14-bit width and height.
+    const auto lossy = riff_webp("VP8 ", {0, 0, 0, 0x9d, 0x01, 0x2a, 0x40, 0x01, 0xf0, 0x00});
+    h = read_encoded_header(lossy.data(), lossy.size());
+    EXPECT_EQ(h.width, 320);
+    EXPECT_EQ(h.height, 240);
+}
+
+TEST(EncodedHeader, JpegFrameHeaderAfterOtherSegments) {
+    // SOI, an APP0 segment of length 16, then SOF2 (progressive): precision 8,
+    // height 0x0300 = 768, width 0x0400 = 1024.
+    std::vector<uint8_t> jpeg = {0xFF, 0xD8, 0xFF, 0xE0, 0x00, 0x10};
+    jpeg.resize(jpeg.size() + 14, 0);
+    jpeg.insert(jpeg.end(), {0xFF, 0xC2, 0x00, 0x11, 0x08, 0x03, 0x00, 0x04, 0x00, 0x03});
+    const EncodedHeader h = read_encoded_header(jpeg.data(), jpeg.size());
+    EXPECT_EQ(h.format, EncodedFormat::Jpeg);
+    EXPECT_EQ(h.width, 1024);
+    EXPECT_EQ(h.height, 768);
+}
+
+TEST(DecodeImages, OversizeWebPRejectedFromTheHeader) {
+    // VP8L's maximum 16384 x 16384 = 2.7e8 pixels is over the default 8192^2 limit.
+    const uint32_t bits = 16383u | (16383u << 14);
+    Scene scene = scene_with({riff_webp("VP8L", {0x2f, uint8_t(bits), uint8_t(bits >> 8),
+                                                 uint8_t(bits >> 16), uint8_t(bits >> 24)})});
+    Diagnostics diagnostics;
+    decode_images(scene, ImageDecodeOptions{}, diagnostics);
+    ASSERT_EQ(diagnostics.warnings.size(), 1u);
+    EXPECT_NE(diagnostics.warnings[0].find("16384x16384"), std::string::npos)
+        << diagnostics.warnings[0];
+    EXPECT_TRUE(scene.images[0].decode_failed);
 }
 
 }  // namespace
