@@ -115,24 +115,14 @@ Result<std::vector<Out>> AccessorReader::read(int index, bool want_uint) const {
     const uint64_t col_stride = column_stride(*a);
     const uint64_t elem_size = col_stride * static_cast<uint64_t>(a->columns);
     const uint64_t rows = comps / static_cast<uint64_t>(a->columns);
-    // The importer bounds count by the buffer sizes before reading, but guard the
-    // allocation here too: count * comps must not overflow.
-    if (a->count > (std::numeric_limits<uint64_t>::max() / 16) ||
-        a->count * comps > (1ull << 34))
+    // count * elem_size must not overflow (elem_size <= 64 bytes, MAT4 of floats).
+    if (a->count > (std::numeric_limits<uint64_t>::max() / 64))
         return Error{name + " count " + std::to_string(a->count) + " is too large"};
-    std::vector<Out> out(static_cast<size_t>(a->count * comps), Out(0));
 
-    auto decode_element = [&](const uint8_t* elem, Out* dst) {
-        for (uint64_t c = 0; c < static_cast<uint64_t>(a->columns); ++c)
-            for (uint64_t r = 0; r < rows; ++r) {
-                const uint8_t* p = elem + c * col_stride + r * csize;
-                if constexpr (std::is_same_v<Out, float>)
-                    dst[c * rows + r] = load_float(p, a->component_type, a->normalized);
-                else
-                    dst[c * rows + r] = load_uint(p, a->component_type);
-            }
-    };
-
+    // Bounds before allocation, so that a huge count over a small view (or over no view
+    // at all) fails without committing memory.
+    const uint8_t* base = nullptr;
+    uint64_t stride = elem_size;
     if (a->buffer_view >= 0) {
         if (a->buffer_view >= static_cast<int>(views_.size()))
             return Error{name + " names bufferView " + std::to_string(a->buffer_view) +
@@ -141,7 +131,7 @@ Result<std::vector<Out>> AccessorReader::read(int index, bool want_uint) const {
         if (!v.valid)
             return Error{name + " uses bufferView " + std::to_string(a->buffer_view) + ": " +
                          v.problem};
-        const uint64_t stride = v.stride ? v.stride : elem_size;
+        stride = v.stride ? v.stride : elem_size;
         if (v.stride && v.stride < elem_size)
             return Error{name + ": bufferView " + std::to_string(a->buffer_view) +
                          " byteStride " + std::to_string(v.stride) +
@@ -157,11 +147,31 @@ Result<std::vector<Out>> AccessorReader::read(int index, bool want_uint) const {
                              std::to_string(a->buffer_view) + " (needs " +
                              (overflow ? std::string("more than 2^64") : std::to_string(end)) +
                              " bytes, has " + std::to_string(v.size) + ")"};
+            base = v.data + a->byte_offset;
         }
-        const uint8_t* base = v.data + a->byte_offset;
+    } else if (a->count > max_implicit_bytes_ / elem_size) {
+        // glTF 2.0, 3.6.2.3: without a bufferView the elements are zeros. They are
+        // limited as if they were stored, so that a few JSON bytes cannot demand
+        // gigabytes.
+        return Error{name + " has no bufferView and count " + std::to_string(a->count) +
+                     ", more zeros than the buffer limit of " +
+                     std::to_string(max_implicit_bytes_) + " bytes"};
+    }
+    std::vector<Out> out(static_cast<size_t>(a->count * comps), Out(0));
+
+    auto decode_element = [&](const uint8_t* elem, Out* dst) {
+        for (uint64_t c = 0; c < static_cast<uint64_t>(a->columns); ++c)
+            for (uint64_t r = 0; r < rows; ++r) {
+                const uint8_t* p = elem + c * col_stride + r * csize;
+                if constexpr (std::is_same_v<Out, float>)
+                    dst[c * rows + r] = load_float(p, a->component_type, a->normalized);
+                else
+                    dst[c * rows + r] = load_uint(p, a->component_type);
+            }
+    };
+    if (base)
         for (uint64_t e = 0; e < a->count; ++e)
             decode_element(base + e * stride, out.data() + e * comps);
-    }
 
     if (a->sparse) {
         const SparseInfo& s = a->sparse_info;

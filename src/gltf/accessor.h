@@ -61,9 +61,13 @@ int type_components(const std::string& type, int* columns);
 
 class AccessorReader {
 public:
+    // `max_implicit_bytes` bounds accessors without a bufferView (all zeros): their
+    // count * element size may not exceed it. The default equals
+    // ImportLimits::max_total_buffer_bytes' default (2 GiB).
     AccessorReader(const std::vector<AccessorInfo>& accessors,
-                   const std::vector<BufferViewData>& views)
-        : accessors_(accessors), views_(views) {}
+                   const std::vector<BufferViewData>& views,
+                   uint64_t max_implicit_bytes = 2ull << 30)
+        : accessors_(accessors), views_(views), max_implicit_bytes_(max_implicit_bytes) {}
 
     // Decodes accessor `index` to floats, count * components values, normalized
     // integers dequantized (glTF 2.0 3.11: c / (2^(n-1) - 1) clamped to -1 for signed,
@@ -85,6 +89,7 @@ private:
 
     const std::vector<AccessorInfo>& accessors_;
     const std::vector<BufferViewData>& views_;
+    uint64_t max_implicit_bytes_;
 };
 
 }  // namespace glint::gltf

@@ -7,6 +7,7 @@
 // file, the JSON path and the consequence, and every file read goes through Resolver.
 // tinygltf serves as an independent oracle in the importer's tests.
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -15,6 +16,7 @@
 #include <memory>
 #include <optional>
 #include <set>
+#include <string_view>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -247,7 +249,16 @@ Status Importer::read_json() {
     if (file_bytes_.empty()) return error("", "file is empty");
 
     std::string text;
-    if (gltf::looks_like_glb(file_bytes_)) {
+    // A .glb whose first bytes are not the magic is a broken container (report that,
+    // glTF 2.0 4.4.2), unless it is JSON text under the wrong extension.
+    std::string extension = std::filesystem::path(path_).extension().string();
+    std::transform(extension.begin(), extension.end(), extension.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    const size_t first = std::string_view(reinterpret_cast<const char*>(file_bytes_.data()),
+                                          file_bytes_.size())
+                             .find_first_not_of(" \t\r\n");
+    const bool json_text = first != std::string::npos && file_bytes_[first] == '{';
+    if (gltf::looks_like_glb(file_bytes_) || (extension == ".glb" && !json_text)) {
         is_glb_ = true;
         Result<gltf::GlbChunks> chunks = gltf::parse_glb(file_bytes_, diagnostics_, asset_);
         if (!chunks) return error("", chunks.error().message);
@@ -547,7 +558,8 @@ void Importer::read_accessors() {
         if (!out.problem.empty())
             warn(where, out.problem, "data using it is skipped");
     }
-    reader_ = std::make_unique<gltf::AccessorReader>(accessors_, views_);
+    reader_ = std::make_unique<gltf::AccessorReader>(accessors_, views_,
+                                                       options_.limits.max_total_buffer_bytes);
 }
 
 void Importer::read_images() {

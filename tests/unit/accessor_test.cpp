@@ -1,0 +1,1307 @@
+// Accessor decoding and import safety on glTF files generated at run time
+// (gltf_fixture.h): every componentType, normalized integers, offsets, strides, matrix
+// padding, accessors without a bufferView, sparse substitution, strip/fan conversion,
+// and one diagnostic per bounds violation (JSON path and consequence asserted).
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <initializer_list>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "glint/gltf_import.h"
+#include "gltf/accessor.h"
+#include "gltf_fixture.h"
+
+namespace glint {
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+using testing::GltfFixture;
+using testing::kGlByte;
+using testing::kGlFloat;
+using testing::kGlShort;
+using testing::kGlUnsignedByte;
+using testing::kGlUnsignedInt;
+using testing::kGlUnsignedShort;
+
+fs::path test_dir() {
+    const ::testing::TestInfo* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    return testing::scratch_dir("accessor_test",
+                                std::string(info->test_suite_name()) + "." + info->name());
+}
+
+struct Imported {
+    Result<Scene> scene = Error{"not run"};
+    Diagnostics diag;
+};
+
+Imported import(const std::string& path, const ImportOptions& options = ImportOptions{}) {
+    Imported out;
+    out.scene = import_gltf(path, options, out.diag);
+    return out;
+}
+
+std::string all_warnings(const Diagnostics& d) {
+    std::string s;
+    for (const std::string& w : d.warnings) s += "  " + w + "\n";
+    return s.empty() ? "  (no warnings)\n" : s;
+}
+
+// True when one warning contains every piece, in order.
+bool has_warning(const Diagnostics& d, std::initializer_list<std::string> pieces) {
+    for (const std::string& w : d.warnings) {
+        size_t at = 0;
+        bool ok = true;
+        for (const std::string& p : pieces) {
+            const size_t f = w.find(p, at);
+            if (f == std::string::npos) {
+                ok = false;
+                break;
+            }
+            at = f + p.size();
+        }
+        if (ok) return true;
+    }
+    return false;
+}
+
+#define EXPECT_WARNING(diag, ...) \
+    EXPECT_TRUE(has_warning(diag, {__VA_ARGS__})) << "warnings:\n" << all_warnings(diag)
+
+const std::vector<float> kTriangle = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+
+// A fixture holding one float triangle; returns its POSITION accessor.
+int add_triangle_positions(GltfFixture& f) {
+    return f.add_accessor(f.add_view_of(kTriangle), kGlFloat, 3, "VEC3");
+}
+
+const Primitive& only_primitive(const Scene& s) {
+    static const Primitive kEmpty;
+    if (s.meshes.size() != 1 || s.meshes[0].primitives.size() != 1) {
+        ADD_FAILURE() << "expected one mesh with one primitive";
+        return kEmpty;
+    }
+    return s.meshes[0].primitives[0];
+}
+
+// ---------------------------------------------------------------------------------------
+// Container forms
+
+TEST(AccessorImport, SameDataAsExternalBinDataUriAndGlb) {
+    const fs::path dir = test_dir();
+    GltfFixture f;
+    const std::vector<float> pos = {0.5f, -1.25f, 3.0f, 1e-3f, 2.0f, -7.5f, 100.0f, 0.0f, -0.0f};
+    const int a = f.add_accessor(f.add_view_of(pos), kGlFloat, 3, "VEC3");
+    const std::vector<uint16_t> idx = {2, 1, 0};
+    const int i = f.add_accessor(f.add_view_of(idx), kGlUnsignedShort, 3, "SCALAR");
+    f.add_mesh({{"POSITION", a}}, i);
+    for (const std::string& path :
+         {f.write_gltf(dir, "external"), f.write_embedded(dir, "embedded"),
+          f.write_glb(dir, "binary")}) {
+        SCOPED_TRACE(path);
+        Imported r = import(path);
+        ASSERT_TRUE(r.scene) << r.scene.error().message;
+        EXPECT_TRUE(r.diag.empty()) << all_warnings(r.diag);
+        const Primitive& p = only_primitive(*r.scene);
+        ASSERT_EQ(p.positions.size(), 3u);
+        for (size_t k = 0; k < 9; ++k) EXPECT_EQ(p.positions[k / 3][int(k % 3)], pos[k]);
+        EXPECT_EQ(p.indices, (std::vector<uint32_t>{2, 1, 0}));
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// Component types and normalization (glTF 2.0, 3.11 "Animations" dequantization table,
+// also KHR_mesh_quantization): signed f = max(c / (2^(n-1) - 1), -1), unsigned
+// f = c / (2^n - 1). Non-normalized integers keep their value.
+
+// Six raw components per type: two per vertex of a VEC2 TEXCOORD on three vertices.
+const std::vector<int8_t> kBytes = {-128, 127, -1, 0, 64, -127};
+const std::vector<uint8_t> kUBytes = {0, 255, 1, 128, 254, 7};
+const std::vector<int16_t> kShorts = {-32768, 32767, -1, 0, 16384, -32767};
+const std::vector<uint16_t> kUShorts = {0, 65535, 1, 32768, 65534, 300};
+const std::vector<float> kFloats = {0.5f, -2.25f, 1e-3f, 3.0e38f, -0.0f, 7.0f};
+
+// VEC2 of 1-byte components is 2 bytes, but vertex attributes must start on 4-byte
+// boundaries (glTF 2.0, 3.6.2.4), so byte texcoords get byteStride 4 with padding.
+template <typename T>
+int add_vec2_texcoord(GltfFixture& f, const std::vector<T>& v, int type, bool normalized) {
+    if (sizeof(T) == 1) {
+        std::vector<T> padded;
+        for (size_t k = 0; k < v.size(); k += 2) {
+            padded.push_back(v[k]);
+            padded.push_back(v[k + 1]);
+            padded.push_back(T(0x5A));  // padding that must not be read
+            padded.push_back(T(0x5A));
+        }
+        return f.add_accessor(f.add_view_of(padded, 4), type, 3, "VEC2", 0, normalized);
+    }
+    return f.add_accessor(f.add_view_of(v), type, 3, "VEC2", 0, normalized);
+}
+
+TEST(AccessorImport, EveryComponentTypeRawAndNormalized) {
+    const fs::path dir = test_dir();
+    GltfFixture f;
+    json attrs = {{"POSITION", add_triangle_positions(f)}};
+    attrs["TEXCOORD_0"] = add_vec2_texcoord(f, kBytes, kGlByte, false);
+    attrs["TEXCOORD_1"] = add_vec2_texcoord(f, kUBytes, kGlUnsignedByte, false);
+    attrs["TEXCOORD_2"] = add_vec2_texcoord(f, kShorts, kGlShort, false);
+    attrs["TEXCOORD_3"] = add_vec2_texcoord(f, kUShorts, kGlUnsignedShort, false);
+    attrs["TEXCOORD_4"] = add_vec2_texcoord(f, kFloats, kGlFloat, false);
+    attrs["TEXCOORD_5"] = add_vec2_texcoord(f, kBytes, kGlByte, true);
+    attrs["TEXCOORD_6"] = add_vec2_texcoord(f, kUBytes, kGlUnsignedByte, true);
+    attrs["TEXCOORD_7"] = add_vec2_texcoord(f, kShorts, kGlShort, true);
+    attrs["TEXCOORD_8"] = add_vec2_texcoord(f, kUShorts, kGlUnsignedShort, true);
+    f.add_mesh(attrs);
+    f.doc["extensionsUsed"] = {"KHR_mesh_quantization"};
+    f.doc["extensionsRequired"] = {"KHR_mesh_quantization"};
+    Imported r = import(f.write_gltf(dir, "types"));
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    EXPECT_TRUE(r.diag.empty()) << all_warnings(r.diag);
+    const Primitive& p = only_primitive(*r.scene);
+    ASSERT_EQ(p.texcoords.size(), 9u);
+    auto expect_set = [&](size_t set, const std::vector<float>& want) {
+        SCOPED_TRACE("TEXCOORD_" + std::to_string(set));
+        ASSERT_EQ(p.texcoords[set].size(), 3u);
+        for (size_t k = 0; k < 6; ++k)
+            EXPECT_FLOAT_EQ(p.texcoords[set][k / 2][int(k % 2)], want[k]) << "component " << k;
+    };
+    // Raw integers keep their values.
+    expect_set(0, {-128, 127, -1, 0, 64, -127});
+    expect_set(1, {0, 255, 1, 128, 254, 7});
+    expect_set(2, {-32768, 32767, -1, 0, 16384, -32767});
+    expect_set(3, {0, 65535, 1, 32768, 65534, 300});
+    expect_set(4, kFloats);
+    // Normalized: the ends of each range map to exactly -1, 1 and 0; -128 and -32768
+    // clamp to -1 rather than going below it.
+    expect_set(5, {-1.0f, 1.0f, -1.0f / 127, 0.0f, 64.0f / 127, -1.0f});
+    expect_set(6, {0.0f, 1.0f, 1.0f / 255, 128.0f / 255, 254.0f / 255, 7.0f / 255});
+    expect_set(7, {-1.0f, 1.0f, -1.0f / 32767, 0.0f, 16384.0f / 32767, -1.0f});
+    expect_set(8, {0.0f, 1.0f, 1.0f / 65535, 32768.0f / 65535, 65534.0f / 65535,
+                   300.0f / 65535});
+}
+
+TEST(AccessorImport, IndicesOfEveryUnsignedType) {
+    const fs::path dir = test_dir();
+    // Four vertices, two triangles; the same index list stored as u8, u16 and u32.
+    const std::vector<uint32_t> want = {0, 1, 2, 2, 1, 3};
+    for (int type : {kGlUnsignedByte, kGlUnsignedShort, kGlUnsignedInt}) {
+        SCOPED_TRACE(type);
+        GltfFixture f;
+        const std::vector<float> quad = {0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0};
+        const int a = f.add_accessor(f.add_view_of(quad), kGlFloat, 4, "VEC3");
+        int view = -1;
+        if (type == kGlUnsignedByte) view = f.add_view_of(std::vector<uint8_t>(want.begin(), want.end()));
+        if (type == kGlUnsignedShort) view = f.add_view_of(std::vector<uint16_t>(want.begin(), want.end()));
+        if (type == kGlUnsignedInt) view = f.add_view_of(want);
+        f.add_mesh({{"POSITION", a}}, f.add_accessor(view, type, 6, "SCALAR"));
+        Imported r = import(f.write_glb(dir, "indices" + std::to_string(type)));
+        ASSERT_TRUE(r.scene) << r.scene.error().message;
+        EXPECT_EQ(only_primitive(*r.scene).indices, want);
+    }
+}
+
+TEST(AccessorImport, SignedIndicesAreRejected) {
+    // glTF 2.0, 5.24.1: indices are UNSIGNED_BYTE, UNSIGNED_SHORT or UNSIGNED_INT.
+    const fs::path dir = test_dir();
+    GltfFixture f;
+    const int a = add_triangle_positions(f);
+    const int i = f.add_accessor(f.add_view_of(std::vector<int16_t>{0, 1, 2}), kGlShort, 3, "SCALAR");
+    f.add_mesh({{"POSITION", a}}, i);
+    Imported r = import(f.write_gltf(dir, "signed"));
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    EXPECT_TRUE(r.scene->meshes[0].primitives.empty());
+    EXPECT_WARNING(r.diag, "signed.gltf: meshes[0].primitives[0].indices: ",
+                   "componentType SHORT, but unsigned integers are required", "; primitive skipped");
+}
+
+TEST(AccessorImport, JointsAndNormalizedWeights) {
+    const fs::path dir = test_dir();
+    GltfFixture f;
+    const int a = add_triangle_positions(f);
+    // JOINTS_0 as u8, JOINTS_1 as u16; WEIGHTS_0 as normalized u8, WEIGHTS_1 normalized u16.
+    const int j0 = f.add_accessor(f.add_view_of(std::vector<uint8_t>{0, 1, 2, 3, 255, 0, 0, 0, 9, 8, 7, 6}),
+                                  kGlUnsignedByte, 3, "VEC4");
+    const int j1 = f.add_accessor(
+        f.add_view_of(std::vector<uint16_t>{65535, 300, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9}),
+        kGlUnsignedShort, 3, "VEC4");
+    const int w0 = f.add_accessor(
+        f.add_view_of(std::vector<uint8_t>{255, 0, 0, 0, 51, 204, 0, 0, 0, 0, 0, 255}),
+        kGlUnsignedByte, 3, "VEC4", 0, true);
+    const int w1 = f.add_accessor(
+        f.add_view_of(std::vector<uint16_t>{0, 0, 0, 0, 65535, 0, 0, 0, 0, 0, 0, 0}),
+        kGlUnsignedShort, 3, "VEC4", 0, true);
+    f.add_mesh({{"POSITION", a}, {"JOINTS_0", j0}, {"JOINTS_1", j1}, {"WEIGHTS_0", w0},
+                {"WEIGHTS_1", w1}});
+    Imported r = import(f.write_embedded(dir, "skinattrs"));
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    const Primitive& p = only_primitive(*r.scene);
+    ASSERT_EQ(p.joints.size(), 2u);
+    ASSERT_EQ(p.weights.size(), 2u);
+    EXPECT_EQ(p.joints[0][1], uvec4(255, 0, 0, 0));
+    EXPECT_EQ(p.joints[0][2], uvec4(9, 8, 7, 6));
+    EXPECT_EQ(p.joints[1][0], uvec4(65535, 300, 0, 1));
+    EXPECT_EQ(p.weights[0][0], vec4(1, 0, 0, 0));
+    EXPECT_FLOAT_EQ(p.weights[0][1].x, 0.2f);  // 51 / 255
+    EXPECT_FLOAT_EQ(p.weights[0][1].y, 0.8f);  // 204 / 255
+    EXPECT_EQ(p.weights[1][1], vec4(1, 0, 0, 0));
+}
+
+TEST(AccessorImport, ColorVec3GetsOpaqueAlphaAndNormalizedVec4) {
+    const fs::path dir = test_dir();
+    GltfFixture f;
+    const int a = add_triangle_positions(f);
+    const int c0 = f.add_accessor(f.add_view_of(std::vector<float>{1, 0, 0, 0, 1, 0, 0, 0, 1}),
+                                  kGlFloat, 3, "VEC3");
+    const int c1 = f.add_accessor(
+        f.add_view_of(std::vector<uint16_t>{65535, 0, 65535, 0, 0, 65535, 0, 65535, 0, 0, 0, 0}),
+        kGlUnsignedShort, 3, "VEC4", 0, true);
+    f.add_mesh({{"POSITION", a}, {"COLOR_0", c0}, {"COLOR_1", c1}});
+    Imported r = import(f.write_gltf(dir, "colors"));
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    const Primitive& p = only_primitive(*r.scene);
+    ASSERT_EQ(p.colors.size(), 2u);
+    EXPECT_EQ(p.colors[0][2], vec4(0, 0, 1, 1));  // glTF 2.0, 3.7.2.1: VEC3 colour, alpha 1
+    EXPECT_EQ(p.colors[1][0], vec4(1, 0, 1, 0));
+    EXPECT_EQ(p.colors[1][1], vec4(0, 1, 0, 1));
+    EXPECT_EQ(p.colors[1][2], vec4(0, 0, 0, 0));
+}
+
+// ---------------------------------------------------------------------------------------
+// Offsets and strides (glTF 2.0, 3.6.2)
+
+TEST(AccessorImport, ByteOffsetOnBothBufferViewAndAccessor) {
+    const fs::path dir = test_dir();
+    GltfFixture f;
+    f.pad(20);                                   // bytes 0..19 belong to nobody
+    const size_t view_start = f.pad(12, 0x11);   // the view starts at 20 with 12 junk bytes
+    f.append(kTriangle);                         // then the positions at 32
+    const int view = f.add_view(view_start);
+    ASSERT_EQ(view_start, 20u);
+    const int a = f.add_accessor(view, kGlFloat, 3, "VEC3", 12);
+    f.add_mesh({{"POSITION", a}});
+    for (const std::string& path : {f.write_gltf(dir, "offsets"), f.write_glb(dir, "offsets")}) {
+        Imported r = import(path);
+        ASSERT_TRUE(r.scene) << r.scene.error().message;
+        const Primitive& p = only_primitive(*r.scene);
+        ASSERT_EQ(p.positions.size(), 3u);
+        EXPECT_EQ(p.positions[0], vec3(0, 0, 0));
+        EXPECT_EQ(p.positions[1], vec3(1, 0, 0));
+        EXPECT_EQ(p.positions[2], vec3(0, 1, 0));
+    }
+}
+
+TEST(AccessorImport, InterleavedStride) {
+    // One view, stride 36: position (12 bytes), normal (12), uv (8), 4 bytes of padding.
+    const fs::path dir = test_dir();
+    GltfFixture f;
+    std::vector<float> inter;
+    for (int v = 0; v < 3; ++v) {
+        const float x = float(v);
+        for (float c : {x, x + 0.5f, -x, 0.0f, 0.0f, 1.0f, x * 0.25f, 1.0f - x * 0.25f, -99.0f})
+            inter.push_back(c);
+    }
+    const int view = f.add_view_of(inter, 36);
+    const int pos = f.add_accessor(view, kGlFloat, 3, "VEC3", 0);
+    const int nrm = f.add_accessor(view, kGlFloat, 3, "VEC3", 12);
+    const int uv = f.add_accessor(view, kGlFloat, 3, "VEC2", 24);
+    f.add_mesh({{"POSITION", pos}, {"NORMAL", nrm}, {"TEXCOORD_0", uv}});
+    Imported r = import(f.write_gltf(dir, "interleaved"));
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    EXPECT_TRUE(r.diag.empty()) << all_warnings(r.diag);
+    const Primitive& p = only_primitive(*r.scene);
+    ASSERT_EQ(p.normals.size(), 3u);
+    ASSERT_EQ(p.texcoords.size(), 1u);
+    for (int v = 0; v < 3; ++v) {
+        const float x = float(v);
+        EXPECT_EQ(p.positions[size_t(v)], vec3(x, x + 0.5f, -x));
+        EXPECT_EQ(p.normals[size_t(v)], vec3(0, 0, 1));
+        EXPECT_EQ(p.texcoords[0][size_t(v)], vec2(x * 0.25f, 1.0f - x * 0.25f));
+    }
+}
+
+TEST(AccessorImport, LastElementMayEndBeforeTheStride) {
+    // The view needs offset + stride * (count - 1) + element size bytes, not
+    // stride * count: 2 * 16 + 12 = 44 bytes for three VEC3 floats at stride 16.
+    const fs::path dir = test_dir();
+    GltfFixture f;
+    const std::vector<float> data = {0, 0, 0, -1, 1, 0, 0, -1, 0, 1, 0};
+    const int view = f.add_view_of(data, 16);
+    ASSERT_EQ(data.size() * 4, 44u);
+    f.add_mesh({{"POSITION", f.add_accessor(view, kGlFloat, 3, "VEC3")}});
+    Imported r = import(f.write_gltf(dir, "tight"));
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    const Primitive& p = only_primitive(*r.scene);
+    EXPECT_EQ(p.positions[1], vec3(1, 0, 0));
+    EXPECT_EQ(p.positions[2], vec3(0, 1, 0));
+}
+
+// ---------------------------------------------------------------------------------------
+// Matrix column padding (glTF 2.0, 3.6.2.4 "Data Alignment": each column starts on a
+// 4-byte boundary). No core attribute is a MAT2/MAT3 of small components, so the
+// reader is tested directly.
+
+struct ReaderSetup {
+    std::vector<uint8_t> bytes;
+    std::vector<gltf::AccessorInfo> accessors;
+    std::vector<gltf::BufferViewData> views;
+    gltf::AccessorReader reader{accessors, views};
+
+    void add(int component_type, const std::string& type, uint64_t count, bool normalized,
+             uint32_t stride = 0) {
+        gltf::AccessorInfo a;
+        a.component_type = component_type;
+        a.type_name = type;
+        a.components = gltf::type_components(type, &a.columns);
+        a.count = count;
+        a.normalized = normalized;
+        a.buffer_view = 0;
+        accessors.push_back(a);
+        gltf::BufferViewData v;
+        v.data = bytes.data();
+        v.size = bytes.size();
+        v.stride = stride;
+        v.valid = true;
+        views = {v};
+    }
+};
+
+TEST(AccessorReader, Mat2OfBytesHasTwoPaddingBytesPerColumn) {
+    // MAT2 UNSIGNED_BYTE: column = 2 bytes + 2 padding; element = 8 bytes.
+    ReaderSetup s;
+    s.bytes = {1, 2, 0xFF, 0xFF, 3, 4, 0xFF, 0xFF,  //
+               5, 6, 0xFF, 0xFF, 7, 8, 0xFF, 0xFF};
+    s.add(kGlUnsignedByte, "MAT2", 2, false);
+    Result<std::vector<float>> v = s.reader.read_floats(0);
+    ASSERT_TRUE(v) << v.error().message;
+    EXPECT_EQ(*v, (std::vector<float>{1, 2, 3, 4, 5, 6, 7, 8}));
+}
+
+TEST(AccessorReader, Mat3OfBytesHasOnePaddingBytePerColumn) {
+    // MAT3 BYTE normalized: column = 3 bytes + 1 padding; element = 12 bytes.
+    ReaderSetup s;
+    s.bytes = {127, 0, 0, 0x55, 0, 127, 0, 0x55, 0, 0, 0x81 /* -127 */, 0x55};
+    s.add(kGlByte, "MAT3", 1, true);
+    Result<std::vector<float>> v = s.reader.read_floats(0);
+    ASSERT_TRUE(v) << v.error().message;
+    EXPECT_EQ(*v, (std::vector<float>{1, 0, 0, 0, 1, 0, 0, 0, -1}));
+}
+
+TEST(AccessorReader, Mat3OfShortsHasTwoPaddingBytesPerColumn) {
+    // MAT3 SHORT: column = 6 bytes + 2 padding; element = 24 bytes; two elements.
+    ReaderSetup s;
+    std::vector<int16_t> words;
+    for (int e = 0; e < 2; ++e)
+        for (int c = 0; c < 3; ++c) {
+            for (int r = 0; r < 3; ++r) words.push_back(int16_t(100 * e + 10 * c + r));
+            words.push_back(int16_t(-999));  // padding
+        }
+    s.bytes.resize(words.size() * 2);
+    std::memcpy(s.bytes.data(), words.data(), s.bytes.size());
+    ASSERT_EQ(s.bytes.size(), 48u);
+    s.add(kGlShort, "MAT3", 2, false);
+    Result<std::vector<float>> v = s.reader.read_floats(0);
+    ASSERT_TRUE(v) << v.error().message;
+    ASSERT_EQ(v->size(), 18u);
+    for (int e = 0; e < 2; ++e)
+        for (int c = 0; c < 3; ++c)
+            for (int r = 0; r < 3; ++r)
+                EXPECT_EQ((*v)[size_t(9 * e + 3 * c + r)], float(100 * e + 10 * c + r));
+}
+
+TEST(AccessorReader, Mat2OfShortsAndMat4OfBytesNeedNoPadding) {
+    // 2 rows x 2 bytes and 4 rows x 1 byte already fill 4 bytes per column.
+    ReaderSetup s;
+    std::vector<int16_t> words = {1, 2, 3, 4};
+    s.bytes.resize(8);
+    std::memcpy(s.bytes.data(), words.data(), 8);
+    for (uint8_t b = 0; b < 16; ++b) s.bytes.push_back(b);
+    s.add(kGlShort, "MAT2", 1, false);
+    s.add(kGlUnsignedByte, "MAT4", 1, false);
+    s.accessors[1].byte_offset = 8;
+    Result<std::vector<float>> m2 = s.reader.read_floats(0);
+    Result<std::vector<float>> m4 = s.reader.read_floats(1);
+    ASSERT_TRUE(m2) << m2.error().message;
+    ASSERT_TRUE(m4) << m4.error().message;
+    EXPECT_EQ(*m2, (std::vector<float>{1, 2, 3, 4}));
+    for (size_t k = 0; k < 16; ++k) EXPECT_EQ((*m4)[k], float(k));
+}
+
+TEST(AccessorReader, Mat2PastTheViewEndCountsThePadding) {
+    // Two MAT2 u8 elements need 16 bytes with padding; 14 bytes (the unpadded size
+    // plus a little) must be refused.
+    ReaderSetup s;
+    s.bytes.assign(14, 1);
+    s.add(kGlUnsignedByte, "MAT2", 2, false);
+    Result<std::vector<float>> v = s.reader.read_floats(0);
+    ASSERT_FALSE(v);
+    EXPECT_NE(v.error().message.find("reads past the end of bufferView 0 (needs 16 bytes, has 14)"),
+              std::string::npos)
+        << v.error().message;
+}
+
+TEST(AccessorReader, UnsignedIntAsFloatAndNonFloatRejectedAsUint) {
+    ReaderSetup s;
+    const std::vector<uint32_t> words = {0, 1, 16777216, 4294967295u};
+    s.bytes.resize(16);
+    std::memcpy(s.bytes.data(), words.data(), 16);
+    s.add(kGlUnsignedInt, "SCALAR", 4, false);
+    Result<std::vector<float>> f = s.reader.read_floats(0);
+    Result<std::vector<uint32_t>> u = s.reader.read_uints(0);
+    ASSERT_TRUE(f) << f.error().message;
+    ASSERT_TRUE(u) << u.error().message;
+    EXPECT_EQ(*f, (std::vector<float>{0.0f, 1.0f, 16777216.0f, 4294967296.0f}));
+    EXPECT_EQ(*u, words);
+    s.accessors[0].component_type = kGlFloat;
+    EXPECT_FALSE(s.reader.read_uints(0));
+}
+
+TEST(AccessorReader, HugeCountIsRefusedWithoutOverflow) {
+    // count * stride overflows 64 bits; the reader must refuse before allocating.
+    ReaderSetup s;
+    s.bytes.assign(64, 0);
+    s.add(kGlFloat, "VEC3", 1ull << 62, false, 16);
+    Result<std::vector<float>> v = s.reader.read_floats(0);
+    ASSERT_FALSE(v);
+    EXPECT_NE(v.error().message.find("accessor 0 count 4611686018427387904 is too large"),
+              std::string::npos)
+        << v.error().message;
+    // Large enough to be allocated (3 * (2^32 + 1) floats, 48 GiB) if the bounds check
+    // came after the allocation.
+    s.accessors[0].count = (1ull << 32) + 1;
+    v = s.reader.read_floats(0);
+    ASSERT_FALSE(v);
+    EXPECT_NE(v.error().message.find("reads past the end of bufferView 0"), std::string::npos)
+        << v.error().message;
+}
+
+TEST(AccessorReader, AccessorWithoutViewIsBoundedLikeStoredData) {
+    // Zeros without a bufferView may not exceed the reader's limit: here 1200 bytes,
+    // i.e. 100 VEC3 floats.
+    ReaderSetup s;
+    s.add(kGlFloat, "VEC3", 100, false);
+    s.accessors[0].buffer_view = -1;
+    gltf::AccessorReader reader(s.accessors, s.views, 1200);
+    Result<std::vector<float>> ok = reader.read_floats(0);
+    ASSERT_TRUE(ok) << ok.error().message;
+    EXPECT_EQ(*ok, std::vector<float>(300, 0.0f));
+    s.accessors[0].count = 101;
+    Result<std::vector<float>> bad = reader.read_floats(0);
+    ASSERT_FALSE(bad);
+    EXPECT_NE(bad.error().message.find("has no bufferView and count 101"), std::string::npos)
+        << bad.error().message;
+}
+
+// ---------------------------------------------------------------------------------------
+// Accessors without a bufferView and sparse accessors (glTF 2.0, 3.6.2.3)
+
+TEST(ImportBounds, HugeAccessorWithoutBufferViewIsRefused) {
+    // 2^32 VEC3 positions of implicit zeros: 48 GiB, over the 2 GiB buffer limit.
+    const fs::path dir = test_dir();
+    GltfFixture f;
+    f.add_mesh({{"POSITION", f.add_accessor(-1, kGlFloat, 1ull << 32, "VEC3")}});
+    Imported r = import(f.write_gltf(dir, "huge_zeros"));
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    EXPECT_TRUE(r.scene->meshes[0].primitives.empty());
+    EXPECT_WARNING(r.diag, "huge_zeros.gltf: meshes[0].primitives[0].attributes.POSITION: ",
+                   "accessor 0 has no bufferView and count 4294967296", "; primitive skipped");
+}
+
+TEST(AccessorImport, AccessorWithoutBufferViewIsZeros) {
+    const fs::path dir = test_dir();
+    GltfFixture f;
+    const int a = add_triangle_positions(f);
+    const int uv = f.add_accessor(-1, kGlFloat, 3, "VEC2");
+    const int delta = f.add_accessor(-1, kGlFloat, 3, "VEC3");
+    f.add_mesh({{"POSITION", a}, {"TEXCOORD_0", uv}});
+    f.doc["meshes"][0]["primitives"][0]["targets"] = {{{"POSITION", delta}}};
+    Imported r = import(f.write_gltf(dir, "zeros"));
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    const Primitive& p = only_primitive(*r.scene);
+    ASSERT_EQ(p.texcoords.size(), 1u);
+    EXPECT_EQ(p.texcoords[0], std::vector<vec2>(3, vec2(0.0f)));
+    ASSERT_EQ(p.targets.size(), 1u);
+    EXPECT_EQ(p.targets[0].positions, std::vector<vec3>(3, vec3(0.0f)));
+}
+
+// Adds a sparse block to accessor `a`: indices of `index_type`, VEC3 float values.
+void add_sparse(GltfFixture& f, int a, const std::vector<uint32_t>& indices, int index_type,
+                const std::vector<float>& values) {
+    int iview = -1;
+    if (index_type == kGlUnsignedByte)
+        iview = f.add_view_of(std::vector<uint8_t>(indices.begin(), indices.end()));
+    else if (index_type == kGlUnsignedShort)
+        iview = f.add_view_of(std::vector<uint16_t>(indices.begin(), indices.end()));
+    else
+        iview = f.add_view_of(indices);
+    const int vview = f.add_view_of(values);
+    f.doc["accessors"][size_t(a)]["sparse"] = {
+        {"count", indices.size()},
+        {"indices", {{"bufferView", iview}, {"componentType", index_type}}},
+        {"values", {{"bufferView", vview}}}};
+}
+
+TEST(AccessorImport, SparseOverridesABufferView) {
+    const fs::path dir = test_dir();
+    for (int type : {kGlUnsignedByte, kGlUnsignedShort, kGlUnsignedInt}) {
+        SCOPED_TRACE(type);
+        GltfFixture f;
+        const std::vector<float> base = {0, 0, 0, 1, 0, 0, 2, 0, 0, 3, 0, 0};
+        const int a = f.add_accessor(f.add_view_of(base), kGlFloat, 4, "VEC3");
+        add_sparse(f, a, {1, 3}, type, {1, 5, 0, 3, 7, 0});
+        f.add_mesh({{"POSITION", a}}, f.add_accessor(f.add_view_of(std::vector<uint8_t>{0, 1, 2, 1, 3, 2}),
+                                                     kGlUnsignedByte, 6, "SCALAR"));
+        Imported r = import(f.write_glb(dir, "sparse" + std::to_string(type)));
+        ASSERT_TRUE(r.scene) << r.scene.error().message;
+        EXPECT_TRUE(r.diag.empty()) << all_warnings(r.diag);
+        const Primitive& p = only_primitive(*r.scene);
+        EXPECT_EQ(p.positions, (std::vector<vec3>{{0, 0, 0}, {1, 5, 0}, {2, 0, 0}, {3, 7, 0}}));
+    }
+}
+
+TEST(AccessorImport, SparseWithoutBufferViewStartsFromZeros) {
+    const fs::path dir = test_dir();
+    GltfFixture f;
+    const int a = add_triangle_positions(f);
+    const int delta = f.add_accessor(-1, kGlFloat, 3, "VEC3");
+    add_sparse(f, delta, {2}, kGlUnsignedShort, {0.5f, -0.5f, 2.0f});
+    f.add_mesh({{"POSITION", a}});
+    f.doc["meshes"][0]["primitives"][0]["targets"] = {{{"POSITION", delta}}};
+    // A sparse POSITION with no bufferView too: the asset places three points itself.
+    const int pos2 = f.add_accessor(-1, kGlFloat, 3, "VEC3");
+    add_sparse(f, pos2, {0, 1, 2}, kGlUnsignedByte, {0, 0, 0, 2, 0, 0, 0, 2, 0});
+    f.doc["meshes"][0]["primitives"].push_back({{"attributes", {{"POSITION", pos2}}}});
+    Imported r = import(f.write_embedded(dir, "sparsezero"));
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    EXPECT_TRUE(r.diag.empty()) << all_warnings(r.diag);
+    ASSERT_EQ(r.scene->meshes[0].primitives.size(), 2u);
+    const Primitive& p = r.scene->meshes[0].primitives[0];
+    ASSERT_EQ(p.targets.size(), 1u);
+    EXPECT_EQ(p.targets[0].positions,
+              (std::vector<vec3>{{0, 0, 0}, {0, 0, 0}, {0.5f, -0.5f, 2.0f}}));
+    EXPECT_EQ(r.scene->meshes[0].primitives[1].positions,
+              (std::vector<vec3>{{0, 0, 0}, {2, 0, 0}, {0, 2, 0}}));
+}
+
+TEST(AccessorImport, SparseNormalizedValuesAreDequantizedLikeTheBase) {
+    const fs::path dir = test_dir();
+    GltfFixture f;
+    const int a = add_triangle_positions(f);
+    const int uv = add_vec2_texcoord(f, std::vector<uint16_t>{0, 0, 0, 0, 0, 0},
+                                     kGlUnsignedShort, true);
+    const int iview = f.add_view_of(std::vector<uint8_t>{1});
+    const int vview = f.add_view_of(std::vector<uint16_t>{65535, 32768});
+    f.doc["accessors"][size_t(uv)]["sparse"] = {
+        {"count", 1},
+        {"indices", {{"bufferView", iview}, {"componentType", kGlUnsignedByte}}},
+        {"values", {{"bufferView", vview}}}};
+    f.add_mesh({{"POSITION", a}, {"TEXCOORD_0", uv}});
+    Imported r = import(f.write_gltf(dir, "sparsenorm"));
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    const Primitive& p = only_primitive(*r.scene);
+    ASSERT_EQ(p.texcoords.size(), 1u);
+    EXPECT_EQ(p.texcoords[0][0], vec2(0.0f));
+    EXPECT_EQ(p.texcoords[0][1], vec2(1.0f, 32768.0f / 65535));
+}
+
+// ---------------------------------------------------------------------------------------
+// Topology (glTF 2.0, 3.7.2.1 "Topology Types")
+
+// Signed area (z of the cross product) of triangle t in the xy plane.
+float winding(const Primitive& p, size_t t) {
+    const vec3 a = p.positions[p.indices[3 * t]];
+    const vec3 b = p.positions[p.indices[3 * t + 1]];
+    const vec3 c = p.positions[p.indices[3 * t + 2]];
+    return glm::cross(b - a, c - a).z;
+}
+
+TEST(AccessorImport, TriangleStripKeepsOneWinding) {
+    // A zig-zag strip in the xy plane whose first triangle is counter-clockwise.
+    // Spec: triangle i = {v_i, v_(i+(1+i%2)), v_(i+(2-i%2))}.
+    const fs::path dir = test_dir();
+    const std::vector<float> strip = {0, 0, 0, 1, 0, 0, 0, 1, 0, 1, 1, 0, 0, 2, 0};
+    for (bool indexed : {false, true}) {
+        SCOPED_TRACE(indexed ? "indexed" : "non-indexed");
+        GltfFixture f;
+        const int a = f.add_accessor(f.add_view_of(strip), kGlFloat, 5, "VEC3");
+        const int i = indexed ? f.add_accessor(f.add_view_of(std::vector<uint16_t>{0, 1, 2, 3, 4}),
+                                               kGlUnsignedShort, 5, "SCALAR")
+                              : -1;
+        f.add_mesh({{"POSITION", a}}, i, 5);
+        Imported r = import(f.write_gltf(dir, indexed ? "strip_i" : "strip"));
+        ASSERT_TRUE(r.scene) << r.scene.error().message;
+        const Primitive& p = only_primitive(*r.scene);
+        EXPECT_EQ(p.source_mode, PrimitiveMode::TriangleStrip);
+        EXPECT_EQ(p.indices, (std::vector<uint32_t>{0, 1, 2, 1, 3, 2, 2, 3, 4}));
+        for (size_t t = 0; t < p.triangle_count(); ++t) EXPECT_GT(winding(p, t), 0.0f) << t;
+    }
+}
+
+TEST(AccessorImport, TriangleFanKeepsOneWinding) {
+    // Spec: triangle i = {v_(i+1), v_(i+2), v_0}; a counter-clockwise fan about v0.
+    const fs::path dir = test_dir();
+    const std::vector<float> fan = {0, 0, 0, 1, 0, 0, 1, 1, 0, 0, 1, 0, -1, 1, 0};
+    GltfFixture f;
+    const int a = f.add_accessor(f.add_view_of(fan), kGlFloat, 5, "VEC3");
+    f.add_mesh({{"POSITION", a}}, -1, 6);
+    Imported r = import(f.write_gltf(dir, "fan"));
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    const Primitive& p = only_primitive(*r.scene);
+    EXPECT_EQ(p.source_mode, PrimitiveMode::TriangleFan);
+    EXPECT_EQ(p.indices, (std::vector<uint32_t>{1, 2, 0, 2, 3, 0, 3, 4, 0}));
+    for (size_t t = 0; t < p.triangle_count(); ++t) EXPECT_GT(winding(p, t), 0.0f) << t;
+}
+
+TEST(AccessorImport, StripOfTwoVerticesHasNoTriangles) {
+    const fs::path dir = test_dir();
+    GltfFixture f;
+    const int a = f.add_accessor(f.add_view_of(std::vector<float>{0, 0, 0, 1, 0, 0}), kGlFloat, 2,
+                                 "VEC3");
+    f.add_mesh({{"POSITION", a}}, -1, 5);
+    Imported r = import(f.write_gltf(dir, "short_strip"));
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    EXPECT_EQ(count_scene_triangles(*r.scene, 0), 0u);
+}
+
+TEST(AccessorImport, TrianglesIndexCountNotMultipleOfThree) {
+    const fs::path dir = test_dir();
+    GltfFixture f;
+    const int a = add_triangle_positions(f);
+    const int i = f.add_accessor(f.add_view_of(std::vector<uint16_t>{0, 1, 2, 0}),
+                                 kGlUnsignedShort, 4, "SCALAR");
+    f.add_mesh({{"POSITION", a}}, i);
+    Imported r = import(f.write_gltf(dir, "trailing"));
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    EXPECT_EQ(only_primitive(*r.scene).indices, (std::vector<uint32_t>{0, 1, 2}));
+    EXPECT_WARNING(r.diag, "trailing.gltf: meshes[0].primitives[0]: 4 indices is not a multiple of 3",
+                   "; the trailing indices are ignored");
+}
+
+TEST(AccessorImport, PointsAndLinesAreSkippedWithAWarning) {
+    const fs::path dir = test_dir();
+    GltfFixture f;
+    const int a = add_triangle_positions(f);
+    f.add_mesh({{"POSITION", a}}, -1, 0);
+    json& prims = f.doc["meshes"][0]["primitives"];
+    for (int mode : {1, 2, 3, 4}) prims.push_back({{"attributes", {{"POSITION", a}}}, {"mode", mode}});
+    Imported r = import(f.write_gltf(dir, "lines"));
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    const Mesh& m = r.scene->meshes[0];
+    EXPECT_EQ(m.primitives.size(), 1u);  // only the TRIANGLES primitive
+    EXPECT_EQ(m.skipped_primitives, 4u);
+    const char* names[] = {"POINTS", "LINES", "LINE_LOOP", "LINE_STRIP"};
+    for (int mode = 0; mode < 4; ++mode)
+        EXPECT_WARNING(r.diag,
+                       "lines.gltf: meshes[0].primitives[" + std::to_string(mode) + "].mode: " +
+                           names[mode] + " primitives are not rendered; primitive skipped");
+    EXPECT_EQ(r.diag.warnings.size(), 4u) << all_warnings(r.diag);
+}
+
+// ---------------------------------------------------------------------------------------
+// Bounds violations: each gives "<file>: <json path>: <problem>; <consequence>" and
+// never reads outside a buffer (glTF 2.0, 3.6.2.4 and 5.11 ranges).
+
+TEST(ImportBounds, AccessorPastBufferViewEnd) {
+    const fs::path dir = test_dir();
+    GltfFixture f;
+    const int view = f.add_view_of(kTriangle);
+    f.add_mesh({{"POSITION", f.add_accessor(view, kGlFloat, 4, "VEC3")}});
+    // Same view, count fits but the byteOffset pushes the last element out.
+    f.doc["meshes"][0]["primitives"].push_back(
+        {{"attributes", {{"POSITION", f.add_accessor(view, kGlFloat, 3, "VEC3", 4)}}}});
+    // An absurd count whose byte size overflows 64 bits.
+    f.doc["meshes"][0]["primitives"].push_back(
+        {{"attributes", {{"POSITION", f.add_accessor(view, kGlFloat, 1ull << 62, "VEC3")}}}});
+    Imported r = import(f.write_gltf(dir, "past_view"));
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    EXPECT_TRUE(r.scene->meshes[0].primitives.empty());
+    EXPECT_EQ(r.scene->meshes[0].skipped_primitives, 3u);
+    EXPECT_WARNING(r.diag, "past_view.gltf: meshes[0].primitives[0].attributes.POSITION: ",
+                   "accessor 0 reads past the end of bufferView 0 (needs 48 bytes, has 36)",
+                   "; primitive skipped");
+    EXPECT_WARNING(r.diag, "past_view.gltf: meshes[0].primitives[1].attributes.POSITION: ",
+                   "accessor 1 reads past the end of bufferView 0 (needs 40 bytes, has 36)",
+                   "; primitive skipped");
+    EXPECT_WARNING(r.diag, "past_view.gltf: meshes[0].primitives[2].attributes.POSITION: ",
+                   "accessor 2", "; primitive skipped");
+}
+
+TEST(ImportBounds, AccessorByteOffsetPastViewEnd) {
+    const fs::path dir = test_dir();
+    GltfFixture f;
+    const int view = f.add_view_of(kTriangle);
+    f.add_mesh({{"POSITION", f.add_accessor(view, kGlFloat, 1, "VEC3", 1000)}});
+    Imported r = import(f.write_gltf(dir, "offset_past"));
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    EXPECT_WARNING(r.diag, "offset_past.gltf: meshes[0].primitives[0].attributes.POSITION: ",
+                   "accessor 0 reads past the end of bufferView 0", "; primitive skipped");
+}
+
+TEST(ImportBounds, BufferViewPastBufferEnd) {
+    const fs::path dir = test_dir();
+    GltfFixture f;
+    f.append(kTriangle);
+    const int view = f.add_view(4, 36);  // bytes 4..40 of a 36-byte buffer
+    f.add_mesh({{"POSITION", f.add_accessor(view, kGlFloat, 3, "VEC3")}});
+    for (const std::string& path : {f.write_gltf(dir, "view_past"), f.write_glb(dir, "view_past")}) {
+        SCOPED_TRACE(path);
+        const std::string asset = fs::path(path).filename().string();
+        Imported r = import(path);
+        ASSERT_TRUE(r.scene) << r.scene.error().message;
+        EXPECT_TRUE(r.scene->meshes[0].primitives.empty());
+        EXPECT_WARNING(r.diag, asset + ": bufferViews[0]: ",
+                       "byteOffset 4 + byteLength 36 exceeds buffer 0 (36 bytes)",
+                       "; accessors using it are skipped");
+        EXPECT_WARNING(r.diag, asset + ": meshes[0].primitives[0].attributes.POSITION: ",
+                       "bufferView 0 lies outside buffer 0", "; primitive skipped");
+    }
+}
+
+TEST(ImportBounds, BufferShorterThanItsByteLength) {
+    const fs::path dir = test_dir();
+    GltfFixture f;
+    f.add_mesh({{"POSITION", add_triangle_positions(f)}});
+    const std::string path = f.write_gltf(dir, "short_bin");
+    testing::write_file(dir / "short_bin.bin", std::vector<uint8_t>(20, 0));  // cut to 20 bytes
+    Imported r = import(path);
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    EXPECT_WARNING(r.diag, "short_bin.gltf: buffers[0]: byteLength is 36 but the data has only 20 bytes",
+                   "; data using it is skipped");
+    EXPECT_WARNING(r.diag, "short_bin.gltf: meshes[0].primitives[0].attributes.POSITION: ",
+                   "; primitive skipped");
+}
+
+TEST(ImportBounds, StrideSmallerThanElement) {
+    const fs::path dir = test_dir();
+    GltfFixture f;
+    const int view = f.add_view_of(kTriangle, 8);
+    f.add_mesh({{"POSITION", f.add_accessor(view, kGlFloat, 3, "VEC3")}});
+    Imported r = import(f.write_gltf(dir, "stride"));
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    EXPECT_TRUE(r.scene->meshes[0].primitives.empty());
+    EXPECT_WARNING(r.diag, "stride.gltf: meshes[0].primitives[0].attributes.POSITION: ",
+                   "bufferView 0 byteStride 8 is smaller than the element size 12",
+                   "; primitive skipped");
+}
+
+TEST(ImportBounds, StrideOutsideTheAllowedRange) {
+    // glTF 2.0, 5.11: byteStride is a multiple of 4 in [4, 252].
+    const fs::path dir = test_dir();
+    for (int stride : {13, 256, 2}) {
+        SCOPED_TRACE(stride);
+        GltfFixture f;
+        const int view = f.add_view_of(kTriangle, stride);
+        f.add_mesh({{"POSITION", f.add_accessor(view, kGlFloat, 1, "VEC3")}});
+        Imported r = import(f.write_gltf(dir, "badstride"));
+        ASSERT_TRUE(r.scene) << r.scene.error().message;
+        EXPECT_TRUE(r.scene->meshes[0].primitives.empty());
+        EXPECT_WARNING(r.diag, "badstride.gltf: bufferViews[0].byteStride: ",
+                       std::to_string(stride) + " is not a multiple of 4 in [4, 252]",
+                       "; accessors using it are skipped");
+    }
+}
+
+TEST(ImportBounds, IndexValueNotBelowVertexCount) {
+    const fs::path dir = test_dir();
+    GltfFixture f;
+    const int a = add_triangle_positions(f);
+    const int i = f.add_accessor(f.add_view_of(std::vector<uint32_t>{0, 1, 3}), kGlUnsignedInt, 3,
+                                 "SCALAR");
+    f.add_mesh({{"POSITION", a}}, i);
+    Imported r = import(f.write_glb(dir, "bad_index"));
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    EXPECT_TRUE(r.scene->meshes[0].primitives.empty());
+    EXPECT_WARNING(r.diag, "bad_index.glb: meshes[0].primitives[0].indices: ",
+                   "index value 3 at position 2 is not below the vertex count 3",
+                   "; primitive skipped");
+}
+
+TEST(ImportBounds, IndexAccessorPastItsView) {
+    const fs::path dir = test_dir();
+    GltfFixture f;
+    const int a = add_triangle_positions(f);
+    const int i = f.add_accessor(f.add_view_of(std::vector<uint16_t>{0, 1}), kGlUnsignedShort, 3,
+                                 "SCALAR");
+    f.add_mesh({{"POSITION", a}}, i);
+    Imported r = import(f.write_gltf(dir, "short_indices"));
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    EXPECT_WARNING(r.diag, "short_indices.gltf: meshes[0].primitives[0].indices: ",
+                   "accessor 1 reads past the end of bufferView 1 (needs 6 bytes, has 4)",
+                   "; primitive skipped");
+}
+
+TEST(ImportBounds, SparseIndexOutOfRange) {
+    const fs::path dir = test_dir();
+    GltfFixture f;
+    const int a = add_triangle_positions(f);
+    add_sparse(f, a, {0, 3}, kGlUnsignedByte, {9, 9, 9, 8, 8, 8});
+    f.add_mesh({{"POSITION", a}});
+    Imported r = import(f.write_gltf(dir, "sparse_range"));
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    EXPECT_TRUE(r.scene->meshes[0].primitives.empty());
+    EXPECT_WARNING(r.diag, "sparse_range.gltf: meshes[0].primitives[0].attributes.POSITION: ",
+                   "accessor 0 sparse index 3 is not below count 3", "; primitive skipped");
+}
+
+TEST(ImportBounds, SparseIndicesNotIncreasing) {
+    // glTF 2.0, 5.3.1: sparse indices strictly increase (so repeats are errors too).
+    const fs::path dir = test_dir();
+    for (const std::vector<uint32_t>& order : {std::vector<uint32_t>{2, 1},
+                                               std::vector<uint32_t>{1, 1}}) {
+        GltfFixture f;
+        const int a = add_triangle_positions(f);
+        add_sparse(f, a, order, kGlUnsignedShort, {9, 9, 9, 8, 8, 8});
+        f.add_mesh({{"POSITION", a}});
+        Imported r = import(f.write_gltf(dir, "sparse_order"));
+        ASSERT_TRUE(r.scene) << r.scene.error().message;
+        EXPECT_TRUE(r.scene->meshes[0].primitives.empty());
+        EXPECT_WARNING(r.diag, "sparse_order.gltf: meshes[0].primitives[0].attributes.POSITION: ",
+                       "accessor 0 sparse indices do not strictly increase", "; primitive skipped");
+    }
+}
+
+TEST(ImportBounds, SparseCountAndViewsChecked) {
+    const fs::path dir = test_dir();
+    GltfFixture f;
+    const int a = add_triangle_positions(f);
+    // Four substitutions into a three-element accessor.
+    add_sparse(f, a, {0, 1, 2, 3}, kGlUnsignedByte, std::vector<float>(12, 1.0f));
+    f.add_mesh({{"POSITION", a}});
+    // Values view too short for the sparse count: two indices, one value.
+    const int b = add_triangle_positions(f);
+    add_sparse(f, b, {0, 1}, kGlUnsignedByte, {5, 5, 5});
+    f.doc["meshes"][0]["primitives"].push_back({{"attributes", {{"POSITION", b}}}});
+    // Signed sparse indices.
+    const int c = add_triangle_positions(f);
+    add_sparse(f, c, {0}, kGlUnsignedByte, {5, 5, 5});
+    f.doc["accessors"][size_t(c)]["sparse"]["indices"]["componentType"] = kGlByte;
+    f.doc["meshes"][0]["primitives"].push_back({{"attributes", {{"POSITION", c}}}});
+    Imported r = import(f.write_gltf(dir, "sparse_checks"));
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    EXPECT_TRUE(r.scene->meshes[0].primitives.empty());
+    EXPECT_WARNING(r.diag, "sparse_checks.gltf: meshes[0].primitives[0].attributes.POSITION: ",
+                   "sparse count 4 exceeds count 3", "; primitive skipped");
+    EXPECT_WARNING(r.diag, "sparse_checks.gltf: meshes[0].primitives[1].attributes.POSITION: ",
+                   "sparse.values reads past the end of bufferView", "; primitive skipped");
+    EXPECT_WARNING(r.diag, "sparse_checks.gltf: meshes[0].primitives[2].attributes.POSITION: ",
+                   "sparse.indices componentType must be an unsigned integer",
+                   "; primitive skipped");
+}
+
+TEST(ImportBounds, AttributeCountDiffersFromPosition) {
+    const fs::path dir = test_dir();
+    GltfFixture f;
+    const int a = add_triangle_positions(f);
+    const int n = f.add_accessor(f.add_view_of(std::vector<float>{0, 0, 1, 0, 0, 1}), kGlFloat, 2,
+                                 "VEC3");
+    f.add_mesh({{"POSITION", a}, {"NORMAL", n}});
+    Imported r = import(f.write_gltf(dir, "count_mismatch"));
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    EXPECT_TRUE(only_primitive(*r.scene).normals.empty());
+    EXPECT_WARNING(r.diag, "count_mismatch.gltf: meshes[0].primitives[0].attributes.NORMAL: ",
+                   "has 2 elements but POSITION has 3", "; attribute ignored");
+}
+
+// ---------------------------------------------------------------------------------------
+// URIs (glTF 2.0, 2.8 "URIs"): relative paths inside the asset's folder or data: URIs.
+
+// Writes the fixture as <dir>/asset/<name>.gltf whose buffer uri is `uri` (verbatim).
+std::string write_with_uri(const GltfFixture& f, const fs::path& dir, const std::string& uri) {
+    const fs::path asset_dir = dir / "asset";
+    fs::create_directories(asset_dir);
+    const fs::path path = asset_dir / "t.gltf";
+    testing::write_file(path, f.with_buffer(&uri).dump(1));
+    return path.string();
+}
+
+GltfFixture triangle_fixture() {
+    GltfFixture f;
+    f.add_mesh({{"POSITION", add_triangle_positions(f)}});
+    return f;
+}
+
+TEST(ImportUris, MissingBufferFile) {
+    const fs::path dir = test_dir();
+    GltfFixture f = triangle_fixture();
+    Imported r = import(write_with_uri(f, dir, "missing.bin"));
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    EXPECT_TRUE(r.scene->meshes[0].primitives.empty());
+    EXPECT_WARNING(r.diag, "t.gltf: buffers[0].uri: file 'missing.bin' not found",
+                   "; data using it is skipped");
+    EXPECT_WARNING(r.diag, "t.gltf: meshes[0].primitives[0].attributes.POSITION: ",
+                   "unusable buffer 0", "; primitive skipped");
+}
+
+TEST(ImportUris, DotDotEscapeIsRefused) {
+    const fs::path dir = test_dir();
+    GltfFixture f = triangle_fixture();
+    // The target exists (so the refusal is about containment, not a missing file).
+    testing::write_file(dir / "outside.bin", f.bin);
+    for (const std::string uri : {"../outside.bin", "sub/../../outside.bin", "..%2Foutside.bin"}) {
+        SCOPED_TRACE(uri);
+        fs::create_directories(dir / "asset" / "sub");
+        Imported r = import(write_with_uri(f, dir, uri));
+        ASSERT_TRUE(r.scene) << r.scene.error().message;
+        EXPECT_TRUE(r.scene->meshes[0].primitives.empty());
+        EXPECT_WARNING(r.diag, "t.gltf: buffers[0].uri: uri '" + uri +
+                                   "' resolves outside the asset's folder; refused",
+                       "; data using it is skipped");
+    }
+}
+
+TEST(ImportUris, DotDotThatStaysInsideIsAllowed) {
+    const fs::path dir = test_dir();
+    GltfFixture f = triangle_fixture();
+    testing::write_file(dir / "asset" / "inside.bin", f.bin);
+    fs::create_directories(dir / "asset" / "sub");
+    Imported r = import(write_with_uri(f, dir, "sub/../inside.bin"));
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    EXPECT_TRUE(r.diag.empty()) << all_warnings(r.diag);
+    EXPECT_EQ(only_primitive(*r.scene).positions.size(), 3u);
+}
+
+TEST(ImportUris, AbsolutePathIsRefused) {
+    const fs::path dir = test_dir();
+    GltfFixture f = triangle_fixture();
+    // Even an absolute path that names a file inside the asset's folder is refused.
+    const fs::path inside = fs::absolute(dir / "asset" / "inside.bin");
+    testing::write_file(inside, f.bin);
+    const std::string encoded = "%2F" + inside.string().substr(1);
+    for (const std::string& uri : {inside.string(), encoded}) {
+        SCOPED_TRACE(uri);
+        Imported r = import(write_with_uri(f, dir, uri));
+        ASSERT_TRUE(r.scene) << r.scene.error().message;
+        EXPECT_TRUE(r.scene->meshes[0].primitives.empty());
+        EXPECT_WARNING(r.diag, "t.gltf: buffers[0].uri: uri '" + uri + "' is an absolute path",
+                       "; data using it is skipped");
+    }
+}
+
+TEST(ImportUris, SymlinkEscapingTheFolderIsRefused) {
+    const fs::path dir = test_dir();
+    GltfFixture f = triangle_fixture();
+    testing::write_file(dir / "outside.bin", f.bin);
+    testing::write_file(dir / "asset" / "inside.bin", f.bin);
+    std::error_code ec;
+    fs::create_symlink(fs::absolute(dir / "outside.bin"), dir / "asset" / "escape.bin", ec);
+    if (ec) GTEST_SKIP() << "cannot create symlinks here: " << ec.message();
+    fs::create_symlink("inside.bin", dir / "asset" / "alias.bin");
+    {
+        Imported r = import(write_with_uri(f, dir, "escape.bin"));
+        ASSERT_TRUE(r.scene) << r.scene.error().message;
+        EXPECT_TRUE(r.scene->meshes[0].primitives.empty());
+        EXPECT_WARNING(r.diag, "t.gltf: buffers[0].uri: uri 'escape.bin' resolves outside the "
+                               "asset's folder; refused");
+    }
+    {
+        // A symlink whose target stays inside the folder is fine.
+        Imported r = import(write_with_uri(f, dir, "alias.bin"));
+        ASSERT_TRUE(r.scene) << r.scene.error().message;
+        EXPECT_TRUE(r.diag.empty()) << all_warnings(r.diag);
+    }
+}
+
+TEST(ImportUris, SchemesOtherThanDataAreRefused) {
+    const fs::path dir = test_dir();
+    GltfFixture f = triangle_fixture();
+    testing::write_file(dir / "asset" / "t.bin", f.bin);
+    const std::string file_uri = "file://" + fs::absolute(dir / "asset" / "t.bin").string();
+    for (const std::string& uri : {file_uri, std::string("file:t.bin"),
+                                   std::string("http://example.com/t.bin"),
+                                   std::string("https://example.com/t.bin")}) {
+        SCOPED_TRACE(uri);
+        Imported r = import(write_with_uri(f, dir, uri));
+        ASSERT_TRUE(r.scene) << r.scene.error().message;
+        EXPECT_TRUE(r.scene->meshes[0].primitives.empty());
+        EXPECT_WARNING(r.diag, "t.gltf: buffers[0].uri: uri '" + uri + "' has a scheme",
+                       "; data using it is skipped");
+    }
+}
+
+TEST(ImportUris, DirectoryAndDeviceAreRefused) {
+    const fs::path dir = test_dir();
+    GltfFixture f = triangle_fixture();
+    fs::create_directories(dir / "asset" / "folder.bin");
+    Imported r = import(write_with_uri(f, dir, "folder.bin"));
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    EXPECT_WARNING(r.diag, "t.gltf: buffers[0].uri: file 'folder.bin' is a directory",
+                   "; data using it is skipped");
+}
+
+TEST(ImportUris, BadBase64InDataUri) {
+    const fs::path dir = test_dir();
+    GltfFixture f = triangle_fixture();
+    const std::string good = testing::base64_encode(f.bin);
+    std::string star = good;
+    star[5] = '*';
+    struct Case {
+        std::string uri, problem;
+    };
+    for (const Case& c : {Case{"data:application/octet-stream;base64," + star,
+                               "data: URI: invalid base64 character at offset 5"},
+                          Case{"data:application/octet-stream;base64," + good.substr(1),
+                               "is not a multiple of 4"},
+                          Case{"data:application/octet-stream;base64,AAAAAA=A",
+                               "base64 data continues after '=' padding"},
+                          Case{"data:application/octet-stream," + good,
+                               "data: URI is not base64-encoded"},
+                          Case{"data:application/octet-stream;base64", "malformed data: URI"}}) {
+        SCOPED_TRACE(c.problem);
+        Imported r = import(write_with_uri(f, dir, c.uri));
+        ASSERT_TRUE(r.scene) << r.scene.error().message;
+        EXPECT_TRUE(r.scene->meshes[0].primitives.empty());
+        EXPECT_WARNING(r.diag, "t.gltf: buffers[0].uri: ", c.problem, "; data using it is skipped");
+    }
+}
+
+TEST(ImportUris, PercentEncodedSpacesAndUnicodeNames) {
+    const fs::path dir = test_dir();
+    GltfFixture f = triangle_fixture();
+    struct Case {
+        std::string file, uri;
+    };
+    // "é" is U+00E9 = C3 A9 in UTF-8; "日本" is E6 97 A5 E6 9C AC.
+    for (const Case& c : {Case{"my buffer.bin", "my%20buffer.bin"},
+                          Case{"sub dir/données 日本.bin",
+                               "sub%20dir/donn%C3%A9es%20%E6%97%A5%E6%9C%AC.bin"},
+                          Case{"données 日本.bin", "données%20日本.bin"},  // raw UTF-8 in the uri
+                          Case{"100%.bin", "100%25.bin"}}) {
+        SCOPED_TRACE(c.uri);
+        testing::write_file(dir / "asset" / fs::u8path(c.file), f.bin);
+        Imported r = import(write_with_uri(f, dir, c.uri));
+        ASSERT_TRUE(r.scene) << r.scene.error().message;
+        EXPECT_TRUE(r.diag.empty()) << all_warnings(r.diag);
+        EXPECT_EQ(only_primitive(*r.scene).positions.size(), 3u);
+    }
+}
+
+TEST(ImportUris, UnicodeAssetFileName) {
+    const fs::path dir = test_dir();
+    GltfFixture f = triangle_fixture();
+    const std::string path = f.write_gltf(dir / fs::u8path("模型 ü"), "ñandú 模型",
+                                          "ñandú 模型.bin", "%C3%B1and%C3%BA%20模型.bin");
+    Imported r = import(path);
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    EXPECT_TRUE(r.diag.empty()) << all_warnings(r.diag);
+    EXPECT_EQ(only_primitive(*r.scene).positions.size(), 3u);
+    // Messages name the asset by its (Unicode) file name.
+    GltfFixture g = triangle_fixture();
+    g.doc["meshes"][0]["primitives"][0]["mode"] = 1;
+    Imported r2 = import(g.write_glb(dir / fs::u8path("模型 ü"), "线 ü"));
+    EXPECT_WARNING(r2.diag, "线 ü.glb: meshes[0].primitives[0].mode: LINES");
+}
+
+TEST(ImportUris, MalformedPercentEscapes) {
+    const fs::path dir = test_dir();
+    GltfFixture f = triangle_fixture();
+    for (const std::string uri : {"bad%zz.bin", "bad%2.bin", "nul%00.bin"}) {
+        SCOPED_TRACE(uri);
+        Imported r = import(write_with_uri(f, dir, uri));
+        ASSERT_TRUE(r.scene) << r.scene.error().message;
+        EXPECT_TRUE(r.scene->meshes[0].primitives.empty());
+        EXPECT_WARNING(r.diag, "t.gltf: buffers[0].uri: uri '" + uri + "': ",
+                       "; data using it is skipped");
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// GLB container (glTF 2.0, 4.4): each malformation is an error naming the problem.
+
+void put_u32(std::vector<uint8_t>& b, size_t at, uint32_t v) {
+    for (int k = 0; k < 4; ++k) b[at + size_t(k)] = static_cast<uint8_t>(v >> (8 * k));
+}
+uint32_t get_u32(const std::vector<uint8_t>& b, size_t at) {
+    return uint32_t(b[at]) | uint32_t(b[at + 1]) << 8 | uint32_t(b[at + 2]) << 16 |
+           uint32_t(b[at + 3]) << 24;
+}
+
+std::string import_error(const fs::path& path) {
+    Imported r = import(path.string());
+    if (r.scene) return "(loaded)";
+    return r.scene.error().message;
+}
+
+#define EXPECT_CONTAINS(text, piece) \
+    EXPECT_NE(std::string(text).find(piece), std::string::npos) << "text: " << (text)
+
+TEST(ImportGlb, MalformedContainers) {
+    const fs::path dir = test_dir();
+    const std::vector<uint8_t> good = triangle_fixture().glb_bytes();
+    const size_t json_len = get_u32(good, 12);
+    const size_t bin_header = 20 + json_len;
+    auto variant = [&](const std::string& name, std::vector<uint8_t> bytes) {
+        const fs::path p = dir / (name + ".glb");
+        testing::write_file(p, bytes);
+        return import_error(p);
+    };
+    EXPECT_EQ(variant("good", good), "(loaded)");
+    {
+        std::vector<uint8_t> b = good;
+        b[0] = 'x';
+        EXPECT_CONTAINS(variant("wrong_magic", b), "wrong_magic.glb: not a GLB file (wrong magic)");
+        // JSON text under a .glb name is still read as JSON.
+        GltfFixture f = triangle_fixture();
+        const std::string uri = "data:application/octet-stream;base64," + testing::base64_encode(f.bin);
+        const std::string text = f.with_buffer(&uri).dump();
+        EXPECT_EQ(variant("json_named_glb", std::vector<uint8_t>(text.begin(), text.end())),
+                  "(loaded)");
+    }
+    {
+        std::vector<uint8_t> b = good;
+        put_u32(b, 4, 1);
+        EXPECT_CONTAINS(variant("version1", b), "version1.glb: GLB version 1 is not supported");
+    }
+    {
+        std::vector<uint8_t> b = good;
+        put_u32(b, 8, uint32_t(good.size() + 100));
+        EXPECT_CONTAINS(variant("length_long", b), "length_long.glb: GLB file is truncated: header says");
+    }
+    {
+        std::vector<uint8_t> b(good.begin(), good.begin() + long(good.size() - 10));
+        EXPECT_CONTAINS(variant("truncated", b), "truncated.glb: GLB file is truncated");
+    }
+    {
+        std::vector<uint8_t> b(good.begin(), good.begin() + 7);
+        EXPECT_CONTAINS(variant("tiny", b), "tiny.glb: ");
+    }
+    {
+        // Header length consistent with the file, but the JSON chunk claims more.
+        std::vector<uint8_t> b = good;
+        put_u32(b, 12, uint32_t(good.size()));
+        EXPECT_CONTAINS(variant("chunk_long", b), "chunk_long.glb: GLB chunk 0 length");
+        EXPECT_CONTAINS(variant("chunk_long", b), "runs past the end of the file");
+    }
+    {
+        // BIN chunk first, then JSON.
+        std::vector<uint8_t> b(good.begin(), good.begin() + 12);
+        b.insert(b.end(), good.begin() + long(bin_header), good.end());
+        b.insert(b.end(), good.begin() + 12, good.begin() + long(bin_header));
+        ASSERT_EQ(b.size(), good.size());
+        EXPECT_CONTAINS(variant("bin_first", b), "bin_first.glb: GLB first chunk is not JSON");
+    }
+    {
+        // Header only: no chunk at all.
+        std::vector<uint8_t> b(good.begin(), good.begin() + 12);
+        put_u32(b, 8, 12);
+        EXPECT_CONTAINS(variant("no_chunks", b), "no_chunks.glb: GLB has no JSON chunk");
+    }
+    {
+        // Chunk header cut in the middle.
+        std::vector<uint8_t> b(good.begin(), good.begin() + 16);
+        put_u32(b, 8, 16);
+        EXPECT_CONTAINS(variant("half_chunk", b), "half_chunk.glb: GLB chunk 0 header is truncated");
+    }
+    {
+        // Invalid JSON inside a valid container.
+        std::vector<uint8_t> b = good;
+        b[20] = '#';
+        EXPECT_CONTAINS(variant("bad_json", b), "bad_json.glb: not valid glTF JSON");
+    }
+}
+
+TEST(ImportGlb, TrailingBytesWarnAndBinShorterThanBuffer) {
+    const fs::path dir = test_dir();
+    GltfFixture f = triangle_fixture();
+    std::vector<uint8_t> b = f.glb_bytes();
+    b.insert(b.end(), 8, 0);  // the header length no longer covers the file
+    testing::write_file(dir / "trailing.glb", b);
+    Imported r = import((dir / "trailing.glb").string());
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    EXPECT_WARNING(r.diag, "trailing.glb: GLB header length ", "trailing bytes ignored");
+
+    f.doc["buffers"] = {{{"byteLength", f.bin.size() + 8}}};
+    Imported r2 = import(f.write_glb(dir, "bin_short"));
+    ASSERT_TRUE(r2.scene) << r2.scene.error().message;
+    EXPECT_WARNING(r2.diag, "bin_short.glb: buffers[0]: byteLength 44 exceeds the BIN chunk (36 bytes)",
+                   "; data using it is skipped");
+}
+
+// ---------------------------------------------------------------------------------------
+// JSON and extension policy
+
+TEST(ImportJson, NestingDeeperThanTheLimitIsAnError) {
+    const fs::path dir = test_dir();
+    GltfFixture f = triangle_fixture();
+    json deep = 1;
+    for (int k = 0; k < 100; ++k) deep = json::array({deep});
+    f.doc["extras"] = deep;
+    EXPECT_CONTAINS(import_error(f.write_gltf(dir, "deep")),
+                    "deep.gltf: JSON nesting is deeper than the limit of 64; the asset cannot be "
+                    "loaded");
+    // The limit is an option; a shallow asset passes a small one.
+    ImportOptions tight;
+    tight.limits.max_json_depth = 8;
+    GltfFixture g = triangle_fixture();
+    Imported ok = import(g.write_gltf(dir, "shallow"), tight);
+    EXPECT_TRUE(ok.scene) << ok.scene.error().message;
+    json six = 1;
+    for (int k = 0; k < 8; ++k) six = json::array({six});
+    g.doc["extras"] = six;  // top object + extras arrays = 9 levels
+    Imported bad = import(g.write_gltf(dir, "nine"), tight);
+    ASSERT_FALSE(bad.scene);
+    EXPECT_CONTAINS(bad.scene.error().message, "deeper than the limit of 8");
+}
+
+TEST(ImportJson, NotGltf) {
+    const fs::path dir = test_dir();
+    testing::write_file(dir / "text.gltf", std::string("hello, world\n"));
+    EXPECT_CONTAINS(import_error(dir / "text.gltf"), "text.gltf: not valid glTF JSON");
+    testing::write_file(dir / "array.gltf", std::string("[1, 2]"));
+    EXPECT_CONTAINS(import_error(dir / "array.gltf"), "array.gltf: JSON top level is not an object");
+    testing::write_file(dir / "noasset.gltf", std::string("{\"meshes\": []}"));
+    EXPECT_CONTAINS(import_error(dir / "noasset.gltf"), "noasset.gltf: asset: missing");
+    testing::write_file(dir / "v1.gltf", std::string("{\"asset\": {\"version\": \"1.0\"}}"));
+    EXPECT_CONTAINS(import_error(dir / "v1.gltf"), "v1.gltf: asset.version: is '1.0'");
+    testing::write_file(dir / "empty.gltf", std::string());
+    EXPECT_CONTAINS(import_error(dir / "empty.gltf"), "empty.gltf: file is empty");
+    EXPECT_CONTAINS(import_error(dir / "absent.gltf"), "absent.gltf: cannot open");
+    EXPECT_CONTAINS(import_error(dir), "is a directory");
+}
+
+TEST(ImportExtensions, UnsupportedRequiredIsAnError) {
+    const fs::path dir = test_dir();
+    GltfFixture f = triangle_fixture();
+    f.doc["extensionsUsed"] = {"EXT_glint_unknown_b", "KHR_mesh_quantization", "EXT_glint_unknown_a",
+                               "KHR_texture_basisu"};
+    f.doc["extensionsRequired"] = {"EXT_glint_unknown_b", "EXT_glint_unknown_a",
+                                   "KHR_mesh_quantization"};
+    const std::string e = import_error(f.write_gltf(dir, "required"));
+    EXPECT_CONTAINS(e, "required.gltf: extensionsRequired: requires unsupported extension(s) "
+                       "EXT_glint_unknown_a, EXT_glint_unknown_b; the asset cannot be loaded");
+    EXPECT_EQ(e.find("KHR_mesh_quantization"), std::string::npos) << e;
+    // KHR_texture_basisu cannot be decoded: requiring it is an error as well.
+    f.doc["extensionsRequired"] = {"KHR_texture_basisu"};
+    EXPECT_CONTAINS(import_error(f.write_gltf(dir, "basisu")),
+                    "requires unsupported extension(s) KHR_texture_basisu");
+    // Supported required extensions load.
+    f.doc["extensionsUsed"] = {"KHR_mesh_quantization", "KHR_texture_transform"};
+    f.doc["extensionsRequired"] = {"KHR_mesh_quantization", "KHR_texture_transform"};
+    Imported r = import(f.write_gltf(dir, "supported"));
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    EXPECT_TRUE(r.diag.empty()) << all_warnings(r.diag);
+}
+
+TEST(ImportExtensions, UnsupportedUsedGivesOneWarningListingAll) {
+    const fs::path dir = test_dir();
+    GltfFixture f = triangle_fixture();
+    f.doc["extensionsUsed"] = {"EXT_glint_unknown_b", "KHR_materials_unlit", "EXT_glint_unknown_a",
+                               "KHR_materials_sheen"};
+    Imported r = import(f.write_gltf(dir, "used"));
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    ASSERT_EQ(r.diag.warnings.size(), 1u) << all_warnings(r.diag);
+    const std::string& w = r.diag.warnings[0];
+    EXPECT_CONTAINS(w, "used.gltf: extensionsUsed: ");
+    for (const char* name : {"EXT_glint_unknown_a", "EXT_glint_unknown_b", "KHR_materials_sheen"})
+        EXPECT_CONTAINS(w, name);
+    EXPECT_EQ(w.find("KHR_materials_unlit"), std::string::npos) << w;
+    ASSERT_EQ(r.scene->extensions.size(), 4u);
+    for (const ExtensionUse& e : r.scene->extensions)
+        EXPECT_EQ(e.supported, e.name == "KHR_materials_unlit") << e.name;
+}
+
+}  // namespace
+}  // namespace glint
