@@ -1,0 +1,554 @@
+// Render tests with answers known in closed form or by symmetry: the white furnace,
+// NEE+MIS against BSDF-only sampling, determinism across thread counts and seeds, alpha
+// MASK/BLEND coverage and shadows, and the documented equirectangular mapping. Every
+// tolerance is derived from the film's own per-pixel variance (variance.Y, samples.N).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <vector>
+
+#include "glint/pose.h"
+#include "glint/render.h"
+#include "material/bsdf.h"
+#include "render/test_scenes.h"
+
+namespace glint {
+namespace {
+
+using test::make_material;
+using test::make_quad;
+using test::make_uv_sphere;
+using test::SceneBuilder;
+
+// Rec. 709 luminance, the quantity whose per-sample variance the film records.
+double luminance(double r, double g, double b) {
+    return 0.2126 * r + 0.7152 * g + 0.0722 * b;
+}
+
+// The film's channels of one pixel, looked up by name.
+struct Channels {
+    int r, g, b, a, nx, ny, nz, var, n;
+    explicit Channels(const FloatImage& im)
+        : r(im.find_channel("R")), g(im.find_channel("G")), b(im.find_channel("B")),
+          a(im.find_channel("A")), nx(im.find_channel("normal.X")),
+          ny(im.find_channel("normal.Y")), nz(im.find_channel("normal.Z")),
+          var(im.find_channel("variance.Y")), n(im.find_channel("samples.N")) {}
+    bool complete() const {
+        return r >= 0 && g >= 0 && b >= 0 && a >= 0 && nx >= 0 && ny >= 0 && nz >= 0 &&
+               var >= 0 && n >= 0;
+    }
+};
+
+RenderResult render_or_die(const Scene& scene, const RenderSettings& settings) {
+    Diagnostics diagnostics;
+    PoseOptions pose_options;
+    pose_options.animation = kRestPose;
+    const Pose pose = evaluate_pose(scene, pose_options, diagnostics);
+    Result<RenderResult> r = render_frame(scene, pose, settings, diagnostics);
+    if (!r) {
+        ADD_FAILURE() << "render_frame failed: " << r.error().message;
+        return {};
+    }
+    EXPECT_EQ(r->stats.dropped_samples, 0u);
+    return std::move(*r);
+}
+
+RenderSettings look_at(int size, uint32_t spp, const vec3& from, const vec3& to, float fov_deg,
+                       const vec3& up = vec3(0.0f, 1.0f, 0.0f)) {
+    RenderSettings s;
+    s.width = size;
+    s.height = size;
+    s.spp = spp;
+    s.seed = 7;
+    s.threads = 2;
+    s.camera.mode = CameraMode::LookAt;
+    s.camera.position = from;
+    s.camera.target = to;
+    s.camera.up = up;
+    s.camera.yfov_deg = fov_deg;
+    return s;
+}
+
+// A mean over a set of pixels and its standard error. Pixels are independent estimates
+// (seeded per pixel), so the variance of the mean is sum(var_i / n_i) / K^2.
+struct Estimate {
+    double mean = 0.0;
+    double stderr_ = 0.0;
+    size_t pixels = 0;
+};
+
+template <typename Select, typename Value>
+Estimate region_mean(const FloatImage& im, Select select, Value value) {
+    const Channels c(im);
+    double sum = 0.0, var_sum = 0.0;
+    size_t k = 0;
+    for (int y = 0; y < im.height; ++y)
+        for (int x = 0; x < im.width; ++x) {
+            if (!select(x, y)) continue;
+            sum += value(x, y);
+            var_sum += static_cast<double>(im.at(x, y, c.var)) / im.at(x, y, c.n);
+            ++k;
+        }
+    Estimate e;
+    e.pixels = k;
+    if (k == 0) return e;
+    e.mean = sum / static_cast<double>(k);
+    e.stderr_ = std::sqrt(var_sum) / static_cast<double>(k);
+    return e;
+}
+
+double pixel_luminance(const FloatImage& im, const Channels& c, int x, int y) {
+    return luminance(im.at(x, y, c.r), im.at(x, y, c.g), im.at(x, y, c.b));
+}
+
+// ---------------------------------------------------------------------------------------
+// White furnace
+
+// Directional albedo E(mu) = integral of f(wo, wi) cos(theta_i) over the hemisphere, by a
+// midpoint rule in (theta_i, phi_i), for wo at cos(theta_o) = mu. This is what a convex
+// object under a uniform unit environment must show: every reflected ray escapes (a
+// convex surface cannot see itself), so one bounce carries all of it. eval_bsdf itself is
+// checked against an independent transcription of glTF 2.0 Appendix B in bsdf_test; here
+// it only supplies the target for the integrator, environment sampling and MIS.
+double directional_albedo(const MetalRoughBsdf& b, double mu) {
+    const double sin_o = std::sqrt(std::max(0.0, 1.0 - mu * mu));
+    const vec3 wo(static_cast<float>(sin_o), 0.0f, static_cast<float>(mu));
+    // 400 x 400 cells: the narrowest lobe used (roughness 0.5, GGX alpha 0.25) spans tens
+    // of cells, so the midpoint rule is accurate to well below 1e-4 (doubling the grid
+    // changes the result by less than that).
+    constexpr int kTheta = 400, kPhi = 400;
+    const double dt = 0.5 * kPi / kTheta, dp = 2.0 * kPi / kPhi;
+    double sum = 0.0;
+    for (int i = 0; i < kTheta; ++i) {
+        const double t = (i + 0.5) * dt;
+        for (int j = 0; j < kPhi; ++j) {
+            const double p = (j + 0.5) * dp;
+            const vec3 wi(static_cast<float>(std::sin(t) * std::cos(p)),
+                          static_cast<float>(std::sin(t) * std::sin(p)),
+                          static_cast<float>(std::cos(t)));
+            sum += static_cast<double>(eval_bsdf(b, wo, wi).x) * std::cos(t) * std::sin(t);
+        }
+    }
+    return sum * dt * dp;
+}
+
+struct FurnaceResult {
+    Estimate excess;    // mean of (pixel luminance - E(mu)) over the tested pixels
+    Estimate value;     // mean pixel luminance over the same pixels
+    double e_min = 0.0, e_max = 0.0;  // range of E(mu) over those pixels
+    size_t pixels_over = 0;           // pixels above 1 by more than 4 of their sigma
+};
+
+// A unit sphere seen from (0, 0, 4) under a uniform white environment. Tested pixels:
+// fully covered (A = 1, no silhouette) and with the view within `max_view_deg` of the
+// normal. The view angle comes from the first-hit normal AOV: on a unit sphere at the
+// origin the hit point is the normal.
+FurnaceResult run_furnace(float metallic, float roughness, float max_view_deg) {
+    SceneBuilder b;
+    // 128 x 64 segments: faces span 2.8 degrees, so shading and geometric normals differ
+    // by at most ~2 degrees (0.035 rad) at face corners.
+    b.add_mesh(make_uv_sphere(1.0f, 128, 64,
+                              b.add_material(make_material(vec4(1.0f), metallic, roughness))));
+    const vec3 eye(0.0f, 0.0f, 4.0f);
+    RenderSettings s = look_at(64, 64, eye, vec3(0.0f), 32.0f);
+    s.environment.mode = EnvironmentMode::Uniform;
+    s.environment.color = vec3(1.0f);
+    s.max_bounces = 64;  // Russian roulette stays on (after 3 bounces)
+    const RenderResult r = render_or_die(b.scene, s);
+    FurnaceResult out;
+    const FloatImage& im = r.image;
+    const Channels c(im);
+    if (im.empty() || !c.complete()) {
+        ADD_FAILURE() << "film channels missing";
+        return out;
+    }
+
+    // E(mu) on a table over [cos(max_view), 1], linearly interpolated (E is smooth in mu;
+    // 65 nodes keep the interpolation error below 1e-5).
+    const MetalRoughBsdf bsdf = make_metal_rough_bsdf(vec3(1.0f), metallic, roughness);
+    const double mu0 = std::cos(max_view_deg * kPi / 180.0);
+    constexpr int kNodes = 65;
+    std::vector<double> table(kNodes);
+    for (int i = 0; i < kNodes; ++i)
+        table[static_cast<size_t>(i)] = directional_albedo(bsdf, mu0 + (1.0 - mu0) * i / (kNodes - 1));
+    auto albedo_at = [&](double mu) {
+        const double f = std::clamp((mu - mu0) / (1.0 - mu0), 0.0, 1.0) * (kNodes - 1);
+        const int i = std::min(kNodes - 2, static_cast<int>(f));
+        const double t = f - i;
+        return (1.0 - t) * table[static_cast<size_t>(i)] + t * table[static_cast<size_t>(i) + 1];
+    };
+    auto view_cos = [&](int x, int y) {
+        const vec3 n = glm::normalize(vec3(im.at(x, y, c.nx), im.at(x, y, c.ny), im.at(x, y, c.nz)));
+        return static_cast<double>(glm::dot(n, glm::normalize(eye - n)));
+    };
+    auto selected = [&](int x, int y) { return im.at(x, y, c.a) == 1.0f && view_cos(x, y) >= mu0; };
+
+    out.value = region_mean(im, selected, [&](int x, int y) { return pixel_luminance(im, c, x, y); });
+    out.excess = region_mean(im, selected, [&](int x, int y) {
+        return pixel_luminance(im, c, x, y) - albedo_at(view_cos(x, y));
+    });
+    out.e_min = *std::min_element(table.begin(), table.end());
+    out.e_max = *std::max_element(table.begin(), table.end());
+    for (int y = 0; y < im.height; ++y)
+        for (int x = 0; x < im.width; ++x) {
+            if (im.at(x, y, c.a) != 1.0f) continue;
+            const double sigma = std::sqrt(static_cast<double>(im.at(x, y, c.var)) / im.at(x, y, c.n));
+            if (pixel_luminance(im, c, x, y) > 1.0 + 4.0 * sigma + 1e-3) ++out.pixels_over;
+        }
+    // White in, white out: the channels agree (up to float summation order).
+    for (int y = 0; y < im.height; ++y)
+        for (int x = 0; x < im.width; ++x) {
+            EXPECT_NEAR(im.at(x, y, c.r), im.at(x, y, c.g), 1e-5f) << x << "," << y;
+            EXPECT_NEAR(im.at(x, y, c.r), im.at(x, y, c.b), 1e-5f) << x << "," << y;
+        }
+    std::printf("furnace metallic %.1f roughness %.2f: %zu pixels, mean %.5f +- %.5f, "
+                "E in [%.5f, %.5f], mean - E = %.5f +- %.5f, pixels over 1: %zu\n",
+                metallic, roughness, out.value.pixels, out.value.mean, out.value.stderr_,
+                out.e_min, out.e_max, out.excess.mean, out.excess.stderr_, out.pixels_over);
+    return out;
+}
+
+// Systematic allowance for the furnace, beyond the statistical 4 sigma:
+//  - smooth normals on a tessellated sphere: directions inside the shading hemisphere
+//    but below the face are dropped (no light leaks); for a tilt theta that loses a
+//    cosine-weighted share of theta^2 / 4, i.e. 3e-4 at the 0.035 rad corner tilt;
+//  - E(mu) is evaluated at the pixel-centre view angle while pixels average over their
+//    footprint (second order in the ~1 degree pixel size: < 1e-5).
+// 1e-3 covers both with a factor of ~3.
+constexpr double kFurnaceBias = 1e-3;
+
+TEST(WhiteFurnace, RoughWhiteDielectricMatchesAppendixBAlbedo) {
+    // glTF 2.0 has no pure Lambertian: metallic 0, roughness 1, base colour 1 is the
+    // closest, a Lambert base under a 4% (f0 = 0.04) Fresnel-weighted GGX layer (Appendix
+    // B, fresnel_mix). Its albedo E(mu) is not exactly 1: expected value = E(mu) from the
+    // quadrature (0.98-1.0 over the tested views), within 4 sigma + kFurnaceBias; and the
+    // sphere converges to the environment value 1 within the model's own deficit 1 - E.
+    const FurnaceResult f = run_furnace(0.0f, 1.0f, 60.0f);
+    ASSERT_GT(f.value.pixels, 500u);
+    EXPECT_LT(std::fabs(f.excess.mean), 4.0 * f.excess.stderr_ + kFurnaceBias);
+    EXPECT_LE(f.value.mean, 1.0 + 4.0 * f.value.stderr_ + kFurnaceBias);
+    EXPECT_GE(f.value.mean, f.e_min - 4.0 * f.value.stderr_ - kFurnaceBias);
+    EXPECT_GT(f.e_min, 0.95);  // the model's deficit is a few percent at most here
+}
+
+TEST(WhiteFurnace, SmootherWhiteDielectricAtMostEnvironment) {
+    // Roughness 0.5: the spec's BRDF gains energy toward grazing views of smoother
+    // dielectrics (bsdf.h). Expected value: E(mu) per pixel (0.996-1.011 over views
+    // within 60 degrees); the sphere's mean must match it and stay <= 1 + noise.
+    const FurnaceResult f = run_furnace(0.0f, 0.5f, 60.0f);
+    ASSERT_GT(f.value.pixels, 500u);
+    // The model itself exceeds 1 by up to ~1.1% near 60 degrees (fresnel_mix), so the
+    // per-view albedo is allowed 2%; the sphere's mean over the views stays below 1.
+    EXPECT_LE(f.e_max, 1.02);
+    EXPECT_LT(std::fabs(f.excess.mean), 4.0 * f.excess.stderr_ + kFurnaceBias);
+    EXPECT_LE(f.value.mean, 1.0 + 4.0 * f.value.stderr_ + kFurnaceBias);
+    EXPECT_GT(f.value.mean, 0.9);
+}
+
+TEST(WhiteFurnace, WhiteMetalNeverExceedsEnvironment) {
+    // A white metal reflects at most what it receives (single-scattering GGX only loses
+    // energy). Every fully covered pixel, silhouettes included, stays below 1 + 4 sigma;
+    // a Gaussian exceeds 4 sigma with probability 3e-5, so with ~1500 pixels even one
+    // such pixel would be a 20x surprise: we allow 2 for heavier-than-Gaussian tails.
+    for (float roughness : {0.2f, 0.6f, 1.0f}) {
+        const FurnaceResult f = run_furnace(1.0f, roughness, 60.0f);
+        ASSERT_GT(f.value.pixels, 500u);
+        EXPECT_LE(f.value.mean, 1.0 + 4.0 * f.value.stderr_ + kFurnaceBias) << roughness;
+        EXPECT_LE(f.e_max, 1.0 + 1e-4) << roughness;
+        EXPECT_LT(std::fabs(f.excess.mean), 4.0 * f.excess.stderr_ + kFurnaceBias) << roughness;
+        EXPECT_LE(f.pixels_over, 2u) << roughness;
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// NEE + MIS against BSDF sampling only
+
+// An equirectangular sky: a gradient brighter toward +Y plus a broad warm "sun" disc of
+// 20 degrees radius, 20x brighter, so that environment importance sampling matters.
+FloatImage make_sky_map(int w, int h) {
+    FloatImage map(w, h, {"R", "G", "B"});
+    const vec3 sun = glm::normalize(vec3(0.6f, 0.6f, -0.5f));
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            // Inverse of the documented mapping: u = 0.5 + atan2(dx, -dz) / 2pi, v = acos(dy) / pi.
+            const float u = (static_cast<float>(x) + 0.5f) / static_cast<float>(w);
+            const float v = (static_cast<float>(y) + 0.5f) / static_cast<float>(h);
+            const float phi = (u - 0.5f) * 2.0f * kPi, theta = v * kPi;
+            const vec3 d(std::sin(theta) * std::sin(phi), std::cos(theta), -std::sin(theta) * std::cos(phi));
+            vec3 c = vec3(0.15f, 0.2f, 0.3f) * (1.0f + std::max(0.0f, d.y));
+            if (glm::dot(d, sun) > std::cos(20.0f * kPi / 180.0f)) c += vec3(6.0f, 5.0f, 3.5f);
+            for (int ch = 0; ch < 3; ++ch) map.at(x, y, ch) = c[ch];
+        }
+    return map;
+}
+
+// A glossy sphere on a rough floor under an emissive quad (facing down) and the sky.
+Scene make_mis_scene() {
+    SceneBuilder b;
+    b.add_mesh(make_quad(vec3(0.0f), vec3(3, 0, 0), vec3(0, 0, -3),
+                         b.add_material(make_material(vec4(0.8f, 0.8f, 0.8f, 1.0f), 0.0f, 0.8f))));
+    b.add_mesh(make_uv_sphere(0.5f, 64, 32,
+                              b.add_material(make_material(vec4(0.9f, 0.5f, 0.2f, 1.0f), 0.3f, 0.3f))),
+               vec3(0.0f, 0.5f, 0.0f));
+    Material emitter = make_material(vec4(0.0f, 0.0f, 0.0f, 1.0f), 0.0f, 1.0f);
+    emitter.emissive_factor = vec3(1.0f, 0.9f, 0.8f);
+    emitter.emissive_strength = 8.0f;
+    b.add_mesh(make_quad(vec3(-0.8f, 2.0f, 0.5f), vec3(0.5f, 0, 0), vec3(0, 0, 0.5f),
+                         b.add_material(emitter)));
+    return std::move(b.scene);
+}
+
+TEST(Mis, NeeAndBsdfOnlyConvergeToTheSameMean) {
+    const Scene scene = make_mis_scene();
+    const FloatImage sky = make_sky_map(128, 64);
+    RenderSettings s = look_at(48, 512, vec3(0.0f, 2.0f, 4.0f), vec3(0.0f, 0.4f, 0.0f), 45.0f);
+    s.environment.mode = EnvironmentMode::Map;
+    s.environment.map = &sky;
+    s.max_bounces = 8;
+    const RenderResult nee = render_or_die(scene, s);
+    s.next_event_estimation = false;
+    s.seed = 8;  // independent samples, so that the two estimates' errors add in quadrature
+    const RenderResult bsdf = render_or_die(scene, s);
+    ASSERT_FALSE(nee.image.empty());
+    ASSERT_FALSE(bsdf.image.empty());
+    const Channels c(nee.image);
+    ASSERT_TRUE(c.complete());
+
+    // Whole image and 4 x 4 blocks of 12 x 12 pixels (17 tests: 4 sigma keeps the chance
+    // of any false alarm near 1e-3 while a few-percent bias anywhere shows).
+    auto compare = [&](int x0, int y0, int x1, int y1, const char* what) {
+        auto in = [&](int x, int y) { return x >= x0 && x < x1 && y >= y0 && y < y1; };
+        const Estimate a = region_mean(nee.image, in, [&](int x, int y) { return pixel_luminance(nee.image, c, x, y); });
+        const Estimate b = region_mean(bsdf.image, in, [&](int x, int y) { return pixel_luminance(bsdf.image, c, x, y); });
+        const double se = std::hypot(a.stderr_, b.stderr_);
+        EXPECT_LE(std::fabs(a.mean - b.mean), 4.0 * se)
+            << what << " [" << x0 << "," << y0 << ")-(" << x1 << "," << y1 << "): NEE " << a.mean
+            << " +- " << a.stderr_ << ", BSDF only " << b.mean << " +- " << b.stderr_;
+        return std::make_pair(a, b);
+    };
+    const auto [a, b] = compare(0, 0, 48, 48, "image");
+    std::printf("MIS: NEE+MIS mean %.5f +- %.5f, BSDF-only mean %.5f +- %.5f (z = %.2f)\n", a.mean,
+                a.stderr_, b.mean, b.stderr_, (a.mean - b.mean) / std::hypot(a.stderr_, b.stderr_));
+    // NEE is the point of the exercise: it must be less noisy here.
+    EXPECT_LT(a.stderr_, b.stderr_);
+    for (int by = 0; by < 4; ++by)
+        for (int bx = 0; bx < 4; ++bx) compare(bx * 12, by * 12, bx * 12 + 12, by * 12 + 12, "block");
+}
+
+// ---------------------------------------------------------------------------------------
+// Determinism
+
+bool bit_identical(const FloatImage& a, const FloatImage& b) {
+    return a.width == b.width && a.height == b.height && a.channels == b.channels &&
+           a.data.size() == b.data.size() &&
+           std::memcmp(a.data.data(), b.data.data(), a.data.size() * sizeof(float)) == 0;
+}
+
+TEST(Determinism, ThreadCountAndRepeatedRunsGiveBitIdenticalImages) {
+    Scene scene = make_mis_scene();
+    // Add a BLEND quad so that stochastic transparency takes part too.
+    SceneBuilder extra;
+    Material glass = make_material(vec4(0.2f, 0.6f, 0.9f, 0.5f), 0.0f, 0.4f);
+    glass.alpha_mode = AlphaMode::Blend;
+    glass.double_sided = true;
+    scene.materials.push_back(glass);
+    Mesh mesh;
+    mesh.primitives.push_back(make_quad(vec3(0.6f, 0.6f, 0.8f), vec3(0.4f, 0, 0), vec3(0, 0.4f, 0),
+                                        static_cast<int32_t>(scene.materials.size() - 1)));
+    scene.meshes.push_back(mesh);
+    Node node;
+    node.mesh = static_cast<int32_t>(scene.meshes.size() - 1);
+    scene.nodes.push_back(node);
+    scene.scenes[0].nodes.push_back(static_cast<int32_t>(scene.nodes.size() - 1));
+
+    const FloatImage sky = make_sky_map(64, 32);
+    RenderSettings s = look_at(40, 16, vec3(0.0f, 2.0f, 4.0f), vec3(0.0f, 0.4f, 0.0f), 45.0f);
+    s.environment.mode = EnvironmentMode::Map;
+    s.environment.map = &sky;
+    s.threads = 1;
+    const RenderResult one = render_or_die(scene, s);
+    s.threads = 2;
+    const RenderResult two = render_or_die(scene, s);
+    const RenderResult two_again = render_or_die(scene, s);
+    s.seed += 1;
+    const RenderResult other_seed = render_or_die(scene, s);
+    ASSERT_FALSE(one.image.empty());
+    EXPECT_TRUE(bit_identical(one.image, two.image)) << "1 vs 2 threads";
+    EXPECT_TRUE(bit_identical(two.image, two_again.image)) << "two runs, same seed";
+    EXPECT_FALSE(bit_identical(two.image, other_seed.image)) << "a new seed must change the noise";
+    // Every channel takes part, AOVs and statistics included.
+    EXPECT_EQ(one.image.channel_count(), 13);
+}
+
+// ---------------------------------------------------------------------------------------
+// Alpha (glTF 2.0, 3.9.4 "Alpha Coverage")
+
+Material alpha_material(AlphaMode mode, float alpha) {
+    Material m = make_material(vec4(1.0f, 1.0f, 1.0f, alpha), 0.0f, 1.0f);
+    m.alpha_mode = mode;
+    m.double_sided = true;
+    return m;
+}
+
+// Coverage of a quad filling the centre of the view, seen from +Z in front of nothing.
+Estimate quad_coverage(AlphaMode mode, float alpha, size_t* fractional) {
+    SceneBuilder b;
+    b.add_mesh(make_quad(vec3(0.0f), vec3(1, 0, 0), vec3(0, 1, 0), b.add_material(alpha_material(mode, alpha))));
+    RenderSettings s = look_at(32, 64, vec3(0.0f, 0.0f, 3.0f), vec3(0.0f), 30.0f);
+    s.environment.mode = EnvironmentMode::Uniform;  // seen directly it adds nothing
+    const RenderResult r = render_or_die(b.scene, s);
+    const FloatImage& im = r.image;
+    const Channels c(im);
+    // The quad spans +-1 at distance 3: +-18.4 degrees, beyond the +-15 degree view, so
+    // every pixel lies on it.
+    Estimate e;
+    double sum = 0.0;
+    *fractional = 0;
+    for (int y = 0; y < im.height; ++y)
+        for (int x = 0; x < im.width; ++x) {
+            const float a = im.at(x, y, c.a);
+            sum += a;
+            if (a > 0.0f && a < 1.0f) ++*fractional;
+            // Premultiplied: where no sample hit, there is no colour either.
+            if (a == 0.0f) {
+                EXPECT_EQ(im.at(x, y, c.r), 0.0f);
+            }
+        }
+    e.pixels = static_cast<size_t>(im.width * im.height);
+    e.mean = sum / static_cast<double>(e.pixels);
+    // Per camera sample, coverage is Bernoulli(alpha): variance alpha (1 - alpha).
+    e.stderr_ = std::sqrt(alpha * (1.0 - alpha) / (static_cast<double>(e.pixels) * s.spp));
+    return e;
+}
+
+TEST(Alpha, MaskBelowCutoffIsInvisibleAndAboveIsOpaque) {
+    size_t fractional = 0;
+    // alpha 0.3 < default cutoff 0.5: no camera sample may hit.
+    const Estimate hidden = quad_coverage(AlphaMode::Mask, 0.3f, &fractional);
+    EXPECT_EQ(hidden.mean, 0.0);
+    // alpha 0.7 >= cutoff: fully opaque, no fractional pixel (MASK is not blending).
+    const Estimate shown = quad_coverage(AlphaMode::Mask, 0.7f, &fractional);
+    EXPECT_EQ(shown.mean, 1.0);
+    EXPECT_EQ(fractional, 0u);
+}
+
+TEST(Alpha, BlendHalfGivesHalfCoverage) {
+    size_t fractional = 0;
+    const Estimate e = quad_coverage(AlphaMode::Blend, 0.5f, &fractional);
+    std::printf("BLEND 0.5 coverage: %.5f +- %.5f\n", e.mean, e.stderr_);
+    // 4 sigma of the Bernoulli estimate (stratified samples only make it tighter).
+    EXPECT_NEAR(e.mean, 0.5, 4.0 * e.stderr_);
+    // Stochastic per sample, not per pixel: with 64 samples a pixel is all-or-nothing
+    // with probability 2^-63, so essentially every pixel must be fractional.
+    EXPECT_GE(fractional, static_cast<size_t>(0.99 * 32 * 32));
+}
+
+// Floor lit by a sun straight down, a quad 1 m above it, camera off to the side so that
+// it sees the quad's shadow region on the floor without looking through the quad.
+RenderResult render_shadow_scene(const Material* occluder) {
+    SceneBuilder b;
+    b.add_mesh(make_quad(vec3(0.0f), vec3(2, 0, 0), vec3(0, 0, -2),
+                         b.add_material(make_material(vec4(1.0f), 0.0f, 1.0f))));
+    if (occluder)
+        b.add_mesh(make_quad(vec3(0.0f, 1.0f, 0.0f), vec3(0.5f, 0, 0), vec3(0, 0, -0.5f),
+                             b.add_material(*occluder)));
+    b.add_sun_down(3.0f);
+    // From (0, 3, 6) a ray to floor point (x, 0, z) crosses y = 1 at z = 2 + 2z/3 > 1.6
+    // for |z| <= 0.5: it never passes through the quad (|z| <= 0.5).
+    RenderSettings s = look_at(48, 32, vec3(0.0f, 3.0f, 6.0f), vec3(0.0f), 30.0f);
+    s.environment.mode = EnvironmentMode::None;
+    return render_or_die(b.scene, s);
+}
+
+TEST(Alpha, MaskBelowCutoffCastsNoShadowAndBlendHalfShadow) {
+    const RenderResult open = render_shadow_scene(nullptr);
+    const Material solid = alpha_material(AlphaMode::Mask, 0.7f);
+    const RenderResult shadowed = render_shadow_scene(&solid);
+    const Material hidden = alpha_material(AlphaMode::Mask, 0.3f);
+    const RenderResult masked = render_shadow_scene(&hidden);
+    const Material half = alpha_material(AlphaMode::Blend, 0.5f);
+    const RenderResult blended = render_shadow_scene(&half);
+    ASSERT_FALSE(open.image.empty());
+    const Channels c(open.image);
+
+    // The umbra: pixels the opaque quad darkens to less than half (the sun is a delta
+    // light, so the shadow has a sharp edge; only indirect light off the quad remains).
+    auto in_shadow = [&](int x, int y) {
+        return open.image.at(x, y, c.a) == 1.0f &&
+               pixel_luminance(shadowed.image, c, x, y) < 0.5 * pixel_luminance(open.image, c, x, y);
+    };
+    auto lum = [&](const RenderResult& r) {
+        return region_mean(r.image, in_shadow, [&](int x, int y) { return pixel_luminance(r.image, c, x, y); });
+    };
+    const Estimate lit = lum(open), mask = lum(masked), blend = lum(blended), dark = lum(shadowed);
+    ASSERT_GT(lit.pixels, 40u);  // the umbra is a visible patch
+    std::printf("shadow region: %zu px, open %.5f, opaque %.5f, MASK 0.3 %.5f, BLEND 0.5 %.5f +- %.5f\n",
+                lit.pixels, lit.mean, dark.mean, mask.mean, blend.mean, blend.stderr_);
+    // An invisible MASK occluder leaves the floor exactly as lit (same rays, 4 sigma).
+    EXPECT_NEAR(mask.mean, lit.mean, 4.0 * std::hypot(mask.stderr_, lit.stderr_) + 1e-6);
+    // BLEND 0.5: each ray meets the quad as opaque with probability 1/2, so the floor
+    // gets half the sun plus at most half of what the opaque quad's underside bounces
+    // back onto it (the umbra's own value, `dark`).
+    const double se = 4.0 * std::hypot(blend.stderr_, dark.stderr_);
+    EXPECT_GT(blend.mean, 0.5 * lit.mean - se);
+    EXPECT_LT(blend.mean, 0.5 * (lit.mean + dark.mean) + se);
+}
+
+// ---------------------------------------------------------------------------------------
+// Equirectangular mapping (render.h, EnvironmentSpec): u = 0.5 + atan2(x, -z) / 2pi,
+// v = acos(y) / pi, v = 0 the top row.
+
+TEST(Environment, BackgroundFollowsTheDocumentedMapping) {
+    // Map texels encode their own centre: R = u, G = v.
+    constexpr int kW = 256, kH = 128;
+    FloatImage map(kW, kH, {"R", "G", "B"});
+    for (int y = 0; y < kH; ++y)
+        for (int x = 0; x < kW; ++x) {
+            map.at(x, y, 0) = (static_cast<float>(x) + 0.5f) / kW;
+            map.at(x, y, 1) = (static_cast<float>(y) + 0.5f) / kH;
+            map.at(x, y, 2) = 0.5f;
+        }
+    const Scene empty = SceneBuilder().scene;
+    struct Case {
+        vec3 dir;
+        float rotation_deg;
+        float u, v;
+    };
+    const float k = 1.0f / std::sqrt(2.0f);
+    const std::vector<Case> cases = {
+        {vec3(0, 0, -1), 0.0f, 0.5f, 0.5f},    // -Z: the centre of the image
+        {vec3(1, 0, 0), 0.0f, 0.75f, 0.5f},    // +X: three quarters across
+        {vec3(-1, 0, 0), 0.0f, 0.25f, 0.5f},   // -X: one quarter across
+        {vec3(0, k, -k), 0.0f, 0.5f, 0.25f},   // 45 degrees up toward -Z: upper half
+        {vec3(0, -k, -k), 0.0f, 0.5f, 0.75f},  // 45 degrees down
+        // Rotating the environment by +90 degrees about +Y (right-handed: -Z turns
+        // toward -X) brings what lay toward -Z, the centre column, to -X.
+        {vec3(-1, 0, 0), 90.0f, 0.5f, 0.5f},
+    };
+    for (const Case& cs : cases) {
+        RenderSettings s = look_at(9, 4, vec3(0.0f), cs.dir, 1.0f,
+                                   std::fabs(cs.dir.y) > 0.9f ? vec3(0, 0, -1) : vec3(0, 1, 0));
+        s.environment.mode = EnvironmentMode::Map;
+        s.environment.map = &map;
+        s.environment.rotation_deg = cs.rotation_deg;
+        s.record_background = true;
+        const RenderResult r = render_or_die(empty, s);
+        ASSERT_EQ(r.background.width, 9);
+        // Centre pixel: its directions lie within 0.1 degree of the axis; texels are
+        // 1.4 degrees wide, so the lookup is within one texel (1/W, 1/H) of the centre.
+        EXPECT_NEAR(r.background.at(4, 4, 0), cs.u, 1.0f / kW)
+            << cs.dir.x << "," << cs.dir.y << "," << cs.dir.z << " rot " << cs.rotation_deg;
+        EXPECT_NEAR(r.background.at(4, 4, 1), cs.v, 1.0f / kH)
+            << cs.dir.x << "," << cs.dir.y << "," << cs.dir.z << " rot " << cs.rotation_deg;
+        // The environment seen directly adds nothing to the beauty or its coverage.
+        const Channels c(r.image);
+        EXPECT_EQ(r.image.at(4, 4, c.r), 0.0f);
+        EXPECT_EQ(r.image.at(4, 4, c.a), 0.0f);
+    }
+}
+
+}  // namespace
+}  // namespace glint
