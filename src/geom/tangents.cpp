@@ -52,7 +52,10 @@ std::vector<vec4> compute_tangents(const std::vector<vec3>& positions,
         const float det = d1.x * d2.y - d2.x * d1.y;
         if (det == 0.0f || !std::isfinite(det)) continue;  // zero UV area: no gradient
         const vec3 tdir = (e1 * d2.y - e2 * d1.y) / det;
-        const vec3 bdir = (e2 * d1.x - e1 * d2.x) / det;
+        // The bitangent points toward decreasing v: glTF's UV origin is the image's top-
+        // left corner (3.8.1) while normal maps store +Y toward the image's top, so
+        // glTF exporters run MikkTSpace on (u, 1 - v). Same handedness as theirs.
+        const vec3 bdir = -(e2 * d1.x - e1 * d2.x) / det;
         for (int c = 0; c < 3; ++c) {
             const vec3& p = positions[v[c]];
             const float angle = corner_angle(positions[v[(c + 1) % 3]] - p,

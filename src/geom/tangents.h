@@ -11,8 +11,11 @@
 namespace glint {
 
 // Per-vertex tangents for an indexed triangle list: xyz unit length and perpendicular to
-// the vertex normal, w = +1 or -1 so that bitangent = w * cross(normal, tangent), the
-// convention of MikkTSpace and glTF 2.0 3.7.2.1. `normals` must be unit length, one per
+// the vertex normal, w = +1 or -1 so that bitangent = w * cross(normal, tangent)
+// (glTF 2.0 3.7.2.1). Tangent = dP/du; bitangent = -dP/dv, i.e. toward the top of the
+// image, because glTF's v grows downward (3.8.1) and normal maps store +Y upward: this
+// is MikkTSpace run on (u, 1 - v), as glTF exporters do, and matches the TANGENT data
+// they write (checked against NormalTangentMirrorTest in tangents_test.cpp). `normals` must be unit length, one per
 // position; `uvs` the normal texture's TEXCOORD set (empty: an arbitrary tangent frame).
 //
 // Like MikkTSpace: per-triangle tangent and bitangent from the UV gradients, projected
