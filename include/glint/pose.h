@@ -42,6 +42,16 @@ Result<int32_t> find_animation(const Scene& scene, const std::string& selector);
 
 // Evaluates the pose. Invalid channels were already dropped by the importer; any
 // non-finite result is replaced by the rest value with a warning.
+// Details (glTF 2.0 3.11 and Appendix C, and where the spec leaves a choice):
+//  - Time: Clamp evaluates every channel at the time clamped to its own keys and reports
+//    time_s clamped to [start_s, duration_s]; Loop wraps into [0, duration_s) (so
+//    t = duration_s gives the first key). A non-finite time becomes 0 with a warning.
+//  - Rotations (rest and animated) are normalized; a zero quaternion is the identity.
+//  - A TRS channel on a node with a matrix is ignored with a warning (3.5.3 forbids it).
+//  - An out-of-range animation or scene index falls back to the rest pose / default
+//    scene with a warning; animation 0 on an asset without animations is the rest pose.
+//  - world_from_node covers every node, including joints outside the posed scene.
+//  - Thread-safe and allocation-only: no global state.
 Pose evaluate_pose(const Scene& scene, const PoseOptions& options,
                    Diagnostics& diagnostics);
 
