@@ -105,6 +105,11 @@ Bounds3 AccelScene::bounds() const { return data_->bounds; }
 
 RTCScene native_scene(const AccelScene& scene) { return scene.data()->top.get(); }
 
+void drain_embree_errors(const AccelScene& scene, Diagnostics& diagnostics) {
+    for (std::string& message : scene.data()->errors->take())
+        diagnostics.warn(std::move(message));
+}
+
 const char* to_string(BuildQuality quality) {
     switch (quality) {
         case BuildQuality::Auto: return "auto";

@@ -109,6 +109,10 @@ private:
 Result<AccelScene> build_accel(const FlatScene& flat, const AccelOptions& options,
                                Diagnostics& diagnostics);
 
+// Moves Embree errors reported after the build (while tracing) into `diagnostics`, one
+// warning each. Call once after rendering; thread-safe with respect to tracing threads.
+void drain_embree_errors(const AccelScene& scene, Diagnostics& diagnostics);
+
 const char* to_string(BuildQuality quality);
 
 }  // namespace glint

@@ -8,6 +8,7 @@
 #include <random>
 #include <vector>
 
+#include "accel/embree_handle.h"
 #include "accel/embree_scene.h"
 #include "accel/hit.h"
 #include "glm/gtc/matrix_transform.hpp"
@@ -446,6 +447,22 @@ TEST(Accel, HitsIdenticalForOneAndTwoBuildThreads) {
         hits += one[i].first >= 0.0f;
     }
     EXPECT_GT(hits, 4000u);
+}
+
+// Embree errors travel through the device error callback into glint's diagnostics.
+// Attaching a null geometry is an Embree RTC_ERROR_INVALID_ARGUMENT reported through
+// that callback (Debian's Embree asserts on most other misuse, so this one is chosen).
+TEST(Accel, EmbreeErrorsBecomeDiagnostics) {
+    const FlatScene flat = make_scene();
+    const AccelScene accel = build(flat);
+    Diagnostics diagnostics;
+    drain_embree_errors(accel, diagnostics);
+    EXPECT_TRUE(diagnostics.empty());
+    EXPECT_EQ(rtcAttachGeometry(native_scene(accel), nullptr), RTC_INVALID_GEOMETRY_ID);
+    drain_embree_errors(accel, diagnostics);
+    ASSERT_EQ(diagnostics.warnings.size(), 1u);
+    EXPECT_EQ(diagnostics.warnings[0].rfind("embree: invalid argument", 0), 0u)
+        << diagnostics.warnings[0];
 }
 
 }  // namespace
