@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "glint/gltf_import.h"
 #include "glint/image.h"
 #include "glint/scene.h"
 #include "glint/status.h"
@@ -24,6 +25,14 @@ struct ImageDecodeOptions {
     uint64_t max_texture_pixels = 8192ull * 8192;      // per image
     uint64_t max_total_texture_pixels = 512ull << 20;  // all images of the scene
 };
+
+// The decode limits that go with an importer configuration.
+inline ImageDecodeOptions make_decode_options(const ImportLimits& limits) {
+    ImageDecodeOptions options;
+    options.max_texture_pixels = limits.max_texture_pixels;
+    options.max_total_texture_pixels = limits.max_total_texture_pixels;
+    return options;
+}
 
 // Decodes every Image::encoded of `scene` (PNG, JPEG, WebP, recognised by their
 // signature bytes, the declared mime type only naming the format in messages) into

@@ -471,6 +471,16 @@ TEST(DecodeImages, ManyImagesDecodeDeterministically) {
     }
 }
 
+TEST(DecodeImages, DefaultLimitsMatchTheImporter) {
+    const ImportLimits limits;
+    const ImageDecodeOptions defaults;
+    EXPECT_EQ(defaults.max_texture_pixels, limits.max_texture_pixels);
+    EXPECT_EQ(defaults.max_total_texture_pixels, limits.max_total_texture_pixels);
+    ImportLimits custom;
+    custom.max_texture_pixels = 123;
+    EXPECT_EQ(make_decode_options(custom).max_texture_pixels, 123u);
+}
+
 TEST(DecodeImages, ImagesWithoutBytesAreLeftAlone) {
     Scene scene = scene_with({{}});
     Diagnostics diagnostics;
