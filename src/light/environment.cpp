@@ -190,8 +190,8 @@ vec3 studio_radiance(const vec3& d) {
     // Dome: light grey at the zenith, a little darker at the horizon, then a darker
     // floor; the transition spans ~10 degrees below the horizon so there is no hard line.
     const float up = smoothstep(-0.02f, 1.0f, d.y);
-    const vec3 dome = glm::mix(vec3(0.50f), vec3(0.80f), up);
-    const vec3 floor_color(0.16f);
+    const vec3 dome = glm::mix(vec3(0.20f), vec3(0.34f), up);
+    const vec3 floor_color(0.07f);
     const float above = smoothstep(-0.18f, 0.0f, d.y);
     vec3 l = glm::mix(floor_color, dome, above);
 
@@ -199,7 +199,7 @@ vec3 studio_radiance(const vec3& d) {
     // (about 4:1 over the fill in irradiance) with a bright, narrow rim for edge highlights.
     static const SoftLight kLights[] = {
         {vec3(-0.55f, 0.60f, 0.60f), 12.0f, 30.0f, vec3(9.0f, 8.8f, 8.5f)},   // key
-        {vec3(0.85f, 0.20f, 0.45f), 20.0f, 50.0f, vec3(1.1f, 1.12f, 1.15f)},  // fill
+        {vec3(0.85f, 0.20f, 0.45f), 20.0f, 50.0f, vec3(0.8f, 0.82f, 0.85f)},  // fill
         {vec3(0.30f, 0.50f, -0.80f), 6.0f, 16.0f, vec3(7.0f)},                 // rim
     };
     for (const SoftLight& s : kLights) {
