@@ -124,4 +124,20 @@ struct FramingInfo {
 FramingInfo compute_framing_info(const Scene& scene, const Pose& pose,
                                  Diagnostics& diagnostics);
 
+// One orbit framing shared by several views (turntables, diff): ONE target (the centre
+// of the union of all `frames` bounds) and ONE distance at which every frame's points,
+// seen from every azimuth in `azimuths_deg` at `camera.elevation_deg`, fit the centred
+// square of side camera.fill * min(width, height) pixels through camera.yfov_deg.
+// Copy the result into a CameraSpec with mode Orbit (orbit_* fields) and set its
+// azimuth per view. Empty `frames` frame a 1-unit cube at the origin.
+struct OrbitFramingInfo {
+    vec3 target{0.0f};
+    float distance = 1.0f;  // world units from target to the camera
+    float znear = 0.01f;
+    float zfar = 1.0f;
+};
+OrbitFramingInfo compute_orbit(const std::vector<FramingInfo>& frames,
+                               const std::vector<float>& azimuths_deg,
+                               const CameraSpec& camera, int32_t width, int32_t height);
+
 }  // namespace glint

@@ -17,6 +17,8 @@ const Subcommand kSubcommands[] = {
      glint::apps::pose_main},
     {"render", "path-trace an asset to EXR (with AOVs) or PNG",
      glint::apps::render_main},
+    {"thumb", "batch thumbnails of files/directories (resumable, shardable)",
+     glint::apps::thumb_main},
 };
 
 void print_help(std::FILE* out) {

@@ -231,6 +231,28 @@ FramingInfo compute_framing_info(const Scene& scene, const Pose& pose, Diagnosti
     return info;
 }
 
+OrbitFramingInfo compute_orbit(const std::vector<FramingInfo>& frames,
+                               const std::vector<float>& azimuths_deg,
+                               const CameraSpec& camera, int32_t width, int32_t height) {
+    std::vector<FramingTarget> targets(frames.size());
+    for (size_t i = 0; i < frames.size(); ++i) {
+        targets[i].bounds = frames[i].bounds;
+        targets[i].points = frames[i].points.empty() ? nullptr : frames[i].points.data();
+        targets[i].point_count = frames[i].points.size();
+    }
+    AutoFrameOptions o;
+    o.elevation_deg = camera.elevation_deg;
+    o.fill = camera.fill;
+    o.yfov_deg = camera.yfov_deg;
+    const OrbitFraming f = compute_orbit_framing(targets, azimuths_deg, o, width, height);
+    OrbitFramingInfo out;
+    out.target = f.target;
+    out.distance = f.distance;
+    out.znear = f.znear;
+    out.zfar = f.zfar;
+    return out;
+}
+
 Result<RenderResult> render_frame(const Scene& scene, const Pose& pose,
                                   const RenderSettings& settings, Diagnostics& diagnostics) {
     if (settings.width < 1 || settings.height < 1 || settings.width > 32768 ||

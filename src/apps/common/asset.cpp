@@ -22,15 +22,20 @@ void add_pose_options(CLI::App& app, PoseArgs& args) {
 }
 
 Result<LoadedAsset> load_posed_asset(const std::string& file, const PoseArgs& args,
-                                     bool load_images, Diagnostics& diagnostics) {
+                                     bool load_images, Diagnostics& diagnostics,
+                                     const ImportLimits* limits) {
     if (!std::isfinite(args.time_s)) return Error{"--time must be a finite number of seconds"};
     ImportOptions options;
     options.load_images = load_images;
+    if (limits) options.limits = *limits;
     Result<Scene> imported = import_gltf(file, options, diagnostics);
     if (!imported) return imported.error();
     LoadedAsset asset;
     asset.scene = std::move(*imported);
-    if (load_images) decode_images(asset.scene, ImageDecodeOptions{}, diagnostics);
+    ImageDecodeOptions decode;
+    decode.max_texture_pixels = options.limits.max_texture_pixels;
+    decode.max_total_texture_pixels = options.limits.max_total_texture_pixels;
+    if (load_images) decode_images(asset.scene, decode, diagnostics);
     const Scene& scene = asset.scene;
 
     PoseOptions pose;

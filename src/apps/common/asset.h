@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include "glint/film.h"
+#include "glint/gltf_import.h"
 #include "glint/image.h"
 #include "glint/image_io.h"
 #include "glint/pose.h"
@@ -35,9 +36,11 @@ struct LoadedAsset {
 };
 
 // Imports `file` (decoding its images when `load_images`), resolves the animation and
-// poses it. Errors are complete messages ("file: problem").
+// poses it. Errors are complete messages ("file: problem"). `limits` (optional) bounds
+// the import and the texture decode (thumb --max-memory); nullptr: the defaults.
 Result<LoadedAsset> load_posed_asset(const std::string& file, const PoseArgs& args,
-                                     bool load_images, Diagnostics& diagnostics);
+                                     bool load_images, Diagnostics& diagnostics,
+                                     const ImportLimits* limits = nullptr);
 
 // Rendering options shared by render, thumb, turntable and diff.
 struct RenderArgs {

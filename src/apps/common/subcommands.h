@@ -7,6 +7,7 @@ namespace glint::apps {
 int inspect_main(int argc, char** argv);
 int pose_main(int argc, char** argv);
 int render_main(int argc, char** argv);
+int thumb_main(int argc, char** argv);
 
 struct Subcommand {
     const char* name;

@@ -1,0 +1,264 @@
+// Progress, shard selection and RGBA8 helpers for the batch subcommands; see jobs.h.
+#include "common/jobs.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+
+namespace glint::apps {
+
+namespace {
+
+// Strict unsigned decimal parse of an environment value or a command-line field.
+bool parse_u64(const std::string& text, uint64_t& out) {
+    if (text.empty() || text.size() > 18) return false;
+    uint64_t v = 0;
+    for (char c : text) {
+        if (c < '0' || c > '9') return false;
+        v = v * 10 + static_cast<uint64_t>(c - '0');
+    }
+    out = v;
+    return true;
+}
+
+const char* env(const char* name) {
+    const char* v = std::getenv(name);
+    return (v && *v) ? v : nullptr;
+}
+
+}  // namespace
+
+Progress::Progress(const char* command, bool quiet, bool verbose)
+    : command_(command), quiet_(quiet), verbose_(verbose) {
+    tty_ = isatty(STDERR_FILENO) == 1;
+    color_ = tty_ && env("NO_COLOR") == nullptr;
+    start_ = std::chrono::steady_clock::now();
+}
+
+void Progress::start(size_t total) {
+    total_ = total;
+    done_ = 0;
+    start_ = std::chrono::steady_clock::now();
+}
+
+void Progress::clear_line() {
+    if (line_shown_) {
+        std::fputs("\r\x1b[K", stderr);
+        line_shown_ = false;
+    }
+}
+
+void Progress::draw() {
+    if (!tty_ || quiet_ || total_ == 0) return;
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    std::string eta = "--";
+    if (done_ > 0 && done_ < total_)
+        eta = format_seconds(elapsed / static_cast<double>(done_) *
+                             static_cast<double>(total_ - done_));
+    else if (done_ >= total_)
+        eta = "0 s";
+    std::string name = current_;
+    // Keep the line within a classic 80-column terminal: the tail of the path matters.
+    constexpr size_t kMaxName = 40;
+    if (name.size() > kMaxName) name = "..." + name.substr(name.size() - (kMaxName - 3));
+    const int percent = static_cast<int>(100.0 * static_cast<double>(done_) /
+                                         static_cast<double>(total_));
+    std::fprintf(stderr, "\r\x1b[K[%zu/%zu] %3d%%  ETA %s  %s", done_, total_, percent,
+                 eta.c_str(), name.c_str());
+    std::fflush(stderr);
+    line_shown_ = true;
+}
+
+void Progress::begin_item(const std::string& name) {
+    current_ = name;
+    draw();
+}
+
+void Progress::end_item(const std::string& line) {
+    ++done_;
+    if (!tty_) {
+        if (!quiet_ && !line.empty())
+            std::fprintf(stderr, "%s: [%zu/%zu] %s\n", command_.c_str(), done_, total_,
+                         line.c_str());
+        return;
+    }
+    if (verbose_ && !quiet_ && !line.empty()) {
+        clear_line();
+        std::fprintf(stderr, "%s: [%zu/%zu] %s\n", command_.c_str(), done_, total_,
+                     line.c_str());
+    }
+    draw();
+}
+
+void Progress::error(const std::string& message) {
+    clear_line();
+    if (color_)
+        std::fprintf(stderr, "%s: \x1b[31merror\x1b[0m: %s\n", command_.c_str(),
+                     message.c_str());
+    else
+        std::fprintf(stderr, "%s: error: %s\n", command_.c_str(), message.c_str());
+    draw();
+}
+
+void Progress::warning(const std::string& message) {
+    if (quiet_) return;
+    clear_line();
+    if (color_)
+        std::fprintf(stderr, "%s: \x1b[33mwarning\x1b[0m: %s\n", command_.c_str(),
+                     message.c_str());
+    else
+        std::fprintf(stderr, "%s: warning: %s\n", command_.c_str(), message.c_str());
+    draw();
+}
+
+void Progress::info(const std::string& message) {
+    if (quiet_) return;
+    clear_line();
+    std::fprintf(stderr, "%s: %s\n", command_.c_str(), message.c_str());
+    draw();
+}
+
+void Progress::finish() {
+    clear_line();
+    std::fflush(stderr);
+}
+
+std::string format_seconds(double s) {
+    if (!std::isfinite(s) || s < 0) s = 0;
+    if (s < 60) return fmt::format("{:.1f} s", s);
+    const auto total = static_cast<long long>(std::llround(s));
+    if (total < 3600) return fmt::format("{} min {:02d} s", total / 60, static_cast<int>(total % 60));
+    return fmt::format("{} h {:02d} min", total / 3600, static_cast<int>((total / 60) % 60));
+}
+
+bool parse_shard(const std::string& text, Shard& shard, std::string& error) {
+    shard = Shard{};
+    if (text.empty()) return true;
+    uint64_t index = 0, count = 0;
+    if (text == "auto") {
+        const char* source = nullptr;
+        if (const char* id = env("SLURM_ARRAY_TASK_ID")) {
+            source = "SLURM_ARRAY_TASK_ID/SLURM_ARRAY_TASK_COUNT";
+            const char* n = env("SLURM_ARRAY_TASK_COUNT");
+            uint64_t min = 0;
+            if (const char* m = env("SLURM_ARRAY_TASK_MIN"); m && !parse_u64(m, min)) {
+                error = "--shard auto: SLURM_ARRAY_TASK_MIN is not a number";
+                return false;
+            }
+            if (!parse_u64(id, index) || !n || !parse_u64(n, count) || index < min) {
+                error = "--shard auto: SLURM_ARRAY_TASK_ID needs a numeric "
+                        "SLURM_ARRAY_TASK_COUNT (and SLURM_ARRAY_TASK_MIN <= the id)";
+                return false;
+            }
+            index -= min;
+        } else if (const char* k = env("JOB_COMPLETION_INDEX")) {
+            source = "JOB_COMPLETION_INDEX/GLINT_SHARD_COUNT";
+            const char* n = env("GLINT_SHARD_COUNT");
+            if (!parse_u64(k, index) || !n || !parse_u64(n, count)) {
+                error = "--shard auto: JOB_COMPLETION_INDEX needs GLINT_SHARD_COUNT (set it "
+                        "to the Job's completions)";
+                return false;
+            }
+        } else if (const char* g = env("GLINT_SHARD_INDEX")) {
+            source = "GLINT_SHARD_INDEX/GLINT_SHARD_COUNT";
+            const char* n = env("GLINT_SHARD_COUNT");
+            if (!parse_u64(g, index) || !n || !parse_u64(n, count)) {
+                error = "--shard auto: GLINT_SHARD_INDEX needs a numeric GLINT_SHARD_COUNT";
+                return false;
+            }
+        } else {
+            error = "--shard auto: none of SLURM_ARRAY_TASK_ID, JOB_COMPLETION_INDEX or "
+                    "GLINT_SHARD_INDEX is set";
+            return false;
+        }
+        if (count == 0 || index >= count) {
+            error = fmt::format("--shard auto ({}): index {} is not below count {}", source,
+                                index, count);
+            return false;
+        }
+    } else {
+        const size_t slash = text.find('/');
+        if (slash == std::string::npos || !parse_u64(text.substr(0, slash), index) ||
+            !parse_u64(text.substr(slash + 1), count) || count == 0 || index >= count) {
+            error = "--shard expects I/N with 0 <= I < N (e.g. 0/4), or auto; got '" + text + "'";
+            return false;
+        }
+    }
+    shard.index = index;
+    shard.count = count;
+    return true;
+}
+
+std::vector<uint8_t> composite_over_grey(const std::vector<uint8_t>& rgba, uint8_t grey) {
+    std::vector<uint8_t> out(rgba.size());
+    for (size_t i = 0; i + 3 < rgba.size(); i += 4) {
+        const unsigned a = rgba[i + 3];
+        for (size_t c = 0; c < 3; ++c)
+            out[i + c] = static_cast<uint8_t>((rgba[i + c] * a + grey * (255u - a) + 127u) / 255u);
+        out[i + 3] = 255;
+    }
+    return out;
+}
+
+void blit_rgba(std::vector<uint8_t>& dst, int dw, int dh, const std::vector<uint8_t>& src,
+               int sw, int sh, int x, int y) {
+    for (int row = 0; row < sh; ++row) {
+        const int ty = y + row;
+        if (ty < 0 || ty >= dh) continue;
+        for (int col = 0; col < sw; ++col) {
+            const int tx = x + col;
+            if (tx < 0 || tx >= dw) continue;
+            const size_t s = (static_cast<size_t>(row) * static_cast<size_t>(sw) +
+                              static_cast<size_t>(col)) * 4;
+            const size_t d = (static_cast<size_t>(ty) * static_cast<size_t>(dw) +
+                              static_cast<size_t>(tx)) * 4;
+            std::copy(src.begin() + static_cast<std::ptrdiff_t>(s),
+                      src.begin() + static_cast<std::ptrdiff_t>(s + 4),
+                      dst.begin() + static_cast<std::ptrdiff_t>(d));
+        }
+    }
+}
+
+std::string base64_encode(const std::string& bytes) {
+    static const char kAlphabet[] =
+        "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    std::string out;
+    out.reserve((bytes.size() + 2) / 3 * 4);
+    size_t i = 0;
+    for (; i + 2 < bytes.size(); i += 3) {
+        const uint32_t v = (uint32_t(uint8_t(bytes[i])) << 16) |
+                           (uint32_t(uint8_t(bytes[i + 1])) << 8) | uint32_t(uint8_t(bytes[i + 2]));
+        out += kAlphabet[(v >> 18) & 63];
+        out += kAlphabet[(v >> 12) & 63];
+        out += kAlphabet[(v >> 6) & 63];
+        out += kAlphabet[v & 63];
+    }
+    if (i < bytes.size()) {
+        uint32_t v = uint32_t(uint8_t(bytes[i])) << 16;
+        if (i + 1 < bytes.size()) v |= uint32_t(uint8_t(bytes[i + 1])) << 8;
+        out += kAlphabet[(v >> 18) & 63];
+        out += kAlphabet[(v >> 12) & 63];
+        out += i + 1 < bytes.size() ? kAlphabet[(v >> 6) & 63] : '=';
+        out += '=';
+    }
+    return out;
+}
+
+bool read_file_bytes(const std::string& path, std::string& out) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) return false;
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    out = ss.str();
+    return !in.bad();
+}
+
+}  // namespace glint::apps
