@@ -26,8 +26,10 @@ std::vector<mat4> compute_joint_matrices(const Skin& skin, const Pose& pose) {
 
 std::string check_skin_influences(const Primitive& primitive, size_t joint_count,
                                   size_t* unweighted_vertices) {
-    const size_t sets = std::min(primitive.joints.size(), primitive.weights.size());
     const size_t n = primitive.vertex_count();
+    size_t sets = std::min(primitive.joints.size(), primitive.weights.size());
+    for (size_t s = 0; s < sets; ++s)
+        if (primitive.joints[s].size() != n || primitive.weights[s].size() != n) sets = s;
     size_t unweighted = 0;
     std::string problem;
     for (size_t v = 0; v < n && problem.empty(); ++v) {
@@ -115,9 +117,12 @@ DeformReport deform_primitive(const Primitive& primitive,
 
     const Affine rigid = to_affine(world_from_object);
     const Cofactor rigid_cof = cofactor_of(rigid);
-    const size_t sets = joint_matrices
-                            ? std::min(primitive.joints.size(), primitive.weights.size())
-                            : 0;
+    // Influence sets in use: paired JOINTS_n/WEIGHTS_n with one entry per vertex (the
+    // importer guarantees that; hand-built scenes are checked).
+    size_t sets = joint_matrices ? std::min(primitive.joints.size(), primitive.weights.size())
+                                 : 0;
+    for (size_t s = 0; s < sets; ++s)
+        if (primitive.joints[s].size() != n || primitive.weights[s].size() != n) sets = s;
     const bool skinned = joint_matrices != nullptr && sets > 0;
     std::vector<Affine> joints;
     if (skinned)

@@ -70,7 +70,9 @@ void finish_mesh(const Primitive& prim, const Material& material, bool flip_all,
         [&](const tbb::blocked_range<size_t>& r, size_t count) {
             for (size_t t = r.begin(); t != r.end(); ++t) {
                 const uint32_t* ix = &prim.indices[3 * t];
-                keep[t] = triangle_ok(mesh.positions[ix[0]], mesh.positions[ix[1]],
+                // Index range: guaranteed by the importer, checked for hand-built scenes.
+                keep[t] = ix[0] < n && ix[1] < n && ix[2] < n &&
+                          triangle_ok(mesh.positions[ix[0]], mesh.positions[ix[1]],
                                       mesh.positions[ix[2]]);
                 count += keep[t];
             }
@@ -96,7 +98,10 @@ void finish_mesh(const Primitive& prim, const Material& material, bool flip_all,
         if (!is_finite(p)) p = vec3(0.0f);
 
     mesh.texcoords = prim.texcoords;
-    if (!prim.colors.empty()) mesh.colors = prim.colors[0];
+    for (auto& set : mesh.texcoords)
+        if (set.size() != n) set.assign(n, vec2(0.0f));  // malformed: no usable UVs
+    if (!prim.colors.empty() && prim.colors[0].size() == n) mesh.colors = prim.colors[0];
+    if (mesh.tangents.size() != n) mesh.tangents.clear();
 
     auto face_normal = [&](size_t t) {
         const vec3& a = mesh.positions[mesh.indices[3 * t]];
