@@ -18,6 +18,12 @@ namespace glint {
 
 namespace {
 
+// Parallel grains: enough elements per task (tens of microseconds of work) that task
+// overhead stays negligible; results never depend on the split (per-element work,
+// integer sums, boolean or, exact min/max).
+constexpr size_t kTriangleGrain = 8192;
+constexpr size_t kElementGrain = 16384;
+
 std::string asset_name(const Scene& scene) {
     const std::string& p = scene.source_path;
     if (p.empty()) return "<scene>";
@@ -66,7 +72,7 @@ void finish_mesh(const Primitive& prim, const Material& material, bool flip_all,
     // --- Triangles: winding, then drop non-finite and degenerate ones -------------------
     std::vector<uint8_t> keep(tri_count, 0);
     const size_t kept = tbb::parallel_reduce(
-        tbb::blocked_range<size_t>(0, tri_count, 8192), size_t{0},
+        tbb::blocked_range<size_t>(0, tri_count, kTriangleGrain), size_t{0},
         [&](const tbb::blocked_range<size_t>& r, size_t count) {
             for (size_t t = r.begin(); t != r.end(); ++t) {
                 const uint32_t* ix = &prim.indices[3 * t];
@@ -129,7 +135,7 @@ void finish_mesh(const Primitive& prim, const Material& material, bool flip_all,
         // in the asset) takes the face normal of a triangle that uses the vertex. -------
         std::vector<uint8_t> bad(n, 0);
         const bool any_bad = tbb::parallel_reduce(
-            tbb::blocked_range<size_t>(0, n, 16384), false,
+            tbb::blocked_range<size_t>(0, n, kElementGrain), false,
             [&](const tbb::blocked_range<size_t>& r, bool found) {
                 for (size_t v = r.begin(); v != r.end(); ++v) {
                     vec3& nv = mesh.normals[v];
@@ -183,7 +189,7 @@ void finish_mesh(const Primitive& prim, const Material& material, bool flip_all,
 
 Bounds3 vertex_bounds(const std::vector<vec3>& positions, const mat4* world_from_object) {
     return tbb::parallel_reduce(
-        tbb::blocked_range<size_t>(0, positions.size(), 16384), Bounds3{},
+        tbb::blocked_range<size_t>(0, positions.size(), kElementGrain), Bounds3{},
         [&](const tbb::blocked_range<size_t>& r, Bounds3 b) {
             for (size_t i = r.begin(); i != r.end(); ++i)
                 b.extend(world_from_object ? transform_point(*world_from_object, positions[i])
@@ -200,7 +206,7 @@ Bounds3 vertex_bounds(const std::vector<vec3>& positions, const mat4* world_from
 // Bounds of the vertices the mesh's triangles reference (unused ones do not count).
 Bounds3 indexed_bounds(const RenderMesh& mesh) {
     return tbb::parallel_reduce(
-        tbb::blocked_range<size_t>(0, mesh.indices.size(), 16384), Bounds3{},
+        tbb::blocked_range<size_t>(0, mesh.indices.size(), kElementGrain), Bounds3{},
         [&](const tbb::blocked_range<size_t>& r, Bounds3 b) {
             for (size_t i = r.begin(); i != r.end(); ++i) b.extend(mesh.positions[mesh.indices[i]]);
             return b;
