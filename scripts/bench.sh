@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Runs glint's benchmarks on an otherwise idle machine and prints the figures the
+# issues ask for: raw Embree throughput on DamagedHelmet's scene, glint's own path
+# segments per second on the same scene, and their ratio, plus posing speed.
+# Usage: scripts/bench.sh [build-dir]   (build with scripts/build.sh first)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+b=${1:-build}
+out=$(mktemp -d)
+"$b/bench/glint_raytrace_bench" --benchmark_filter='trace/helmet/' \
+    --benchmark_format=json > "$out/raw.json"
+"$b/bench/glint_render_bench" --benchmark_format=json > "$out/render.json"
+if [ -x "$b/bench/glint_pose_bench" ]; then "$b/bench/glint_pose_bench"; fi
+python3 - "$out/raw.json" "$out/render.json" <<'PY'
+import json, sys
+raw = {b["name"]: b for b in json.load(open(sys.argv[1]))["benchmarks"]}
+ren = {b["name"]: b for b in json.load(open(sys.argv[2]))["benchmarks"]}
+ri = raw["trace/helmet/raw_rtcIntersect1"]["rays/s"]
+ro = raw["trace/helmet/raw_rtcOccluded1"]["rays/s"]
+pk = raw["trace/helmet/glint_packet16_camera"]["rays/s"]
+print(f"raw Embree, DamagedHelmet, 2 threads: rtcIntersect1 {ri/1e6:.2f} M/s, "
+      f"rtcOccluded1 {ro/1e6:.2f} M/s, 16-wide primary packets {pk/1e6:.2f} M/s")
+for name, b in ren.items():
+    seg = b["segments/s"]
+    print(f"{name}: {b['render_s']:.2f} s render, {seg/1e6:.2f} M path segments/s "
+          f"(ratio to raw rtcIntersect1 {seg/ri:.2f}), {b['rays/s']/1e6:.2f} M rays/s incl. "
+          f"shadow rays, {b['samples/s']/1e6:.2f} M samples/s")
+PY
