@@ -252,21 +252,40 @@ void trace(benchmark::State& state, const std::string& name, Query query) {
     state.counters["triangles"] = static_cast<double>(scene->triangles);
 }
 
-void build(benchmark::State& state, uint64_t triangles, BuildQuality quality) {
+// Builds `flat` (a generated sphere, or DamagedHelmet when triangles == 0).
+void build(benchmark::State& state, uint64_t triangles, BuildQuality quality,
+           bool robust) {
     two_threads();
-    const FlatScene flat = make_sphere_scene(triangles);
+    FlatScene sphere;
+    const FlatScene* flat = &sphere;
+    if (triangles == 0) {
+        BenchScene* helmet = get_scene("helmet");
+        if (!helmet) {
+            state.SkipWithError("DamagedHelmet unavailable");
+            return;
+        }
+        flat = &helmet->flat;
+    } else {
+        sphere = make_sphere_scene(triangles);
+    }
     AccelOptions options;
     options.quality = quality;
+    options.robust = robust;
+    const std::clock_t cpu_start = std::clock();
     for (auto _ : state) {
         Diagnostics diagnostics;
-        Result<AccelScene> accel = build_accel(flat, options, diagnostics);
+        Result<AccelScene> accel = build_accel(*flat, options, diagnostics);
         if (!accel.ok()) {
             state.SkipWithError(accel.error().message.c_str());
             return;
         }
         benchmark::DoNotOptimize(accel->stats().built_triangles);
     }
-    state.counters["triangles"] = static_cast<double>(flat.baked[0].triangle_count());
+    const double cpu_s = static_cast<double>(std::clock() - cpu_start) /
+                         static_cast<double>(CLOCKS_PER_SEC);
+    state.counters["cpu_ms/build"] =
+        1e3 * cpu_s / static_cast<double>(state.iterations());
+    state.counters["triangles"] = static_cast<double>(flat->triangle_count);
 }
 
 void register_all() {
@@ -287,16 +306,22 @@ void register_all() {
                 ->Unit(benchmark::kMillisecond);
         }
     }
-    for (uint64_t tris : {15'000ull, 1'000'000ull}) {
+    const std::pair<const char*, uint64_t> build_scenes[] = {
+        {"helmet", 0}, {"sphere15k", 15'000}, {"sphere1M", 1'000'000}};
+    for (const auto& [scene_name, tris] : build_scenes) {
         for (BuildQuality q :
              {BuildQuality::Low, BuildQuality::Medium, BuildQuality::High}) {
-            benchmark::RegisterBenchmark(
-                (std::string("build/sphere") + (tris < 100'000 ? "15k/" : "1M/") +
-                 to_string(q))
-                    .c_str(),
-                [tris, q](benchmark::State& s) { build(s, tris, q); })
-                ->UseRealTime()
-                ->Unit(benchmark::kMillisecond);
+            for (bool robust : {true, false}) {
+                const std::string label = std::string("build/") + scene_name + "/" +
+                                          to_string(q) + (robust ? "" : "-norobust");
+                benchmark::RegisterBenchmark(
+                    label.c_str(),
+                    [tris = tris, q, robust](benchmark::State& s) {
+                        build(s, tris, q, robust);
+                    })
+                    ->UseRealTime()
+                    ->Unit(benchmark::kMillisecond);
+            }
         }
     }
 }

@@ -13,8 +13,12 @@
 
 namespace glint {
 
-// BVH build quality (Embree's RTC_BUILD_QUALITY_*). Embree's medium build is 3.6-7.5x
-// faster than its high build (spatial splits) and traces 0-10% slower.
+// BVH build quality (Embree's RTC_BUILD_QUALITY_*). Without RTC_SCENE_FLAG_ROBUST,
+// Embree's High build uses spatial splits and is 3.4-7.9x slower than Medium (measured by
+// bench/raytrace_bench, 2 threads: 27 vs 3.4 CPU-ms for 15k triangles, 1.36 vs 0.40 CPU-s
+// for 1M) for tracing 0-10% faster (Embree's figure). With ROBUST (glint's default)
+// Embree builds no spatial splits and High costs the same as Medium. Low is a Morton
+// build, 3-4x faster again, for noticeably slower tracing.
 enum class BuildQuality { Auto, Low, Medium, High };
 
 // Coverage test supplied by the renderer, which knows materials and textures; accel stays
@@ -38,13 +42,17 @@ struct AlphaTest {
 
 struct AccelOptions {
     // Auto: High while the scene has fewer than `auto_high_max_triangles` unique
-    // (built) triangles, Medium above: the high build's extra time stops paying off for
-    // a preview renderer once it exceeds the render's tracing gain.
+    // (built) triangles, Medium above. Why 300k: a 512x512, 64 spp render traces ~50M
+    // rays (~10 s on 2 threads); a 5% tracing gain (0.5 s) no longer pays for High's
+    // extra build time beyond ~300k triangles (~1 s extra at 1M). Only matters without
+    // ROBUST.
     BuildQuality quality = BuildQuality::Auto;
     uint64_t auto_high_max_triangles = 300'000;
-    // RTC_SCENE_FLAG_ROBUST: watertight-style traversal that never lets a ray slip
-    // between two triangles sharing an edge (a light leak in a path tracer), for a few
-    // percent of trace speed. On by default.
+    // RTC_SCENE_FLAG_ROBUST: Embree's watertight-style triangle test and traversal, so
+    // no ray slips between two triangles sharing an edge (a light leak or a background
+    // speckle on a closed mesh in a path tracer). Costs about 15% of closest-hit and 25%
+    // of occlusion throughput on DamagedHelmet; on by default because correct silhouettes
+    // matter more to glint than that.
     bool robust = true;
     AlphaTest alpha;
     // Asset name that prefixes warnings ("<asset>: meshes[m].primitives[p]: ...").
