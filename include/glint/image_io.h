@@ -125,8 +125,11 @@ Status write_png(const std::string& path, const std::vector<uint8_t>& rgba8, int
 // delays in 1/100 s, so the rate is rounded to that). Each frame is w * h * 4 RGBA8
 // bytes; OpenImageIO quantises to a 256-colour palette per frame and GIF has 1-bit
 // transparency. The path must end in ".gif": OpenImageIO 2.4 writes single-image WebP
-// only, so animated WebP is not offered. Error: no frames, a frame of the wrong size,
-// fps <= 0, or a write failure.
+// only, so animated WebP is not offered. Composite over a solid background first
+// (BackgroundMode::Color): partial alpha does not survive GIF. Determinism: pixels are
+// reproducible; file bytes are too unless a frame has fewer than 256 colours, where
+// OpenImageIO 2.4 leaves unused palette slots uninitialised. Error: no frames, a frame
+// of the wrong size, fps <= 0, or a write failure.
 Status write_animated(const std::string& path,
                       const std::vector<std::vector<uint8_t>>& frames, int w, int h,
                       double fps, const ImageMetadata& meta = {});

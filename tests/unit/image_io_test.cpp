@@ -166,7 +166,7 @@ TEST(WriteExr, ChannelsAndMetadataRoundTrip) {
     EXPECT_EQ(*info.metadata.find("compression"), "zip");
 }
 
-TEST(WriteExr, OutputIsBitIdenticalAcrossRuns) {
+TEST(ImageWriters, OutputIsBitIdenticalAcrossRuns) {
     // No time stamp may enter the file: write, wait past the 1 s resolution of EXR
     // capDate, write again, compare bytes.
     const fs::path dir = output_dir("exr_repeat");
@@ -182,6 +182,19 @@ TEST(WriteExr, OutputIsBitIdenticalAcrossRuns) {
     ASSERT_TRUE(write_png((dir / "a.png").string(), rgba, 4, 4, meta).ok());
     ASSERT_TRUE(write_png((dir / "b.png").string(), rgba, 4, 4, meta).ok());
     EXPECT_EQ(read_bytes(dir / "a.png"), read_bytes(dir / "b.png"));
+    // GIF: OpenImageIO 2.4 leaves palette slots that no colour uses uninitialised, so
+    // the bytes of a frame with fewer than 256 colours can differ between runs; the
+    // pixels cannot. With a full palette the bytes are stable too (64x64 of noise).
+    std::vector<std::vector<uint8_t>> frames(3, std::vector<uint8_t>(64 * 64 * 4, 255));
+    uint32_t state = 1;
+    for (auto& frame : frames)
+        for (size_t i = 0; i < frame.size(); ++i) {
+            state = state * 1664525u + 1013904223u;  // Numerical Recipes LCG
+            if (i % 4 != 3) frame[i] = uint8_t(state >> 24);
+        }
+    ASSERT_TRUE(write_animated((dir / "a.gif").string(), frames, 64, 64, 10.0).ok());
+    ASSERT_TRUE(write_animated((dir / "b.gif").string(), frames, 64, 64, 10.0).ok());
+    EXPECT_EQ(read_bytes(dir / "a.gif"), read_bytes(dir / "b.gif"));
 }
 
 TEST(WriteExr, RejectsInconsistentImage) {
