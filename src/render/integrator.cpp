@@ -191,7 +191,8 @@ FilmSample trace_camera_sample(const IntegratorContext& ctx, uint32_t px, uint32
                 // triangle does not occlude it (relative: distances vary with scale).
                 shadow.t_max = std::isfinite(ls.distance) ? ls.distance * (1.0f - 1e-4f)
                                                           : std::numeric_limits<float>::infinity();
-                shadow.seed = hash_u32(px, py, sample_index, 0x9e3779b9u + static_cast<uint32_t>(bounce));
+                shadow.seed = hash_u32(px, py, sample_index,
+                                        ctx.seed ^ (0x9e3779b9u + static_cast<uint32_t>(bounce)));
                 ++counters.shadow_rays;
                 if (!occluded(accel, shadow)) {
                     const float w = ls.delta ? 1.0f
