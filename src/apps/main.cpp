@@ -19,6 +19,10 @@ const Subcommand kSubcommands[] = {
      glint::apps::render_main},
     {"thumb", "batch thumbnails of files/directories (resumable, shardable)",
      glint::apps::thumb_main},
+    {"turntable", "orbit frames, a contact sheet and a GIF with one constant framing",
+     glint::apps::turntable_main},
+    {"diff", "compare two asset versions or images: heatmaps, metrics, structure",
+     glint::apps::diff_main},
 };
 
 void print_help(std::FILE* out) {

@@ -8,6 +8,8 @@ int inspect_main(int argc, char** argv);
 int pose_main(int argc, char** argv);
 int render_main(int argc, char** argv);
 int thumb_main(int argc, char** argv);
+int turntable_main(int argc, char** argv);
+int diff_main(int argc, char** argv);
 
 struct Subcommand {
     const char* name;
