@@ -4,6 +4,7 @@
 // known exactly), JPEG and PNG sample assets, corrupt, truncated, unsupported and
 // oversize images turning into warnings.
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -472,7 +473,11 @@ TEST(DecodeImages, ManyImagesDecodeDeterministically) {
     encoded[5].resize(30);  // one broken image among them
     Scene a = scene_with(encoded), b = scene_with(encoded);
     Diagnostics da, db;
-    decode_images(a, ImageDecodeOptions{}, da);
+    {
+        // One worker thread against the default pool: same pixels, same warnings.
+        tbb::global_control single(tbb::global_control::max_allowed_parallelism, 1);
+        decode_images(a, ImageDecodeOptions{}, da);
+    }
     decode_images(b, ImageDecodeOptions{}, db);
     EXPECT_EQ(da.warnings, db.warnings);
     ASSERT_EQ(da.warnings.size(), 1u);
