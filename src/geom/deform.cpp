@@ -62,15 +62,20 @@ struct ActiveTarget {
     float weight;
 };
 
-// An affine matrix as three rows (x, y, z outputs) of 4: the blend of 8 influences then
-// costs 8 x 12 multiply-adds instead of 8 x 16.
+// An affine matrix as three rows (x, y, z outputs) of 4 floats, row-major: the blend of
+// 8 influences then costs 8 x 12 multiply-adds instead of 8 x 16, in plain float lanes
+// the compiler vectorizes.
 struct Affine {
-    vec4 r[3];
+    alignas(16) float m[12];
+
+    vec4 row(int i) const { return vec4(m[4 * i], m[4 * i + 1], m[4 * i + 2], m[4 * i + 3]); }
 };
 
-Affine to_affine(const mat4& m) {
-    const mat4 t = glm::transpose(m);
-    return {{t[0], t[1], t[2]}};
+Affine to_affine(const mat4& mat) {
+    Affine a;
+    for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 4; ++c) a.m[4 * r + c] = mat[c][r];  // glm is column-major
+    return a;
 }
 
 // Per-vertex matrix pieces: the cofactor matrix (det * inverse-transpose, as rows) of the
@@ -81,7 +86,7 @@ struct Cofactor {
 };
 
 Cofactor cofactor_of(const Affine& a) {
-    const vec3 a0(a.r[0]), a1(a.r[1]), a2(a.r[2]);
+    const vec3 a0(a.row(0)), a1(a.row(1)), a2(a.row(2));
     Cofactor k;
     k.c[0] = glm::cross(a1, a2);
     k.c[1] = glm::cross(a2, a0);
@@ -128,6 +133,12 @@ DeformReport deform_primitive(const Primitive& primitive,
     if (skinned)
         for (const mat4& m : *joint_matrices) joints.push_back(to_affine(m));
     const size_t joint_count = joints.size();
+    std::vector<const uvec4*> joint_sets(sets);
+    std::vector<const vec4*> weight_sets(sets);
+    for (size_t s = 0; s < sets; ++s) {
+        joint_sets[s] = primitive.joints[s].data();
+        weight_sets[s] = primitive.weights[s].data();
+    }
     std::atomic<bool> bad_joint{false};
     std::atomic<size_t> unweighted{0};
 
@@ -155,27 +166,27 @@ DeformReport deform_primitive(const Primitive& primitive,
             Affine blend;
             Cofactor blend_cof;
             if (skinned) {
-                vec4 r0(0.0f), r1(0.0f), r2(0.0f);
+                Affine acc{};
                 float sum = 0.0f;
                 for (size_t s = 0; s < sets; ++s) {
-                    const uvec4 j = primitive.joints[s][v];
-                    const vec4 w = primitive.weights[s][v];
+                    const uvec4 j = joint_sets[s][v];
+                    const vec4 w = weight_sets[s][v];
                     for (int k = 0; k < 4; ++k) {
-                        if (w[k] == 0.0f) continue;
+                        const float wk = w[k];
+                        if (wk == 0.0f) continue;
                         if (j[k] >= joint_count) {
                             bad_joint.store(true, std::memory_order_relaxed);
                             continue;
                         }
-                        const Affine& jm = joints[j[k]];
-                        r0 += w[k] * jm.r[0];
-                        r1 += w[k] * jm.r[1];
-                        r2 += w[k] * jm.r[2];
-                        sum += w[k];
+                        const float* jm = joints[j[k]].m;
+                        for (int e = 0; e < 12; ++e) acc.m[e] += wk * jm[e];
+                        sum += wk;
                     }
                 }
                 if (sum > 0.0f) {
                     const float inv = 1.0f / sum;
-                    blend = {{r0 * inv, r1 * inv, r2 * inv}};
+                    for (float& e : acc.m) e *= inv;
+                    blend = acc;
                     blend_cof = cofactor_of(blend);
                     m = &blend;
                     cof = &blend_cof;
@@ -185,8 +196,8 @@ DeformReport deform_primitive(const Primitive& primitive,
             }
 
             const vec4 p1(p, 1.0f);
-            out.positions[v] = vec3(glm::dot(m->r[0], p1), glm::dot(m->r[1], p1),
-                                    glm::dot(m->r[2], p1));
+            const vec4 m0 = m->row(0), m1 = m->row(1), m2 = m->row(2);
+            out.positions[v] = vec3(glm::dot(m0, p1), glm::dot(m1, p1), glm::dot(m2, p1));
             if (has_normals) {
                 const vec3 nn(glm::dot(cof->c[0], nrm), glm::dot(cof->c[1], nrm),
                               glm::dot(cof->c[2], nrm));
@@ -194,8 +205,7 @@ DeformReport deform_primitive(const Primitive& primitive,
             }
             if (has_tangents) {
                 const vec4 t0(vec3(tan), 0.0f);
-                const vec3 tt(glm::dot(m->r[0], t0), glm::dot(m->r[1], t0),
-                              glm::dot(m->r[2], t0));
+                const vec3 tt(glm::dot(m0, t0), glm::dot(m1, t0), glm::dot(m2, t0));
                 out.tangents[v] = vec4(safe_normalize(tt), tan.w * cof->det_sign);
             }
             mirrored[v] = cof->det_sign < 0.0f ? 1 : 0;
