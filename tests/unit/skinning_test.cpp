@@ -331,6 +331,35 @@ TEST(Flatten, LightsAndCamerasArePlaced) {
     EXPECT_EQ(f.cameras[0].world_from_camera[3], vec4(1, 2, 3, 1));
 }
 
+TEST(Flatten, CollapsedOrNonFiniteAnimationNeverHandsOnNaN) {
+    // Joint scale animated to 0 collapses the skinned triangle (dropped, counted); a NaN
+    // key (which the importer would have rejected) keeps the rest value with a warning.
+    Scene s = skin_scene(skinned_triangle(), 1);
+    Animation a;
+    AnimationSampler zero;
+    zero.components = 3;
+    zero.times = {0.0f};
+    zero.values = {0.0f, 0.0f, 0.0f};
+    AnimationSampler bad;
+    bad.components = 3;
+    bad.times = {0.0f};
+    bad.values = {NAN, 0.0f, 0.0f};
+    a.samplers = {zero, bad};
+    a.channels = {{0, 1, AnimationPath::Scale}, {1, 1, AnimationPath::Translation}};
+    s.animations.push_back(a);
+    Diagnostics d;
+    const FlatScene f = flatten(s, d);
+    EXPECT_EQ(f.triangle_count, 0u);
+    EXPECT_EQ(f.dropped_triangles, 1u);
+    EXPECT_TRUE(f.bounds.empty());
+    ASSERT_EQ(d.warnings.size(), 2u);  // the NaN channel, the dropped triangle
+    EXPECT_NE(d.warnings[0].find("rest value kept"), std::string::npos) << d.warnings[0];
+    for (const RenderMesh& m : f.baked) {
+        for (const vec3& p : m.positions) EXPECT_TRUE(is_finite(p));
+        for (const vec3& n : m.normals) EXPECT_TRUE(is_finite(n));
+    }
+}
+
 TEST(Skinning, BitIdenticalForAnyThreadCount) {
     // A grid large enough to be split across threads, 8 influences per vertex.
     Primitive prim;
