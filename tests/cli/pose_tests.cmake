@@ -62,3 +62,9 @@ glint_cli_test(NAME pose_unwritable_out NEEDS_ASSETS EXPECT_EXIT 2
 glint_cli_test(NAME pose_help
   ARGS pose --help
   REGEX "--animation" "--loop" "Exit status")
+
+glint_cli_test(NAME pose_scene_index NEEDS_ASSETS
+  ARGS pose ${GLINT_SHARED_ASSETS}/RiggedFigure/glTF-Binary/RiggedFigure.glb --scene 0
+       --time -2 --out fig.obj
+  REGEX "scene: 0" "time: 0 s \\(requested -2 s, clamped\\)" "triangles: 256\n"
+  OUTPUT_FILES fig.obj)
