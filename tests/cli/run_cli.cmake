@@ -1,4 +1,5 @@
 # Runs one glint command for glint_cli_test and checks exit status, output and files.
+cmake_policy(VERSION 3.20)  # script mode: new @VAR@ rules, so "@ASSETS@" stays literal for string(REPLACE)
 if(NEEDS_ASSETS AND NOT EXISTS "${ASSETS}")
   message("SKIPPED: ${ASSETS} is absent")
   cmake_language(EXIT 77)
