@@ -149,9 +149,10 @@ Result<std::vector<Out>> AccessorReader::read(int index, bool want_uint) const {
                              " bytes, has " + std::to_string(v.size) + ")"};
             base = v.data + a->byte_offset;
         }
-    } else if (a->count > max_implicit_bytes_ / elem_size) {
+    } else if (a->count > max_implicit_bytes_ / std::max<uint64_t>(elem_size, comps * sizeof(Out))) {
         // glTF 2.0, 3.6.2.3: without a bufferView the elements are zeros. They are
-        // limited as if they were stored, so that a few JSON bytes cannot demand
+        // limited as if they were stored (or as decoded, when that is larger: one
+        // UNSIGNED_BYTE becomes a 4-byte value), so that a few JSON bytes cannot demand
         // gigabytes.
         return Error{name + " has no bufferView and count " + std::to_string(a->count) +
                      ", more zeros than the buffer limit of " +

@@ -841,9 +841,31 @@ bool Importer::read_primitive(const json& p, const std::string& where, Primitive
         return false;
     }
     const std::string pwhere = where + ".attributes.POSITION";
+    // The triangle limit, from the accessor counts alone, before any vertex or index
+    // memory is committed: a few JSON bytes can declare billions of implicit zeros.
+    if (!dp) {
+        const json* idx = member(p, "indices");
+        const json* counted = idx ? idx : pos;
+        const AccessorInfo* info =
+            counted->is_number_integer() ? reader_->info(counted->get<int>()) : nullptr;
+        if (info) {
+            const uint64_t tris = mode == 4 ? info->count / 3
+                                            : (info->count >= 3 ? info->count - 2 : 0);
+            if (tris > options_.limits.max_triangles - std::min(total_triangles_,
+                                                                options_.limits.max_triangles)) {
+                total_triangles_ += tris;
+                return false;
+            }
+        }
+    }
     {
         const AccessorInfo* info = reader_->info(pos->get<int>());
-        if (!info || info->components != 3) {
+        if (!info) {
+            warn(pwhere, fmt::format("accessor {} does not exist", pos->get<int64_t>()),
+                 "primitive skipped");
+            return false;
+        }
+        if (info->components != 3) {
             warn(pwhere, "is not a VEC3 accessor", "primitive skipped");
             return false;
         }
