@@ -11,6 +11,7 @@ packages=(
   libdraco-dev libmeshoptimizer-dev
   libgtest-dev libbenchmark-dev
   clang libclang-rt-14-dev
+  strace
 )
 
 missing=()
