@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "core/rng.h"
 
@@ -131,20 +132,25 @@ float Distribution1D::pdf(float x) const {
 // Distribution2D
 
 void Distribution2D::build(const float* values, int nu, int nv) {
+    const size_t n = static_cast<size_t>(std::max(nu, 0)) * static_cast<size_t>(std::max(nv, 0));
+    build(std::vector<float>(values, values + n), nu, nv);
+}
+
+void Distribution2D::build(std::vector<float>&& values, int nu, int nv) {
     nu_ = std::max(nu, 0);
     nv_ = std::max(nv, 0);
     const auto w = static_cast<size_t>(nu_);
     const auto h = static_cast<size_t>(nv_);
+    func_ = std::move(values);
     func_.resize(w * h);
     conditional_.resize((w + 1) * h);
     row_integral_.resize(h);
     for (size_t y = 0; y < h; ++y) {
-        const float* src = values + y * w;
         float* f = func_.data() + y * w;
         float* cdf = conditional_.data() + y * (w + 1);
         double sum = 0.0;
         for (size_t x = 0; x < w; ++x) {
-            const float v = src[x];
+            const float v = f[x];
             f[x] = (v > 0.0f && is_finite(v)) ? v : 0.0f;
             sum += f[x];
         }

@@ -109,6 +109,8 @@ public:
     Distribution2D(const float* values, int nu, int nv) { build(values, nu, nv); }
 
     void build(const float* values, int nu, int nv);
+    // Same, taking ownership of the values (no copy of the nu x nv table).
+    void build(std::vector<float>&& values, int nu, int nv);
 
     int width() const { return nu_; }
     int height() const { return nv_; }

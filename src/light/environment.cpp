@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include "core/color.h"
 
@@ -102,7 +103,7 @@ void Environment::build_distribution() {
         for (size_t x = 0; x < w; ++x)
             out[x] = luminance(vec3(row[3 * x], row[3 * x + 1], row[3 * x + 2])) * sin_theta;
     }
-    distribution_.build(weights.data(), width_, height_);
+    distribution_.build(std::move(weights), width_, height_);
     // Each texel spans (2 pi / w) (pi / h) sin(theta) steradians, so the integral of the
     // luminance is 2 pi^2 times the mean of the weights (the distribution's integral).
     luminance_integral_ = 2.0f * kPi * kPi * distribution_.integral();
