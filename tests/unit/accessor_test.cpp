@@ -7,6 +7,7 @@
 #include <cstring>
 #include <filesystem>
 #include <initializer_list>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -504,7 +505,11 @@ TEST(ImportBounds, HugeAccessorWithoutBufferViewIsRefused) {
     const fs::path dir = test_dir();
     GltfFixture f;
     f.add_mesh({{"POSITION", f.add_accessor(-1, kGlFloat, 1ull << 32, "VEC3")}});
-    Imported r = import(f.write_gltf(dir, "huge_zeros"));
+    // Lift the triangle limit (checked first, from the declared count) so that this
+    // test reaches the accessor's own bound.
+    ImportOptions options;
+    options.limits.max_triangles = std::numeric_limits<uint64_t>::max();
+    Imported r = import(f.write_gltf(dir, "huge_zeros"), options);
     ASSERT_TRUE(r.scene) << r.scene.error().message;
     EXPECT_TRUE(r.scene->meshes[0].primitives.empty());
     EXPECT_WARNING(r.diag, "huge_zeros.gltf: meshes[0].primitives[0].attributes.POSITION: ",
@@ -585,6 +590,25 @@ TEST(AccessorImport, SparseWithoutBufferViewStartsFromZeros) {
               (std::vector<vec3>{{0, 0, 0}, {0, 0, 0}, {0.5f, -0.5f, 2.0f}}));
     EXPECT_EQ(r.scene->meshes[0].primitives[1].positions,
               (std::vector<vec3>{{0, 0, 0}, {2, 0, 0}, {0, 2, 0}}));
+}
+
+TEST(AccessorImport, SparseHonoursItsByteOffsets) {
+    // sparse.indices.byteOffset and sparse.values.byteOffset skip leading bytes of
+    // their views (glTF 2.0, 5.3.2 / 5.3.3).
+    const fs::path dir = test_dir();
+    GltfFixture f;
+    const int a = add_triangle_positions(f);
+    const int iview = f.add_view_of(std::vector<uint16_t>{0xFFFF, 0xFFFF, 2});
+    const int vview = f.add_view_of(std::vector<float>{-9, -9, -9, -9, 4, 5, 6});
+    f.doc["accessors"][size_t(a)]["sparse"] = {
+        {"count", 1},
+        {"indices", {{"bufferView", iview}, {"byteOffset", 4}, {"componentType", kGlUnsignedShort}}},
+        {"values", {{"bufferView", vview}, {"byteOffset", 16}}}};
+    f.add_mesh({{"POSITION", a}});
+    Imported r = import(f.write_gltf(dir, "sparse_offsets"));
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    EXPECT_EQ(only_primitive(*r.scene).positions,
+              (std::vector<vec3>{{0, 0, 0}, {1, 0, 0}, {4, 5, 6}}));
 }
 
 TEST(AccessorImport, SparseNormalizedValuesAreDequantizedLikeTheBase) {
@@ -716,7 +740,11 @@ TEST(ImportBounds, AccessorPastBufferViewEnd) {
     // An absurd count whose byte size overflows 64 bits.
     f.doc["meshes"][0]["primitives"].push_back(
         {{"attributes", {{"POSITION", f.add_accessor(view, kGlFloat, 1ull << 62, "VEC3")}}}});
-    Imported r = import(f.write_gltf(dir, "past_view"));
+    // The absurd count would trip the triangle limit (checked first, from declared
+    // counts); lift it so that the accessor bounds check is what answers.
+    ImportOptions options;
+    options.limits.max_triangles = std::numeric_limits<uint64_t>::max();
+    Imported r = import(f.write_gltf(dir, "past_view"), options);
     ASSERT_TRUE(r.scene) << r.scene.error().message;
     EXPECT_TRUE(r.scene->meshes[0].primitives.empty());
     EXPECT_EQ(r.scene->meshes[0].skipped_primitives, 3u);
@@ -1093,6 +1121,30 @@ TEST(ImportUris, UnicodeAssetFileName) {
     g.doc["meshes"][0]["primitives"][0]["mode"] = 1;
     Imported r2 = import(g.write_glb(dir / fs::u8path("模型 ü"), "线 ü"));
     EXPECT_WARNING(r2.diag, "线 ü.glb: meshes[0].primitives[0].mode: LINES");
+}
+
+TEST(ImportUris, MissingOrEscapingImageFallsBackToFactors) {
+    // Image problems never fail the load (STYLE.md policy: missing image -> factor).
+    const fs::path dir = test_dir();
+    GltfFixture f = triangle_fixture();
+    testing::write_file(dir / "outside.png", std::string("not really a png"));
+    f.doc["images"] = {{{"uri", "missing.png"}}, {{"uri", "../outside.png"}}};
+    f.doc["textures"] = {{{"source", 0}}, {{"source", 1}}};
+    f.doc["materials"] = {{{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}},
+                           {"emissiveTexture", {{"index", 1}}}}};
+    f.doc["meshes"][0]["primitives"][0]["material"] = 0;
+    testing::write_file(dir / "asset" / "t.bin", f.bin);
+    Imported r = import(write_with_uri(f, dir, "t.bin"));
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    EXPECT_EQ(only_primitive(*r.scene).positions.size(), 3u);
+    EXPECT_WARNING(r.diag, "t.gltf: images[0]: file 'missing.png' not found",
+                   "; materials using it fall back to their factors");
+    EXPECT_WARNING(r.diag, "t.gltf: images[1]: uri '../outside.png' resolves outside the asset's "
+                           "folder; refused",
+                   "; materials using it fall back to their factors");
+    EXPECT_TRUE(r.scene->images[0].decode_failed);
+    EXPECT_TRUE(r.scene->images[1].decode_failed);
+    EXPECT_TRUE(r.scene->images[1].encoded.empty());  // nothing read from outside
 }
 
 TEST(ImportUris, MalformedPercentEscapes) {

@@ -98,7 +98,7 @@ std::string warnings_text(const Diagnostics& d) {
 // gtest prints parameters of failing tests; show the label, not the bytes.
 void PrintTo(const Variant& v, std::ostream* os) { *os << v.label(); }
 
-class AssetVariant : public ::testing::TestWithParam<Variant> {};
+class ImportAsset : public ::testing::TestWithParam<Variant> {};
 
 std::string param_name(const ::testing::TestParamInfo<Variant>& info) {
     std::string s = info.param.model + "_" + info.param.variant;
@@ -121,7 +121,7 @@ bool all_finite(const std::vector<V>& v) {
     return std::all_of(v.begin(), v.end(), [](const V& e) { return is_finite(e); });
 }
 
-TEST_P(AssetVariant, LoadsSelfConsistent) {
+TEST_P(ImportAsset, LoadsSelfConsistent) {
     SKIP_WITHOUT_ASSETS();
     const Variant& v = GetParam();
     LOAD_OR_FAIL(s, v.path);
@@ -176,7 +176,7 @@ TEST_P(AssetVariant, LoadsSelfConsistent) {
         }
 }
 
-TEST_P(AssetVariant, ImagesDecode) {
+TEST_P(ImportAsset, ImagesDecode) {
     SKIP_WITHOUT_ASSETS();
     const Variant& v = GetParam();
     // Decoding needs a private copy (decode_images fills pixels in place).
@@ -293,7 +293,7 @@ void expect_attribute(const tinygltf::Model& m, int accessor,
     EXPECT_EQ(mismatches, 0u) << what;
 }
 
-TEST_P(AssetVariant, MatchesTinygltf) {
+TEST_P(ImportAsset, MatchesTinygltf) {
     SKIP_WITHOUT_ASSETS();
     const Variant& v = GetParam();
     LOAD_OR_FAIL(s, v.path);
@@ -481,7 +481,7 @@ TEST_P(AssetVariant, MatchesTinygltf) {
     }
 }
 
-INSTANTIATE_TEST_SUITE_P(Assets, AssetVariant, ::testing::ValuesIn(params()), param_name);
+INSTANTIATE_TEST_SUITE_P(Assets, ImportAsset, ::testing::ValuesIn(params()), param_name);
 
 // ---------------------------------------------------------------------------------------
 // 3. Variants of one model agree.
@@ -605,7 +605,7 @@ size_t unmatched_triangles(const std::vector<std::array<vec3, 3>>& a,
     return missing;
 }
 
-TEST(AssetVariants, AgreeWithEachOther) {
+TEST(ImportVariants, AgreeWithEachOther) {
     SKIP_WITHOUT_ASSETS();
     std::map<std::string, std::vector<Variant>> by_model;
     for (const Variant& v : all_variants()) by_model[v.model].push_back(v);
@@ -690,7 +690,7 @@ void for_each_variant(const std::string& model,
 
 #define MANIFEST_TEST(Model)     \
     void check_##Model(const Variant& v, const Scene& s); \
-    TEST(Manifest, Model) {      \
+    TEST(ImportManifest, Model) {      \
         SKIP_WITHOUT_ASSETS();   \
         for_each_variant(#Model, check_##Model); \
     }                            \
@@ -1110,7 +1110,7 @@ MANIFEST_TEST(BoxTextured) {
 }
 
 // "classic textured model with a camera; quantized form: KHR_mesh_quantization +
-// KHR_texture_transform". Float vs quantized geometry: AssetVariants.AgreeWithEachOther.
+// KHR_texture_transform". Float vs quantized geometry: ImportVariants.AgreeWithEachOther.
 MANIFEST_TEST(Duck) {
     EXPECT_EQ(s.cameras.size(), 1u);
     ASSERT_EQ(s.materials.size(), 1u);
@@ -1123,7 +1123,7 @@ MANIFEST_TEST(Duck) {
 // match the float Duck's within the 16-bit UV quantization: for every float vertex
 // some quantized vertex at the same place (position tol as in AgreeWithEachOther)
 // carries the same transformed UV.
-TEST(AssetVariants, QuantizedDuckTexcoordsMatchAfterTextureTransform) {
+TEST(ImportVariants, QuantizedDuckTexcoordsMatchAfterTextureTransform) {
     SKIP_WITHOUT_ASSETS();
     const Loaded& fa = load((kAssets / "Duck/glTF/Duck.gltf").string());
     const Loaded& qa = load((kAssets / "Duck/glTF-Quantized/Duck.gltf").string());
