@@ -1355,5 +1355,127 @@ TEST(ImportExtensions, UnsupportedUsedGivesOneWarningListingAll) {
         EXPECT_EQ(e.supported, e.name == "KHR_materials_unlit") << e.name;
 }
 
+// ---------------------------------------------------------------------------------------
+// References between accessors and the objects that use them
+
+// A skinned triangle: node 0 (mesh 0, skin 0), joints nodes 1 and 2.
+GltfFixture skinned_triangle(const std::vector<uint8_t>& joints, const std::vector<float>& ibm) {
+    GltfFixture f;
+    const int a = add_triangle_positions(f);
+    const int j = f.add_accessor(f.add_view_of(joints), kGlUnsignedByte, 3, "VEC4");
+    std::vector<uint8_t> w(12, 0);
+    for (size_t v = 0; v < 3; ++v) w[4 * v] = 255;
+    const int wt = f.add_accessor(f.add_view_of(w), kGlUnsignedByte, 3, "VEC4", 0, true);
+    f.add_mesh({{"POSITION", a}, {"JOINTS_0", j}, {"WEIGHTS_0", wt}});
+    f.doc["nodes"][0]["skin"] = 0;
+    f.push("nodes", {{"translation", {1, 0, 0}}});
+    f.push("nodes", {{"translation", {0, 1, 0}}});
+    f.doc["scenes"][0]["nodes"] = {0, 1, 2};
+    json skin = {{"joints", {1, 2}}};
+    if (!ibm.empty())
+        skin["inverseBindMatrices"] =
+            f.add_accessor(f.add_view_of(ibm), kGlFloat, ibm.size() / 16, "MAT4");
+    f.push("skins", skin);
+    return f;
+}
+
+std::vector<float> identity16(size_t count) {
+    std::vector<float> m;
+    for (size_t k = 0; k < count; ++k)
+        for (int i = 0; i < 16; ++i) m.push_back(i % 5 == 0 ? 1.0f : 0.0f);
+    return m;
+}
+
+TEST(ImportReferences, SkinWithValidJointsAndDefaultBindMatrices) {
+    const fs::path dir = test_dir();
+    GltfFixture f = skinned_triangle({0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0}, {});
+    Imported r = import(f.write_gltf(dir, "skin_ok"));
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    EXPECT_TRUE(r.diag.empty()) << all_warnings(r.diag);
+    ASSERT_EQ(r.scene->skins.size(), 1u);
+    EXPECT_EQ(r.scene->skins[0].joints, (std::vector<int32_t>{1, 2}));
+    // glTF 2.0, 5.28.1: absent inverseBindMatrices are identity matrices.
+    EXPECT_EQ(r.scene->skins[0].inverse_bind_matrices, std::vector<mat4>(2, mat4(1.0f)));
+    EXPECT_EQ(r.scene->nodes[0].skin, 0);
+}
+
+TEST(ImportReferences, JointIndexBeyondTheSkinDropsTheSkin) {
+    // glTF 2.0, 3.7.3.3: JOINTS_n values index skin.joints; vertex 1 names joint 5.
+    const fs::path dir = test_dir();
+    GltfFixture f = skinned_triangle({0, 0, 0, 0, 5, 0, 0, 0, 1, 0, 0, 0}, identity16(2));
+    Imported r = import(f.write_gltf(dir, "skin_joint"));
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    EXPECT_EQ(r.scene->nodes[0].skin, kInvalidIndex);
+    EXPECT_WARNING(r.diag, "skin_joint.gltf: meshes[0].primitives[0].attributes.JOINTS_0: ",
+                   "vertex 1 uses joint 5 but skin 0 has 2 joints", "; skin ignored for node 0");
+}
+
+TEST(ImportReferences, TooFewInverseBindMatricesDropTheSkin) {
+    const fs::path dir = test_dir();
+    GltfFixture f = skinned_triangle({0, 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0}, identity16(1));
+    Imported r = import(f.write_gltf(dir, "skin_ibm"));
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    EXPECT_EQ(r.scene->nodes[0].skin, kInvalidIndex);
+    EXPECT_WARNING(r.diag, "skin_ibm.gltf: skins[0].inverseBindMatrices: has 1 matrices for 2 joints",
+                   "; the skin is ignored (meshes render unskinned)");
+}
+
+// A translation animation of node 0 with the given key times and VEC3 values.
+GltfFixture animated(const std::vector<float>& times, const std::vector<float>& values) {
+    GltfFixture f = triangle_fixture();
+    const int in = f.add_accessor(f.add_view_of(times), kGlFloat, times.size(), "SCALAR");
+    const int out = f.add_accessor(f.add_view_of(values), kGlFloat, values.size() / 3, "VEC3");
+    f.push("animations", {{"name", "move"},
+                          {"samplers", {{{"input", in}, {"output", out}}}},
+                          {"channels", {{{"sampler", 0}, {"target", {{"node", 0}, {"path", "translation"}}}}}}});
+    return f;
+}
+
+TEST(ImportReferences, AnimationKeysMustIncreaseAndMatchTheOutput) {
+    const fs::path dir = test_dir();
+    {
+        Imported r = import(animated({0, 1, 2}, {0, 0, 0, 1, 0, 0, 2, 0, 0}).write_gltf(dir, "anim_ok"));
+        ASSERT_TRUE(r.scene) << r.scene.error().message;
+        EXPECT_TRUE(r.diag.empty()) << all_warnings(r.diag);
+        ASSERT_EQ(r.scene->animations.size(), 1u);
+        EXPECT_EQ(r.scene->animations[0].channels.size(), 1u);
+        EXPECT_EQ(r.scene->animations[0].duration_s, 2.0f);
+    }
+    {
+        Imported r = import(animated({0, 2, 1}, {0, 0, 0, 1, 0, 0, 2, 0, 0}).write_gltf(dir, "anim_order"));
+        ASSERT_TRUE(r.scene) << r.scene.error().message;
+        EXPECT_TRUE(r.scene->animations[0].channels.empty());
+        EXPECT_WARNING(r.diag, "anim_order.gltf: animations[0].samplers[0]: keyframe times do not "
+                               "strictly increase at key 2; channel 0 ignored");
+    }
+    {
+        Imported r = import(animated({0, 1, 2}, {0, 0, 0, 1, 0, 0}).write_gltf(dir, "anim_count"));
+        ASSERT_TRUE(r.scene) << r.scene.error().message;
+        EXPECT_TRUE(r.scene->animations[0].channels.empty());
+        EXPECT_WARNING(r.diag, "anim_count.gltf: animations[0].samplers[0]: output has 6 values, "
+                               "expected 9 (3 keys x 3); channel 0 ignored");
+    }
+}
+
+TEST(ImportReferences, NormalizedShortRotationOutputIsDequantized) {
+    // KHR_mesh_quantization / glTF 2.0, 3.11: rotation outputs may be normalized
+    // SHORT; 32767 is 1.0.
+    const fs::path dir = test_dir();
+    GltfFixture f = triangle_fixture();
+    const int in = f.add_accessor(f.add_view_of(std::vector<float>{0, 1}), kGlFloat, 2, "SCALAR");
+    const int out = f.add_accessor(
+        f.add_view_of(std::vector<int16_t>{0, 0, 0, 32767, 0, 0, 23170, 23170}), kGlShort, 2,
+        "VEC4", 0, true);
+    f.push("animations", {{"samplers", {{{"input", in}, {"output", out}}}},
+                          {"channels", {{{"sampler", 0}, {"target", {{"node", 0}, {"path", "rotation"}}}}}}});
+    Imported r = import(f.write_gltf(dir, "anim_short"));
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    ASSERT_EQ(r.scene->animations[0].samplers.size(), 1u);
+    const std::vector<float>& v = r.scene->animations[0].samplers[0].values;
+    ASSERT_EQ(v.size(), 8u);
+    EXPECT_EQ(v[3], 1.0f);
+    EXPECT_FLOAT_EQ(v[6], 23170.0f / 32767);
+}
+
 }  // namespace
 }  // namespace glint
