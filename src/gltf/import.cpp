@@ -62,6 +62,14 @@ int json_nesting_depth(const std::string& text, int limit) {
     return max_depth;
 }
 
+// A morph weight from JSON: 0 unless a finite number within float range (a double
+// beyond FLT_MAX converted to float is undefined behaviour, C++17 [conv.double]).
+float morph_weight(const json& e) {
+    if (!e.is_number()) return 0.0f;
+    const double d = e.get<double>();
+    return std::isfinite(d) && std::fabs(d) <= 3.0e38 ? static_cast<float>(d) : 0.0f;
+}
+
 std::string index_path(const char* array, size_t i) {
     return fmt::format("{}[{}]", array, i);
 }
@@ -236,6 +244,7 @@ private:
     std::vector<AccessorInfo> accessors_;
     std::unique_ptr<gltf::AccessorReader> reader_;
     uint64_t total_triangles_ = 0;
+    std::optional<Error> limit_error_;  // a limit exceeded where no Status is returned
     Scene scene_;
 };
 
@@ -1126,8 +1135,7 @@ Status Importer::read_meshes() {
         }
         if (const json* w = member(m, "weights"); w && w->is_array()) {
             for (const json& e : *w)
-                out.weights.push_back(e.is_number() && std::isfinite(e.get<double>())
-                                          ? e.get<float>() : 0.0f);
+                out.weights.push_back(morph_weight(e));
         }
         scene_.meshes.push_back(std::move(out));
     }
@@ -1298,8 +1306,7 @@ void Importer::read_nodes() {
             warn(where + ".scale", "has a zero component", "the node's geometry is degenerate");
         if (const json* w = member(nj, "weights"); w && w->is_array())
             for (const json& e : *w)
-                out.weights.push_back(e.is_number() && std::isfinite(e.get<double>())
-                                          ? e.get<float>() : 0.0f);
+                out.weights.push_back(morph_weight(e));
         // EXT_mesh_gpu_instancing: TRANSLATION / ROTATION / SCALE accessors.
         if (const json* gi = extension(nj, "EXT_mesh_gpu_instancing")) {
             const std::string gw = where + ".extensions.EXT_mesh_gpu_instancing";
@@ -1308,11 +1315,26 @@ void Importer::read_nodes() {
             std::vector<vec4> q;
             size_t count = 0;
             bool ok = attrs && attrs->is_object();
+            uint64_t mesh_triangles = 0;
+            if (out.mesh >= 0)
+                for (const Primitive& p : scene_.meshes[static_cast<size_t>(out.mesh)].primitives)
+                    mesh_triangles += p.triangle_count();
             auto load = [&](const char* key, auto& dst) {
                 const json* a = attrs ? member(*attrs, key) : nullptr;
                 if (!a || !ok) return;
                 if (!a->is_number_integer() || !reader_->info(a->get<int>())) {
                     warn(gw + ".attributes." + key, "does not name an accessor", "instancing ignored");
+                    ok = false;
+                    return;
+                }
+                // Every instance draws the mesh's triangles (at least one counted): bound
+                // the count before the accessor and the per-instance matrices are allocated.
+                if (reader_->info(a->get<int>())->count >
+                    options_.limits.max_triangles / std::max<uint64_t>(1, mesh_triangles)) {
+                    limit_error_ = error(gw + ".attributes." + key,
+                                         fmt::format("{} instances exceed the limit of {} "
+                                                     "triangles", reader_->info(a->get<int>())->count,
+                                                     options_.limits.max_triangles));
                     ok = false;
                     return;
                 }
@@ -1630,7 +1652,18 @@ Result<Scene> Importer::run() {
     read_cameras_lights();
     read_skins();
     read_nodes();
+    if (limit_error_) return *limit_error_;
     read_scenes();
+    // The triangle limit also holds for what a scene draws: many nodes (or GPU
+    // instances) referencing one mesh multiply its triangles.
+    for (size_t i = 0; i < scene_.scenes.size(); ++i) {
+        const uint64_t drawn = count_scene_triangles(scene_, static_cast<int32_t>(i));
+        if (drawn > options_.limits.max_triangles)
+            return error(index_path("scenes", i),
+                         fmt::format("draws {} triangles (node and GPU instances counted), "
+                                     "more than the limit of {}", drawn,
+                                     options_.limits.max_triangles));
+    }
     read_animations();
     validate_skinned_nodes();
     scene_.source_path = path_;
