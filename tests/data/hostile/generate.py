@@ -534,6 +534,15 @@ simple("node_rotation_zero", set_in(["nodes", 0], "rotation", [0, 0, 0, 0]), "re
        "nodes[0].rotation: is a zero quaternion")
 
 
+def weights_out_of_float_range(a):
+    # Double -> float conversion of 1e300 is undefined behaviour (UBSan float-cast-overflow).
+    a.doc["meshes"][0]["weights"] = [1e300, -1e300]
+    a.doc["nodes"][0]["weights"] = [1e300, 5e-324]
+
+
+simple("morph_weights_out_of_float_range", weights_out_of_float_range, "render", "")
+
+
 def scale_overflow(a):
     a.doc["nodes"] = [{"scale": [1e30, 1e30, 1e30], "children": [1]},
                       {"scale": [1e30, 1e30, 1e30], "mesh": 0}]
@@ -603,6 +612,27 @@ def limit_triangles_strip(a):
 
 simple("limit_triangles_strip", limit_triangles_strip, "error",
        "more than the limit of 50000000 triangles")
+
+def limit_gpu_instances(a):
+    # EXT_mesh_gpu_instancing with 100M implicit-zero translations: 6.4 GB of matrices.
+    a.doc["extensionsUsed"] = ["EXT_mesh_gpu_instancing"]
+    t = a.accessor(None, FLOAT, 100000000, "VEC3")
+    a.doc["nodes"][0]["extensions"] = {"EXT_mesh_gpu_instancing": {"attributes": {"TRANSLATION": t}}}
+
+
+simple("limit_gpu_instances", limit_gpu_instances, "error",
+       "100000000 instances exceed the limit of 50000000 triangles")
+
+
+def limit_node_instances(a):
+    # One mesh of 2^20 (implicit-zero) triangles drawn by 64 nodes: 67M triangles.
+    a.prim()["indices"] = a.accessor(None, U8, 3 * 2**20, "SCALAR")
+    a.doc["nodes"] = [{"mesh": 0} for _ in range(64)]
+    a.doc["scenes"] = [{"nodes": list(range(64))}]
+
+
+simple("limit_node_instances", limit_node_instances, "error",
+       "draws 67108864 triangles (node and GPU instances counted), more than the limit")
 
 case("limit_texture_pixels_png_header",
      textured({"uri": "huge.png", "mimeType": "image/png"},
