@@ -7,6 +7,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "common/asset.h"
 #include "common/exit_codes.h"
 #include "common/subcommands.h"
 #include "glint/gltf_import.h"
@@ -15,83 +16,47 @@
 
 namespace glint::apps {
 
-namespace {
-
-void print_warnings(const Diagnostics& diagnostics) {
-    for (const std::string& w : diagnostics.warnings)
-        std::fprintf(stderr, "glint pose: warning: %s\n", w.c_str());
-}
-
-}  // namespace
-
 int pose_main(int argc, char** argv) {
     CLI::App app{
         "Write the posed world-space geometry at an animation time as Wavefront OBJ\n"
         "(v: world positions, vn: normals, f: every triangle of every node and GPU\n"
         "instance). Exit status: 0 written, 2 bad asset or write failure, 3 bad command line.",
         "glint pose"};
-    std::string file, selector, out;
-    double time_s = 0.0;
-    bool loop = false;
-    int scene_index = -1;
+    std::string file, out;
+    PoseArgs pose_args;
     app.add_option("FILE", file, "glTF (.gltf) or GLB (.glb) asset")->required();
-    app.add_option("--animation", selector,
-                   "animation index, name, or 'none' for the rest pose (default: the first)");
-    app.add_option("--time", time_s, "time in seconds (default 0)");
-    app.add_flag("--loop", loop,
-                 "wrap the time modulo the animation's duration (default: clamp to the keys)");
-    app.add_option("--scene", scene_index, "scene index (default: the asset's scene)");
+    add_pose_options(app, pose_args);
     app.add_option("--out", out, "OBJ file to write")->required();
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
         return app.exit(e) == 0 ? exit_code::kOk : exit_code::kUsage;
     }
-    if (!std::isfinite(time_s)) {
-        std::fprintf(stderr, "glint pose: --time must be a finite number of seconds\n");
-        return exit_code::kUsage;
-    }
 
-    // --- Import ----------------------------------------------------------------------
+    // --- Import and pose (geometry only: images are not read) ----------------------------
     Diagnostics diagnostics;
-    ImportOptions import_options;
-    import_options.load_images = false;  // geometry only
-    Result<Scene> imported = import_gltf(file, import_options, diagnostics);
-    print_warnings(diagnostics);
+    int failure_exit = exit_code::kError;
+    Result<LoadedAsset> asset =
+        load_posed_asset(file, pose_args, false, diagnostics, nullptr, &failure_exit);
+    print_warnings("glint pose", diagnostics);
     diagnostics.warnings.clear();
-    if (!imported) {
-        std::fprintf(stderr, "glint pose: %s\n", imported.error().message.c_str());
-        return exit_code::kError;
+    if (!asset) {
+        std::fprintf(stderr, "glint pose: %s\n", asset.error().message.c_str());
+        return failure_exit;
     }
-    const Scene& scene = imported.value();
-
-    // --- Selection ---------------------------------------------------------------------
-    PoseOptions options;
-    options.time_s = static_cast<float>(time_s);
-    options.policy = loop ? TimePolicy::Loop : TimePolicy::Clamp;
-    if (scene_index != -1) {
-        if (scene_index < 0 || scene_index >= static_cast<int>(scene.scenes.size())) {
-            std::fprintf(stderr, "glint pose: --scene %d: the asset has %zu scene(s)\n",
-                         scene_index, scene.scenes.size());
-            return exit_code::kUsage;
-        }
-        options.scene = scene_index;
-    } else if (scene.render_scene() == kInvalidIndex) {
+    if (asset->scene.render_scene() == kInvalidIndex) {
         std::fprintf(stderr, "glint pose: %s: the asset has no scene; nothing to pose\n",
                      file.c_str());
         return exit_code::kError;
     }
-    Result<int32_t> animation = find_animation(scene, selector);
-    if (!animation) {
-        std::fprintf(stderr, "glint pose: --animation: %s\n", animation.error().message.c_str());
-        return exit_code::kUsage;
-    }
-    options.animation = animation.value();
+    const Scene& scene = asset->scene;
+    const Pose& pose = asset->pose;
+    const double time_s = pose_args.time_s;
+    const bool loop = pose_args.loop;
 
-    // --- Pose, flatten, write -----------------------------------------------------------
-    const Pose pose = evaluate_pose(scene, options, diagnostics);
+    // --- Flatten and write ----------------------------------------------------------------
     Result<ObjExportStats> stats = write_pose_obj(scene, pose, out, diagnostics);
-    print_warnings(diagnostics);
+    print_warnings("glint pose", diagnostics);
     if (!stats) {
         std::fprintf(stderr, "glint pose: %s\n", stats.error().message.c_str());
         return exit_code::kError;

@@ -89,14 +89,16 @@ int render_main(int argc, char** argv) {
     // Load, decode, pose.
     Diagnostics diagnostics;
     const auto load_start = std::chrono::steady_clock::now();
-    Result<LoadedAsset> asset = load_posed_asset(file, pose_args, true, diagnostics);
+    int failure_exit = exit_code::kError;
+    Result<LoadedAsset> asset =
+        load_posed_asset(file, pose_args, true, diagnostics, nullptr, &failure_exit);
     const double load_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - load_start).count();
     print_warnings("glint render", diagnostics);
     diagnostics.warnings.clear();
     if (!asset) {
         std::fprintf(stderr, "glint render: %s\n", asset.error().message.c_str());
-        return exit_code::kError;
+        return failure_exit;
     }
 
     // Render.

@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "common/exit_codes.h"
 #include "glint/gltf_import.h"
 #include "glint/hash.h"
 
@@ -23,8 +24,12 @@ void add_pose_options(CLI::App& app, PoseArgs& args) {
 
 Result<LoadedAsset> load_posed_asset(const std::string& file, const PoseArgs& args,
                                      bool load_images, Diagnostics& diagnostics,
-                                     const ImportLimits* limits) {
+                                     const ImportLimits* limits, int* failure_exit) {
+    int unused = 0;
+    int& exit_status = failure_exit ? *failure_exit : unused;
+    exit_status = exit_code::kUsage;
     if (!std::isfinite(args.time_s)) return Error{"--time must be a finite number of seconds"};
+    exit_status = exit_code::kError;
     ImportOptions options;
     options.load_images = load_images;
     if (limits) options.limits = *limits;
@@ -41,6 +46,7 @@ Result<LoadedAsset> load_posed_asset(const std::string& file, const PoseArgs& ar
     PoseOptions pose;
     pose.time_s = static_cast<float>(args.time_s);
     pose.policy = args.loop ? TimePolicy::Loop : TimePolicy::Clamp;
+    exit_status = exit_code::kUsage;
     if (args.scene != -1) {
         if (args.scene < 0 || args.scene >= static_cast<int>(scene.scenes.size()))
             return Error{fmt::format("{}: --scene {}: the asset has {} scene(s)", file, args.scene,
@@ -50,6 +56,7 @@ Result<LoadedAsset> load_posed_asset(const std::string& file, const PoseArgs& ar
     Result<int32_t> animation = find_animation(scene, args.animation);
     if (!animation) return Error{fmt::format("{}: --animation: {}", file, animation.error().message)};
     pose.animation = *animation;
+    exit_status = exit_code::kError;
     asset.pose = evaluate_pose(scene, pose, diagnostics);
     Result<std::string> digest = sha256_file_hex(file);
     if (digest) asset.sha256 = *digest;
