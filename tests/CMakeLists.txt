@@ -37,3 +37,14 @@ file(GLOB _cli_suites CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*_tests.
 foreach(_suite ${_cli_suites})
   include(${_suite})
 endforeach()
+
+# Rewrites reference_images/*.exr from the current renderer (the only way references
+# change; commit them with a message that says why). See reference_images/README.md.
+if(TARGET glint_render_golden_test)
+  add_custom_target(glint_update_references
+    COMMAND ${CMAKE_COMMAND} -E env GLINT_UPDATE_REFERENCES=1
+            $<TARGET_FILE:glint_render_golden_test> --gtest_filter=All/Golden.*
+    DEPENDS glint_render_golden_test
+    USES_TERMINAL
+    COMMENT "Re-rendering golden references into reference_images/")
+endif()

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <numeric>
 #include <vector>
 
 #include "glint/pose.h"
@@ -495,6 +496,53 @@ TEST(Alpha, MaskBelowCutoffCastsNoShadowAndBlendHalfShadow) {
     const double se = 4.0 * std::hypot(blend.stderr_, dark.stderr_);
     EXPECT_GT(blend.mean, 0.5 * lit.mean - se);
     EXPECT_LT(blend.mean, 0.5 * (lit.mean + dark.mean) + se);
+}
+
+// Different seeds must give independent noise, for every random decision: averaging
+// renders with different seeds (the golden references do) is only valid then. The
+// umbra of a BLEND 0.5 quad under a sun is almost pure shadow-ray noise (each camera
+// sample's direct light passes with probability 1/2), so the per-pixel values of two
+// seeds must be uncorrelated.
+TEST(Determinism, DifferentSeedsGiveIndependentShadowNoise) {
+    const Material half = alpha_material(AlphaMode::Blend, 0.5f);
+    SceneBuilder b;
+    b.add_mesh(make_quad(vec3(0.0f), vec3(2, 0, 0), vec3(0, 0, -2),
+                         b.add_material(make_material(vec4(1.0f), 0.0f, 1.0f))));
+    b.add_mesh(make_quad(vec3(0.0f, 1.0f, 0.0f), vec3(0.5f, 0, 0), vec3(0, 0, -0.5f), b.add_material(half)));
+    b.add_sun_down(3.0f);
+    RenderSettings s = look_at(48, 4, vec3(0.0f, 3.0f, 6.0f), vec3(0.0f), 30.0f);
+    s.environment.mode = EnvironmentMode::None;
+    const RenderResult r1 = render_or_die(b.scene, s);
+    s.seed += 1;
+    const RenderResult r2 = render_or_die(b.scene, s);
+    const RenderResult open = render_shadow_scene(nullptr);
+    const Material solid = alpha_material(AlphaMode::Mask, 0.7f);
+    const RenderResult shadowed = render_shadow_scene(&solid);
+    ASSERT_FALSE(r1.image.empty());
+    const Channels c(r1.image);
+    std::vector<double> a, bb;
+    for (int y = 0; y < 48; ++y)
+        for (int x = 0; x < 48; ++x)
+            if (pixel_luminance(shadowed.image, c, x, y) < 0.5 * pixel_luminance(open.image, c, x, y) &&
+                open.image.at(x, y, c.a) == 1.0f) {
+                a.push_back(pixel_luminance(r1.image, c, x, y));
+                bb.push_back(pixel_luminance(r2.image, c, x, y));
+            }
+    ASSERT_GT(a.size(), 40u);
+    const double n = static_cast<double>(a.size());
+    const double ma = std::accumulate(a.begin(), a.end(), 0.0) / n;
+    const double mb = std::accumulate(bb.begin(), bb.end(), 0.0) / n;
+    double sab = 0.0, saa = 0.0, sbb = 0.0;
+    for (size_t i = 0; i < a.size(); ++i) {
+        sab += (a[i] - ma) * (bb[i] - mb);
+        saa += (a[i] - ma) * (a[i] - ma);
+        sbb += (bb[i] - mb) * (bb[i] - mb);
+    }
+    const double corr = sab / std::sqrt(saa * sbb);
+    std::printf("umbra noise correlation between seeds: %.3f over %zu pixels\n", corr, a.size());
+    // Independent: the sample correlation of n pairs has standard deviation 1/sqrt(n)
+    // (about 0.11 for ~80 pixels); 4 of those.
+    EXPECT_LT(std::fabs(corr), 4.0 / std::sqrt(n));
 }
 
 // ---------------------------------------------------------------------------------------
