@@ -203,6 +203,10 @@ json render_one(const ThumbJob& job, const ThumbConfig& cfg) {
     if (!result) return fail(r, result.error().message);
     r["triangles"] = result->stats.triangles;
     r["spp"] = result->stats.spp_used;
+    // Nothing left to draw (an empty scene, or every primitive skipped with a warning)
+    // still gives a valid, fully transparent thumbnail, as `glint render` does; the
+    // parent prints a warning so that an empty picture is not mistaken for a success.
+    if (result->stats.triangles == 0) r["empty"] = true;
 
     Result<ToneMapOptions> tonemap = make_tonemap_options(cfg.render);
     if (!tonemap) return fail(r, tonemap.error().message);
@@ -583,6 +587,10 @@ int thumb_main(int argc, char** argv) {
         }
         if (verbose)
             for (const auto& w : r["warnings"]) progress.warning(w.get<std::string>());
+        if (status == "rendered" && r.value("empty", false))
+            progress.warning(fmt::format("{}: the thumbnail is empty: no triangle was drawn "
+                                         "({} import warning(s){})", job.input,
+                                         r["warnings"].size(), verbose ? "" : "; -v shows them"));
         progress.end_item(line);
         if (report) {
             std::fprintf(report, "%s\n", r.dump().c_str());
