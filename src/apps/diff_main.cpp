@@ -445,14 +445,24 @@ int diff_main(int argc, char** argv) {
         results.push_back(std::move(v));
     } else {
         Diagnostics diagnostics;
-        Result<LoadedAsset> a = load_posed_asset(file_a, pose_args, true, diagnostics);
+        int failure_a = exit_code::kError;
+        Result<LoadedAsset> a =
+            load_posed_asset(file_a, pose_args, true, diagnostics, nullptr, &failure_a);
         print_warnings(kCommand, diagnostics);
         diagnostics.warnings.clear();
-        if (!a) return error(a.error().message);
-        Result<LoadedAsset> b = load_posed_asset(file_b, pose_args, true, diagnostics);
+        if (!a) {
+            error(a.error().message);
+            return failure_a;  // kUsage for a --time/--scene/--animation it lacks
+        }
+        int failure_b = exit_code::kError;
+        Result<LoadedAsset> b =
+            load_posed_asset(file_b, pose_args, true, diagnostics, nullptr, &failure_b);
         print_warnings(kCommand, diagnostics);
         diagnostics.warnings.clear();
-        if (!b) return error(b.error().message);
+        if (!b) {
+            error(b.error().message);
+            return failure_b;  // kUsage for a --time/--scene/--animation it lacks
+        }
         structure = compare_structure(a->scene, b->scene);
 
         RenderSettings settings;

@@ -153,12 +153,14 @@ int turntable_main(int argc, char** argv) {
 
     Progress progress(kCommand, quiet, verbose);
     Diagnostics diagnostics;
-    Result<LoadedAsset> asset = load_posed_asset(file, pose_args, true, diagnostics);
+    int failure_exit = exit_code::kError;
+    Result<LoadedAsset> asset =
+        load_posed_asset(file, pose_args, true, diagnostics, nullptr, &failure_exit);
     for (const std::string& w : diagnostics.warnings) progress.warning(w);
     diagnostics.warnings.clear();
     if (!asset) {
         progress.error(asset.error().message);
-        return exit_code::kError;
+        return failure_exit;  // kUsage for a --time/--scene/--animation the asset lacks
     }
 
     // Frame times: one orbit covers one animation loop (or --duration seconds).
