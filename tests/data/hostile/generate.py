@@ -653,7 +653,8 @@ def many_images():
     return files
 
 
-case("limit_total_texture_pixels", many_images(), "asset.gltf", "render", "limit",
+case("limit_total_texture_pixels", many_images(), "asset.gltf", "render",
+     "would exceed the total texture budget of 536870912 pixels",
      only=["inspect", "render", "thumb"])
 
 doc_only("limit_json_depth_10000",
