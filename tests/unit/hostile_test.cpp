@@ -120,14 +120,21 @@ RunResult run(const std::vector<std::string>& args, const fs::path& cwd, int tim
     return r;
 }
 
+// strace following forks, reporting only the open family. --seccomp-bpf stops the
+// tracee only at those calls, so render's worker threads run at full speed.
+std::vector<std::string> strace_prefix(const fs::path& log) {
+    return {"/usr/bin/strace", "--seccomp-bpf", "-f", "-qq",
+            "-e", "trace=open,openat,openat2", "-o", log.string()};
+}
+
 bool strace_usable() {
     static const int usable = [] {
         if (access("/usr/bin/strace", X_OK) != 0) return 0;
         const fs::path dir = kWork / "strace_probe";
         fs::create_directories(dir);
-        const RunResult r = run({"/usr/bin/strace", "-f", "-qq", "-o", (dir / "log").string(),
-                                 "/bin/true"},
-                                dir, 30, true);
+        std::vector<std::string> args = strace_prefix(dir / "log");
+        args.push_back("/bin/true");
+        const RunResult r = run(args, dir, 30, true);
         return r.exit_code == 0 ? 1 : 0;
     }();
     return usable != 0;
@@ -135,33 +142,32 @@ bool strace_usable() {
 
 // --- the open() allowlist ------------------------------------------------------------
 // A run may open, besides the case folder and its own scratch folder (the output file):
-//  - the dynamic loader's and libraries' files: /usr, /lib, /lib64, /etc/ld.so.cache,
-//    /etc/ld.so.preload;
-//  - what the C/C++ runtime, TBB, Embree and OpenImageIO read about the machine:
-//    /proc/self, /proc/<pid> (same process), /proc/cpuinfo, /proc/meminfo, /proc/stat,
-//    /sys/devices/system/cpu, /sys/fs/cgroup (TBB's CPU quota), /etc/localtime, locale
-//    data (under /usr), /etc/nsswitch.conf, /etc/passwd is NOT allowed;
+//  - the dynamic loader's and the libraries' files: /usr, /lib, /lib64, /lib32,
+//    /etc/ld.so.cache, /etc/ld.so.preload (locale data lives under /usr);
+//  - what the C/C++ runtime, TBB, Embree, OpenImageIO and the sanitizer runtimes read
+//    about this machine and process: /proc/self, /proc/thread-self, /proc/<pid>,
+//    /proc/cpuinfo, /proc/meminfo, /proc/stat, /proc/filesystems, /proc/sys/vm/,
+//    /sys/devices/system/ (cpu, node), /sys/fs/cgroup/ (TBB's CPU quota),
+//    /sys/kernel/mm/transparent_hugepage/, /etc/localtime, /etc/nsswitch.conf;
 //  - /dev/null, /dev/urandom, /dev/tty (none of them asset data);
-//  - the glint executable itself (sanitizer runtimes read /proc/self/maps and the binary).
+//  - the glint executable itself.
+// Nothing else: not /etc/passwd, not /dev/zero, not $HOME, not a sibling folder.
 bool allowed_system_path(const std::string& p) {
-    static const char* kPrefixes[] = {"/usr/", "/lib/", "/lib64/", "/lib32/", "/proc/",
-                                      "/sys/devices/system/cpu/", "/sys/fs/cgroup/",
-                                      "/usr/share/locale/", "/usr/lib/locale/"};
+    static const char* kPrefixes[] = {"/usr/", "/lib/", "/lib64/", "/lib32/",
+                                      "/sys/devices/system/", "/sys/fs/cgroup/",
+                                      "/sys/kernel/mm/transparent_hugepage/",
+                                      "/proc/sys/vm/"};
     static const char* kExact[] = {"/etc/ld.so.cache", "/etc/ld.so.preload", "/etc/localtime",
                                    "/etc/nsswitch.conf", "/dev/null", "/dev/urandom",
-                                   "/dev/tty", "/sys/devices/system/cpu",
+                                   "/dev/tty", "/proc/cpuinfo", "/proc/meminfo",
+                                   "/proc/stat", "/proc/filesystems", "/sys/devices/system",
                                    "/sys/fs/cgroup"};
     for (const char* e : kExact)
         if (p == e) return true;
     for (const char* pre : kPrefixes)
-        if (p.rfind(pre, 0) == 0) {
-            // /proc is allowed only for the process's own view and machine facts.
-            if (std::string(pre) == "/proc/")
-                return std::regex_match(p, std::regex("/proc/(self|thread-self|[0-9]+)(/.*)?")) ||
-                       p == "/proc/cpuinfo" || p == "/proc/meminfo" || p == "/proc/stat";
-            return true;
-        }
-    return false;
+        if (p.rfind(pre, 0) == 0) return true;
+    static const std::regex kOwnProc("/proc/(self|thread-self|[0-9]+)(/.*)?");
+    return std::regex_match(p, kOwnProc);
 }
 
 bool is_inside(const fs::path& root, const fs::path& p) {
@@ -288,8 +294,7 @@ TEST_P(Hostile, EverySubcommand) {
         const fs::path out = fs::canonical(scratch);
         std::vector<std::string> args;
         if (trace)
-            args = {"/usr/bin/strace", "-f", "-qq", "-e", "trace=open,openat,openat2",
-                    "-o", (out / "strace.log").string()};
+            args = strace_prefix(out / "strace.log");
         args.push_back(GLINT_EXE);
         for (std::string a : sub.args) {
             if (a == "{FILE}") a = asset.string();
@@ -399,8 +404,7 @@ TEST_P(SharedAsset, RendersAndPosesContained) {
         const fs::path out = fs::canonical(scratch);
         std::vector<std::string> args;
         if (trace)
-            args = {"/usr/bin/strace", "-f", "-qq", "-e", "trace=open,openat,openat2",
-                    "-o", (out / "strace.log").string()};
+            args = strace_prefix(out / "strace.log");
         args.push_back(GLINT_EXE);
         for (std::string a : sub.args) {
             if (a == "{FILE}") a = asset.string();
