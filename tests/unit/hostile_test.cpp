@@ -15,7 +15,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -166,8 +165,14 @@ bool allowed_system_path(const std::string& p) {
         if (p == e) return true;
     for (const char* pre : kPrefixes)
         if (p.rfind(pre, 0) == 0) return true;
-    static const std::regex kOwnProc("/proc/(self|thread-self|[0-9]+)(/.*)?");
-    return std::regex_match(p, kOwnProc);
+    // /proc/self, /proc/thread-self or /proc/<digits>, alone or followed by '/'.
+    if (p.rfind("/proc/", 0) != 0) return false;
+    const std::string rest = p.substr(6);
+    const std::string head = rest.substr(0, rest.find('/'));
+    if (head == "self" || head == "thread-self") return true;
+    return !head.empty() && std::all_of(head.begin(), head.end(), [](char ch) {
+        return std::isdigit(static_cast<unsigned char>(ch)) != 0;
+    });
 }
 
 bool is_inside(const fs::path& root, const fs::path& p) {
@@ -178,19 +183,28 @@ bool is_inside(const fs::path& root, const fs::path& p) {
     return true;
 }
 
-// Paths the traced process opened successfully, from an strace -f log.
+// Paths the traced process opened successfully, from an strace -f log whose lines read
+//   1234  openat(AT_FDCWD, "/path", O_RDONLY|O_CLOEXEC) = 3
+// (a negative result is a failed open and is not counted).
 std::vector<std::string> opened_paths(const fs::path& log, const fs::path& cwd) {
     std::vector<std::string> out;
     std::ifstream f(log);
     std::string line;
-    // 1234  openat(AT_FDCWD, "/path", O_RDONLY|O_CLOEXEC) = 3
-    static const std::regex kOpen(
-        R"re(\b(open|openat|openat2)\((?:[^,]*, )?"((?:[^"\\]|\\.)*)".*\)\s+=\s+(-?\d+))re");
-    std::smatch m;
     while (std::getline(f, line)) {
-        if (!std::regex_search(line, m, kOpen)) continue;
-        if (std::stol(m[3].str()) < 0) continue;
-        fs::path p = m[2].str();
+        const size_t call = line.find("open");
+        if (call == std::string::npos) continue;
+        const size_t q0 = line.find('"', call);
+        if (q0 == std::string::npos) continue;
+        std::string path;
+        size_t i = q0 + 1;
+        for (; i < line.size() && line[i] != '"'; ++i) {
+            if (line[i] == '\\' && i + 1 < line.size()) ++i;
+            path.push_back(line[i]);
+        }
+        const size_t eq = line.rfind(" = ");
+        if (eq == std::string::npos || eq < i) continue;
+        if (std::atol(line.c_str() + eq + 3) < 0) continue;
+        fs::path p = path;
         if (p.is_relative()) p = cwd / p;
         std::error_code ec;
         const fs::path real = fs::weakly_canonical(p, ec);
