@@ -15,6 +15,7 @@
 #include "accel/embree_handle.h"
 #include "accel/hit.h"
 #include "core/check.h"
+#include "core/rng.h"  // mix32
 
 namespace glint {
 
@@ -125,26 +126,14 @@ const char* to_string(BuildQuality quality) {
 
 namespace {
 
-// 32-bit avalanche mixer ("lowbias32", constants from C. Wellons' hash prospector):
-// every input bit flips each output bit with probability close to 1/2, so neighbouring
-// seeds and triangle ids give independent-looking coverage decisions.
-inline uint32_t mix_bits(uint32_t x) {
-    x ^= x >> 16;
-    x *= 0x7feb352du;
-    x ^= x >> 15;
-    x *= 0x846ca68bu;
-    x ^= x >> 16;
-    return x;
-}
-
 // xi in [0, 1) for one (ray, candidate triangle) pair. Hashing the triangle's identity,
 // not a hit counter, keeps the decision independent of the order in which Embree visits
 // candidates and identical when a triangle is tested twice (spatial-split leaves).
 inline float coverage_xi(uint32_t seed, uint32_t instance, uint32_t geom, uint32_t prim) {
-    uint32_t h = mix_bits(seed ^ 0x9e3779b9u);
-    h = mix_bits(h ^ instance);
-    h = mix_bits(h ^ (geom * 0x85ebca6bu));
-    h = mix_bits(h ^ prim);
+    uint32_t h = mix32(seed ^ 0x9e3779b9u);
+    h = mix32(h ^ instance);
+    h = mix32(h ^ (geom * 0x85ebca6bu));
+    h = mix32(h ^ prim);
     return static_cast<float>(h >> 8) * (1.0f / 16777216.0f);  // 24 bits: exact in float
 }
 
