@@ -138,8 +138,8 @@ int render_main(int argc, char** argv) {
                     st.render_s > 0 ? static_cast<double>(st.path_segments) / st.render_s * 1e-6 : 0.0,
                     static_cast<unsigned long long>(st.shadow_rays),
                     static_cast<unsigned long long>(st.dropped_samples));
-        std::printf("camera: %s\npeak memory: %.1f MiB\n", st.camera.c_str(),
-                    peak_resident_mib());
+        std::printf("spp: %u of %u\ncamera: %s\npeak memory: %.1f MiB\n", st.spp_used,
+                    settings.spp, st.camera.c_str(), peak_resident_mib());
     }
     return exit_code::kOk;
 }

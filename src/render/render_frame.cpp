@@ -318,22 +318,27 @@ Result<RenderResult> render_frame(const Scene& scene, const Pose& pose,
     std::atomic<uint64_t> segments{0}, shadow_rays{0}, dropped{0}, samples{0};
 
     t0 = Clock::now();
-    auto render_tile = [&](int tile) {
+    // Per-pixel state that lives across sample passes: samples traced, adaptive stop.
+    std::vector<uint32_t> traced(static_cast<size_t>(w) * static_cast<size_t>(h), 0);
+    std::vector<uint8_t> converged(traced.size(), 0);
+    auto render_tile = [&](int tile, uint32_t s_begin, uint32_t s_end) {
         PathCounters counters;
         uint64_t tile_dropped = 0, tile_samples = 0;
         const int x0 = (tile % tiles_x) * kTileSize, y0 = (tile / tiles_x) * kTileSize;
         const int x1 = std::min(w, x0 + kTileSize), y1 = std::min(h, y0 + kTileSize);
         for (int y = y0; y < y1; ++y)
             for (int x = x0; x < x1; ++x) {
-                vec3 bg_sum(0.0f);
-                uint32_t s = 0;
-                for (; s < settings.spp; ++s) {
+                const size_t pixel = static_cast<size_t>(y) * static_cast<size_t>(w) +
+                                     static_cast<size_t>(x);
+                for (uint32_t s = s_begin; s < s_end && !converged[pixel]; ++s) {
                     vec3 bg;
                     const FilmSample sample =
                         trace_camera_sample(ctx, static_cast<uint32_t>(x), static_cast<uint32_t>(y),
                                             s, counters, settings.record_background ? &bg : nullptr);
-                    if (settings.record_background) bg_sum += bg;
+                    if (settings.record_background)
+                        for (int c = 0; c < 3; ++c) background.at(x, y, c) += bg[c];
                     ++tile_samples;
+                    ++traced[pixel];
                     if (!film.add_sample(x, y, sample)) ++tile_dropped;
                     // Adaptive sampling: at power-of-two counts from 16 on, stop when the
                     // relative standard error of the pixel's luminance is below the
@@ -344,15 +349,9 @@ Result<RenderResult> render_frame(const Scene& scene, const Pose& pose,
                         const float mean = film.mean_luminance(x, y);
                         const float err = std::sqrt(film.variance_of_mean(x, y));
                         // 1e-3: below this luminance a pixel is black for any display.
-                        if (err <= settings.noise_threshold * std::max(mean, 1e-3f)) {
-                            ++s;
-                            break;
-                        }
+                        if (err <= settings.noise_threshold * std::max(mean, 1e-3f))
+                            converged[pixel] = 1;
                     }
-                }
-                if (settings.record_background) {
-                    const vec3 bg = bg_sum / static_cast<float>(std::max(1u, s));
-                    for (int c = 0; c < 3; ++c) background.at(x, y, c) = bg[c];
                 }
             }
         segments += counters.segments;
@@ -362,18 +361,43 @@ Result<RenderResult> render_frame(const Scene& scene, const Pose& pose,
     };
     const int threads = settings.threads > 0 ? settings.threads : tbb::this_task_arena::max_concurrency();
     tbb::task_arena arena(threads);
-    arena.execute([&] {
-        tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y, 1),
-                          [&](const tbb::blocked_range<int>& r) {
-                              for (int t = r.begin(); t != r.end(); ++t) render_tile(t);
-                          });
-    });
+    auto run_pass = [&](uint32_t s_begin, uint32_t s_end) {
+        arena.execute([&] {
+            tbb::parallel_for(tbb::blocked_range<int>(0, tiles_x * tiles_y, 1),
+                              [&](const tbb::blocked_range<int>& r) {
+                                  for (int t = r.begin(); t != r.end(); ++t)
+                                      render_tile(t, s_begin, s_end);
+                              });
+        });
+    };
+    // Time budget: one timed pass of 1 sample per pixel decides how many passes fit;
+    // the image then depends only on that count (reported as spp_used), never on how
+    // the later passes happen to be scheduled.
+    uint32_t spp_used = settings.spp;
+    if (settings.time_budget_s > 0.0f) {
+        const auto first = Clock::now();
+        run_pass(0, 1);
+        const double pass_s = std::max(1e-6, seconds_since(first));
+        const double affordable = std::floor(static_cast<double>(settings.time_budget_s) / pass_s);
+        spp_used = static_cast<uint32_t>(
+            std::clamp(affordable, 1.0, static_cast<double>(settings.spp)));
+        if (spp_used > 1) run_pass(1, spp_used);
+    } else {
+        run_pass(0, settings.spp);
+    }
+    if (settings.record_background)
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x) {
+                const float n = static_cast<float>(std::max<uint32_t>(
+                    1, traced[static_cast<size_t>(y) * static_cast<size_t>(w) + static_cast<size_t>(x)]));
+                for (int c = 0; c < 3; ++c) background.at(x, y, c) /= n;
+            }
     stats.render_s = seconds_since(t0);
     stats.path_segments = segments;
     stats.shadow_rays = shadow_rays;
     stats.dropped_samples = dropped;
     stats.camera_samples = samples;
-    stats.spp_used = settings.spp;
+    stats.spp_used = spp_used;
     if (stats.dropped_samples > 0)
         diagnostics.warn(fmt::format("render: {} non-finite samples were dropped (NaN/Inf guard)",
                                      stats.dropped_samples));
