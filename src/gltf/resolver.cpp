@@ -83,6 +83,11 @@ Result<std::vector<uint8_t>> Resolver::read_uri(const std::string& uri,
     if (rel.size() > 1 && rel[1] == ':' && std::isalpha(static_cast<unsigned char>(rel[0])))
         return Error{"uri '" + uri + "' is an absolute path"};
     if (root_.empty()) return Error{"the asset's folder cannot be resolved"};
+    // Lexical containment first: "a/../../x" escapes whatever exists on disk, so it is
+    // refused before any file-system call (canonical() below then catches symlinks).
+    const fs::path lexical = fs::path(rel).lexically_normal();
+    if (!lexical.empty() && *lexical.begin() == "..")
+        return Error{"uri '" + uri + "' resolves outside the asset's folder; refused"};
 
     std::error_code ec;
     const fs::path joined = fs::path(root_) / fs::path(rel);

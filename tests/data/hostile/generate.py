@@ -713,13 +713,18 @@ uri_case("uri_wordexp_backtick", "`touch PWNED`.bin", "not found")
 uri_case("uri_wordexp_variable", "${HOME}/.profile", "not found")
 uri_case("uri_wordexp_tilde", "~root/.profile", "not found")
 
+# `glint pose` reads no images, so image messages appear only in these subcommands.
+IMAGE_READERS = ["inspect", "render", "thumb"]
+
 case("image_uri_absolute",
-     textured({"uri": "/etc/passwd"}), "asset.gltf", "render", "is an absolute path")
+     textured({"uri": "/etc/passwd"}), "asset.gltf", "render", "is an absolute path",
+     only=IMAGE_READERS)
 case("image_uri_symlink_escape",
      textured({"uri": "tex.png"}, {"tex.png": ("symlink", "../cases.json")}), "asset.gltf",
-     "render", "resolves outside the asset's folder")
+     "render", "resolves outside the asset's folder", only=IMAGE_READERS)
 case("image_uri_wordexp",
-     textured({"uri": "$(touch PWNED).png"}), "asset.gltf", "render", "not found")
+     textured({"uri": "$(touch PWNED).png"}), "asset.gltf", "render", "not found",
+     only=IMAGE_READERS)
 
 # --- data: URIs --------------------------------------------------------------------------
 
@@ -733,7 +738,7 @@ uri_case("base64_url_alphabet", B64 + "AA-_", "invalid base64 character")
 uri_case("data_uri_not_base64", "data:application/octet-stream,AAAA", "is not base64-encoded")
 uri_case("data_uri_no_comma", "data:application/octet-stream;base64", "no ',' separator")
 case("image_data_uri_bad_base64", textured({"uri": "data:image/png;base64,iVBO!!!!"}),
-     "asset.gltf", "render", "invalid base64 character")
+     "asset.gltf", "render", "invalid base64 character", only=IMAGE_READERS)
 
 # --- GLB container ----------------------------------------------------------------------
 
