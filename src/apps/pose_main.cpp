@@ -44,11 +44,11 @@ int pose_main(int argc, char** argv) {
         std::fprintf(stderr, "glint pose: %s\n", asset.error().message.c_str());
         return failure_exit;
     }
-    if (asset->scene.render_scene() == kInvalidIndex) {
-        std::fprintf(stderr, "glint pose: %s: the asset has no scene; nothing to pose\n",
+    // An asset with nothing to draw is not an error (it renders an empty image); its
+    // posed geometry is an empty OBJ.
+    if (asset->scene.render_scene() == kInvalidIndex)
+        std::fprintf(stderr, "glint pose: warning: %s: the asset has no scene; the OBJ is empty\n",
                      file.c_str());
-        return exit_code::kError;
-    }
     const Scene& scene = asset->scene;
     const Pose& pose = asset->pose;
     const double time_s = pose_args.time_s;

@@ -70,6 +70,11 @@ float morph_weight(const json& e) {
     return std::isfinite(d) && std::fabs(d) <= 3.0e38 ? static_cast<float>(d) : 0.0f;
 }
 
+// "<where>.<key>", or just the key for top-level properties (where is empty).
+std::string json_path(const std::string& where, const char* key) {
+    return where.empty() ? std::string(key) : where + "." + key;
+}
+
 std::string index_path(const char* array, size_t i) {
     return fmt::format("{}[{}]", array, i);
 }
@@ -112,7 +117,7 @@ private:
         const json* v = member(o, key);
         if (!v) return fallback;
         if (!v->is_number() || !std::isfinite(v->get<double>())) {
-            warn(where + "." + key, "is not a finite number", "default used");
+            warn(json_path(where, key), "is not a finite number", "default used");
             return fallback;
         }
         return v->get<double>();
@@ -120,7 +125,7 @@ private:
     float number_f(const json& o, const char* key, float fallback, const std::string& where) {
         const double d = number(o, key, fallback, where);
         if (std::fabs(d) > 3.0e38) {
-            warn(where + "." + key, "is out of float range", "default used");
+            warn(json_path(where, key), "is out of float range", "default used");
             return fallback;
         }
         return static_cast<float>(d);
@@ -138,7 +143,7 @@ private:
             const double d = v->get<double>();
             if (d >= 0 && d < 9.0e18 && d == std::floor(d)) return static_cast<int64_t>(d);
         }
-        warn(where + "." + key, "is not a non-negative integer", "ignored");
+        warn(json_path(where, key), "is not a non-negative integer", "ignored");
         return fallback;
     }
     // An index into an array of `count` objects; kInvalidIndex when absent or invalid.
@@ -149,7 +154,7 @@ private:
         const int64_t i = integer(o, key, -1, where);
         if (i < 0) return kInvalidIndex;
         if (static_cast<uint64_t>(i) >= count) {
-            warn(where + "." + key,
+            warn(json_path(where, key),
                  fmt::format("{} {} does not exist ({} defined)", what, i, count), consequence);
             return kInvalidIndex;
         }
@@ -163,7 +168,7 @@ private:
         const json* v = member(o, key);
         if (!v) return fallback;
         if (!v->is_boolean()) {
-            warn(where + "." + key, "is not a boolean", "default used");
+            warn(json_path(where, key), "is not a boolean", "default used");
             return fallback;
         }
         return v->get<bool>();
@@ -173,7 +178,7 @@ private:
         const json* v = member(o, key);
         if (!v) return false;
         if (!v->is_array() || v->size() != n) {
-            warn(where + "." + key, fmt::format("must be an array of {} numbers", n),
+            warn(json_path(where, key), fmt::format("must be an array of {} numbers", n),
                  "default used");
             return false;
         }
@@ -182,7 +187,7 @@ private:
             const json& e = (*v)[i];
             if (!e.is_number() || !std::isfinite(e.get<double>()) ||
                 std::fabs(e.get<double>()) > 3.0e38) {
-                warn(where + "." + key, fmt::format("element {} is not a finite number", i),
+                warn(json_path(where, key), fmt::format("element {} is not a finite number", i),
                      "default used");
                 return false;
             }
@@ -631,7 +636,7 @@ void Importer::read_samplers_textures() {
             const int64_t w = integer(s, key, 10497, where);
             if (w == 33071) return WrapMode::ClampToEdge;
             if (w == 33648) return WrapMode::MirroredRepeat;
-            if (w != 10497) warn(where + "." + key, fmt::format("{} is not a wrap mode", w), "REPEAT used");
+            if (w != 10497) warn(json_path(where, key), fmt::format("{} is not a wrap mode", w), "REPEAT used");
             return WrapMode::Repeat;
         };
         out.wrap_s = wrap("wrapS");
@@ -669,7 +674,7 @@ TextureRef Importer::read_texture_ref(const json& o, const char* key, const std:
     TextureRef out;
     const json* t = member(o, key);
     if (!t) return out;
-    const std::string twhere = where + "." + key;
+    const std::string twhere = json_path(where, key);
     if (!t->is_object()) {
         warn(twhere, "is not an object", "ignored");
         return out;
@@ -1436,7 +1441,7 @@ void Importer::read_scenes() {
         }
         scene_.scenes.push_back(std::move(out));
     }
-    scene_.default_scene = ref(root_, "scene", scene_.scenes.size(), "scene", "scene",
+    scene_.default_scene = ref(root_, "scene", scene_.scenes.size(), "", "scene",
                                "scene 0 used");
     // glTF 2.0, 3.3: with no scenes the asset is a library and nothing need be drawn.
     // A renderer asked for a picture is better served by the root nodes, so glint
