@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <string>
 
 #include "glint/geometry.h"
@@ -22,8 +23,9 @@ namespace {
 // One folder per process, created on first use; libFuzzer runs inputs sequentially.
 const std::string& work_dir() {
     static const std::string dir = [] {
-        char tmpl[] = "/tmp/glint_fuzz_XXXXXX";
-        const char* made = mkdtemp(tmpl);
+        // The system's temporary folder ($TMPDIR or its default), never a fixed path.
+        std::string tmpl = (std::filesystem::temp_directory_path() / "glint_fuzz_XXXXXX").string();
+        const char* made = mkdtemp(tmpl.data());
         if (!made) std::abort();
         return std::string(made);
     }();
