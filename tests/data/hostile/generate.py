@@ -563,8 +563,10 @@ simple("camera_degenerate", camera_nan, "render", "is outside (0, pi)")
 
 # --- empty scenes ---------------------------------------------------------------------
 
+# Nothing to draw is not an error: render/thumb give a transparent image, pose an empty
+# OBJ with a warning.
 doc_only("empty_asset_no_scene", {"asset": {"version": "2.0"}}, "render", "",
-         outcome_pose="error", message_pose="nothing to pose", transparent=True)
+         message_pose="the asset has no scene", transparent=True)
 doc_only("empty_scene_no_nodes",
          {"asset": {"version": "2.0"}, "scenes": [{"nodes": []}], "scene": 0}, "render", "",
          transparent=True)
