@@ -156,23 +156,6 @@ tbb::global_control& two_threads() {
     return control;
 }
 
-RTCRay to_rtc(const Ray& ray) {
-    RTCRay r;
-    r.org_x = ray.origin.x;
-    r.org_y = ray.origin.y;
-    r.org_z = ray.origin.z;
-    r.tnear = ray.t_min;
-    r.dir_x = ray.direction.x;
-    r.dir_y = ray.direction.y;
-    r.dir_z = ray.direction.z;
-    r.time = 0.0f;
-    r.tfar = ray.t_max;
-    r.mask = 0xffffffffu;
-    r.id = 0;
-    r.flags = 0;
-    return r;
-}
-
 enum class Query { RawIntersect1, RawOccluded1, GlintIntersect, GlintOccluded, Packet16 };
 
 void trace(benchmark::State& state, const std::string& name, Query query) {
@@ -200,7 +183,7 @@ void trace(benchmark::State& state, const std::string& name, Query query) {
                     case Query::RawIntersect1:
                         for (size_t i = range.begin(); i != range.end(); ++i) {
                             RTCRayHit rh;
-                            rh.ray = to_rtc(rays[i]);
+                            rh.ray = to_embree(rays[i]);
                             rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
                             rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
                             rtcIntersect1(native, &context, &rh);
@@ -209,7 +192,7 @@ void trace(benchmark::State& state, const std::string& name, Query query) {
                         break;
                     case Query::RawOccluded1:
                         for (size_t i = range.begin(); i != range.end(); ++i) {
-                            RTCRay r = to_rtc(rays[i]);
+                            RTCRay r = to_embree(rays[i]);
                             rtcOccluded1(native, &context, &r);
                             local += r.tfar < 0.0f;
                         }

@@ -7,6 +7,8 @@
 
 #include <utility>
 
+#include "core/ray.h"
+
 namespace glint {
 
 // Owns one reference to an Embree object; releases it on destruction. `Release` is the
@@ -51,5 +53,24 @@ class AccelScene;
 // The committed top-level Embree scene, for benchmarks that compare glint's trace calls
 // with raw rtcIntersect1 / rtcOccluded1. Valid while `scene` lives; not owned.
 RTCScene native_scene(const AccelScene& scene);
+
+// glint's ray as Embree's (id carries the alpha-coverage seed). Shared by the trace
+// calls and the raw-throughput benchmark so both trace exactly the same rays.
+inline RTCRay to_embree(const Ray& ray) {
+    RTCRay r;
+    r.org_x = ray.origin.x;
+    r.org_y = ray.origin.y;
+    r.org_z = ray.origin.z;
+    r.tnear = ray.t_min;
+    r.dir_x = ray.direction.x;
+    r.dir_y = ray.direction.y;
+    r.dir_z = ray.direction.z;
+    r.time = 0.0f;
+    r.tfar = ray.t_max;
+    r.mask = 0xffffffffu;
+    r.id = ray.seed;
+    r.flags = 0;
+    return r;
+}
 
 }  // namespace glint

@@ -428,22 +428,6 @@ Result<AccelScene> build_accel(const FlatScene& flat, const AccelOptions& option
 
 namespace {
 
-inline RTCRay to_embree(const Ray& ray) {
-    RTCRay r;
-    r.org_x = ray.origin.x;
-    r.org_y = ray.origin.y;
-    r.org_z = ray.origin.z;
-    r.tnear = ray.t_min;
-    r.dir_x = ray.direction.x;
-    r.dir_y = ray.direction.y;
-    r.dir_z = ray.direction.z;
-    r.time = 0.0f;
-    r.tfar = ray.t_max;
-    r.mask = 0xffffffffu;
-    r.id = ray.seed;
-    r.flags = 0;
-    return r;
-}
 
 // Fills glint's hit from Embree's ids. Embree reports Ng in the object space of the
 // instanced geometry, as cross(p1 - p0, p2 - p0) for glTF's counter-clockwise front.
