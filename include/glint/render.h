@@ -88,6 +88,7 @@ struct RenderStats {
     double build_bvh_s = 0.0;
     double light_setup_s = 0.0;
     double render_s = 0.0;
+    double render_cpu_s = 0.0;       // CPU time of all threads during render_s
     uint64_t triangles = 0;          // drawn, instances counted
     uint64_t camera_samples = 0;
     uint64_t path_segments = 0;      // closest-hit rays traced (camera + indirect)

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/rng.h"
 #include "glint/math.h"
 
 namespace glint {
@@ -133,14 +134,73 @@ private:
 // ---------------------------------------------------------------------------------------
 // Low-discrepancy per-pixel sampler
 
+namespace sampling_detail {
+
+inline uint32_t reverse_bits(uint32_t x) {
+    x = ((x & 0x55555555u) << 1) | ((x >> 1) & 0x55555555u);
+    x = ((x & 0x33333333u) << 2) | ((x >> 2) & 0x33333333u);
+    x = ((x & 0x0f0f0f0fu) << 4) | ((x >> 4) & 0x0f0f0f0fu);
+    x = ((x & 0x00ff00ffu) << 8) | ((x >> 8) & 0x00ff00ffu);
+    return (x << 16) | (x >> 16);
+}
+
+// Burley 2020, section 3: a hash in which every output bit depends only on the input
+// bits at or below it (additions and multiplications by even constants only carry
+// upwards), so on bit-reversed values it acts as a nested uniform (Owen) scramble.
+inline uint32_t laine_karras_permutation(uint32_t x, uint32_t seed) {
+    x += seed;
+    x ^= x * 0x6c50b47cu;
+    x ^= x * 0xb82f1e52u;
+    x ^= x * 0xc7afe638u;
+    x ^= x * 0x8d22f6e6u;
+    return x;
+}
+
+// The second Sobol dimension is linear over GF(2) in the index bits: the XOR of the
+// direction numbers v_k of the set bits k, with v_0 = 2^31 and v_k = v_{k-1} xor
+// (v_{k-1} >> 1) (primitive polynomial x + 1; Pascal's triangle mod 2). Tabulating
+// that XOR for every value of each index byte turns 32 dependent steps into four
+// loads (4 KiB, built at compile time). Scrambled indices use all 32 bits, so the
+// loop this replaces always ran its full length.
+struct Sobol1Tables {
+    uint32_t byte[4][256];
+};
+constexpr Sobol1Tables make_sobol1_tables() {
+    Sobol1Tables t{};
+    uint32_t v[32] = {};
+    v[0] = 1u << 31;
+    for (int k = 1; k < 32; ++k) v[k] = v[k - 1] ^ (v[k - 1] >> 1);
+    for (int b = 0; b < 4; ++b)
+        for (uint32_t value = 0; value < 256; ++value) {
+            uint32_t x = 0;
+            for (int i = 0; i < 8; ++i)
+                if (value & (1u << i)) x ^= v[8 * b + i];
+            t.byte[b][value] = x;
+        }
+    return t;
+}
+inline constexpr Sobol1Tables kSobol1 = make_sobol1_tables();
+
+}  // namespace sampling_detail
+
 // Hash-based Owen scrambling of the bits of x (Burley 2020, "Practical Hash-based Owen
 // Scrambling", JCGT 9(4), section 3): reverse the bits, apply the Laine-Karras style
 // hash (each bit only depends on lower bits), reverse back.
-uint32_t nested_uniform_scramble(uint32_t x, uint32_t seed);
+inline uint32_t nested_uniform_scramble(uint32_t x, uint32_t seed) {
+    using namespace sampling_detail;
+    return reverse_bits(laine_karras_permutation(reverse_bits(x), seed));
+}
 
 // The first two dimensions of the Sobol sequence as 32-bit fixed-point numbers.
-uint32_t sobol_dimension0(uint32_t index);  // van der Corput (bit reversal)
-uint32_t sobol_dimension1(uint32_t index);
+// Dimension 0 is van der Corput (bit reversal).
+inline uint32_t sobol_dimension0(uint32_t index) {
+    return sampling_detail::reverse_bits(index);
+}
+inline uint32_t sobol_dimension1(uint32_t index) {
+    const auto& t = sampling_detail::kSobol1.byte;
+    return t[0][index & 0xffu] ^ t[1][(index >> 8) & 0xffu] ^ t[2][(index >> 16) & 0xffu] ^
+           t[3][index >> 24];
+}
 
 // Deterministic low-discrepancy numbers for one camera sample.
 //
@@ -155,10 +215,24 @@ uint32_t sobol_dimension1(uint32_t index);
 // no state beyond 12 bytes, so the integrator may create one per camera sample.
 class PixelSampler {
 public:
-    PixelSampler(uint32_t px, uint32_t py, uint32_t sample_index, uint32_t seed);
+    PixelSampler(uint32_t px, uint32_t py, uint32_t sample_index, uint32_t seed)
+        : pixel_seed_(hash_u32(px, py, seed, 0x5ca1ab1eu)), sample_index_(sample_index) {}
 
-    float next_1d();
-    vec2 next_2d();
+    float next_1d() {
+        const uint32_t d = dimension_++;
+        const uint32_t s = hash_u32(pixel_seed_, d);
+        const uint32_t index = nested_uniform_scramble(sample_index_, s);
+        const uint32_t x = nested_uniform_scramble(sobol_dimension0(index), mix32(s ^ 0x1u));
+        return bits_to_unit_float(x);
+    }
+    vec2 next_2d() {
+        const uint32_t d = dimension_++;
+        const uint32_t s = hash_u32(pixel_seed_, d);
+        const uint32_t index = nested_uniform_scramble(sample_index_, s);
+        const uint32_t x = nested_uniform_scramble(sobol_dimension0(index), mix32(s ^ 0x1u));
+        const uint32_t y = nested_uniform_scramble(sobol_dimension1(index), mix32(s ^ 0x2u));
+        return vec2(bits_to_unit_float(x), bits_to_unit_float(y));
+    }
 
     // Skip to a given dimension (e.g. a fixed dimension per bounce so that a path's
     // alpha-test decisions do not shift the later numbers).

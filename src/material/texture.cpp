@@ -67,6 +67,25 @@ float reduce_coordinate(float x, WrapMode mode) {
     }
 }
 
+// wrap_texel() for the indices sample_image() produces after reduce_coordinate(): within
+// one period of the valid range on either side ([-n, 2n) for repeat, [-2n, 4n) for
+// mirrored repeat), where a compare and an add give the same result as the integer
+// modulo, which costs a division per texel.
+int wrap_reduced(int i, int n, WrapMode mode) {
+    switch (mode) {
+        case WrapMode::ClampToEdge:
+            return std::clamp(i, 0, n - 1);
+        case WrapMode::MirroredRepeat: {
+            const int period = 2 * n;
+            int k = i < 0 ? i + period : (i >= period ? i - period : i);
+            return k < n ? k : period - 1 - k;
+        }
+        case WrapMode::Repeat:
+        default:
+            return i < 0 ? i + n : (i >= n ? i - n : i);
+    }
+}
+
 vec4 fetch(const Image& image, int x, int y, const float* rgb_table) {
     const uint8_t* p = image.pixels.data() +
                        (static_cast<size_t>(y) * static_cast<size_t>(image.width) +
@@ -93,8 +112,8 @@ vec4 sample_image(const Image& image, WrapMode wrap_s, WrapMode wrap_t, bool nea
     const float x = reduce_coordinate(uv.x, wrap_s) * static_cast<float>(w);
     const float y = reduce_coordinate(uv.y, wrap_t) * static_cast<float>(h);
     if (nearest) {
-        const int ix = wrap_texel(static_cast<int>(std::floor(x)), w, wrap_s);
-        const int iy = wrap_texel(static_cast<int>(std::floor(y)), h, wrap_t);
+        const int ix = wrap_reduced(static_cast<int>(std::floor(x)), w, wrap_s);
+        const int iy = wrap_reduced(static_cast<int>(std::floor(y)), h, wrap_t);
         return fetch(image, ix, iy, table);
     }
     // Bilinear between the four texel centres around (x, y).
@@ -106,10 +125,10 @@ vec4 sample_image(const Image& image, WrapMode wrap_s, WrapMode wrap_t, bool nea
     const float ty = fy - y0f;
     const int x0 = static_cast<int>(x0f);
     const int y0 = static_cast<int>(y0f);
-    const int xa = wrap_texel(x0, w, wrap_s);
-    const int xb = wrap_texel(x0 + 1, w, wrap_s);
-    const int ya = wrap_texel(y0, h, wrap_t);
-    const int yb = wrap_texel(y0 + 1, h, wrap_t);
+    const int xa = wrap_reduced(x0, w, wrap_s);
+    const int xb = wrap_reduced(x0 + 1, w, wrap_s);
+    const int ya = wrap_reduced(y0, h, wrap_t);
+    const int yb = wrap_reduced(y0 + 1, h, wrap_t);
     const vec4 top = glm::mix(fetch(image, xa, ya, table), fetch(image, xb, ya, table), tx);
     const vec4 bottom =
         glm::mix(fetch(image, xa, yb, table), fetch(image, xb, yb, table), tx);

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <ctime>
 
 #include <fmt/format.h>
 #include <tbb/blocked_range.h>
@@ -318,6 +319,7 @@ Result<RenderResult> render_frame(const Scene& scene, const Pose& pose,
     std::atomic<uint64_t> segments{0}, shadow_rays{0}, dropped{0}, samples{0};
 
     t0 = Clock::now();
+    const std::clock_t cpu0 = std::clock();
     // Per-pixel state that lives across sample passes: samples traced, adaptive stop.
     std::vector<uint32_t> traced(static_cast<size_t>(w) * static_cast<size_t>(h), 0);
     std::vector<uint8_t> converged(traced.size(), 0);
@@ -393,6 +395,7 @@ Result<RenderResult> render_frame(const Scene& scene, const Pose& pose,
                 for (int c = 0; c < 3; ++c) background.at(x, y, c) /= n;
             }
     stats.render_s = seconds_since(t0);
+    stats.render_cpu_s = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
     stats.path_segments = segments;
     stats.shadow_rays = shadow_rays;
     stats.dropped_samples = dropped;

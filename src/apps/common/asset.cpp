@@ -1,6 +1,7 @@
 // Shared command-line plumbing for the rendering subcommands; see asset.h.
 #include "common/asset.h"
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -33,14 +34,22 @@ Result<LoadedAsset> load_posed_asset(const std::string& file, const PoseArgs& ar
     ImportOptions options;
     options.load_images = load_images;
     if (limits) options.limits = *limits;
+    using Clock = std::chrono::steady_clock;
+    const auto seconds_since = [](Clock::time_point t) {
+        return std::chrono::duration<double>(Clock::now() - t).count();
+    };
+    auto t0 = Clock::now();
     Result<Scene> imported = import_gltf(file, options, diagnostics);
     if (!imported) return imported.error();
     LoadedAsset asset;
     asset.scene = std::move(*imported);
+    asset.timings.import_s = seconds_since(t0);
     ImageDecodeOptions decode;
     decode.max_texture_pixels = options.limits.max_texture_pixels;
     decode.max_total_texture_pixels = options.limits.max_total_texture_pixels;
+    t0 = Clock::now();
     if (load_images) decode_images(asset.scene, decode, diagnostics);
+    asset.timings.decode_s = seconds_since(t0);
     const Scene& scene = asset.scene;
 
     PoseOptions pose;
@@ -57,9 +66,13 @@ Result<LoadedAsset> load_posed_asset(const std::string& file, const PoseArgs& ar
     if (!animation) return Error{fmt::format("{}: --animation: {}", file, animation.error().message)};
     pose.animation = *animation;
     exit_status = exit_code::kError;
+    t0 = Clock::now();
     asset.pose = evaluate_pose(scene, pose, diagnostics);
+    asset.timings.pose_s = seconds_since(t0);
+    t0 = Clock::now();
     Result<std::string> digest = sha256_file_hex(file);
     if (digest) asset.sha256 = *digest;
+    asset.timings.hash_s = seconds_since(t0);
     return asset;
 }
 

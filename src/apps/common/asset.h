@@ -29,10 +29,19 @@ struct PoseArgs {
 };
 void add_pose_options(CLI::App& app, PoseArgs& args);
 
+// Wall time of each loading phase, for `--stats`.
+struct LoadTimings {
+    double import_s = 0.0;  // read + parse + resolve buffers and images (encoded)
+    double decode_s = 0.0;  // texture decode
+    double pose_s = 0.0;    // animation, skinning and morph targets at the chosen time
+    double hash_s = 0.0;    // SHA-256 of the asset file (output metadata)
+};
+
 struct LoadedAsset {
     Scene scene;
     Pose pose;
     std::string sha256;  // of the asset file itself
+    LoadTimings timings;
 };
 
 // Imports `file` (decoding its images when `load_images`), resolves the animation and
