@@ -30,6 +30,14 @@ find_package(fmt CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(draco CONFIG REQUIRED)
 find_package(meshoptimizer CONFIG REQUIRED)
+# Native image codecs (src/io). Debian's libpng and libjpeg-turbo ship no CMake config,
+# so CMake's own FindPNG / FindJPEG locate them; libwebp ships only a pkg-config file.
+find_package(OpenEXR 3 CONFIG REQUIRED)
+find_package(PNG REQUIRED)
+find_package(JPEG REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(WEBP REQUIRED IMPORTED_TARGET libwebp)
+include(GNUInstallDirs)
 
 # Debian's OpenImageIO config names /usr/include/opencv4 as an include directory although
 # nothing of OpenCV is needed by its headers; drop it so libopencv-dev is not required.
@@ -75,6 +83,8 @@ endif()
 # --- The library -------------------------------------------------------------------------
 file(GLOB_RECURSE GLINT_LIB_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
 list(FILTER GLINT_LIB_SOURCES EXCLUDE REGEX "/src/apps/")
+# The OpenImageIO module is its own shared object, loaded on demand (see below).
+list(FILTER GLINT_LIB_SOURCES EXCLUDE REGEX "/src/io/oiio_module/")
 add_library(glint_lib STATIC ${GLINT_LIB_SOURCES})
 add_library(glint::lib ALIAS glint_lib)
 target_include_directories(glint_lib
@@ -84,9 +94,26 @@ target_include_directories(glint_lib SYSTEM PRIVATE /usr/include/stb)
 target_compile_definitions(glint_lib PRIVATE GLINT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(glint_lib
   PUBLIC glm::glm
-  PRIVATE glint_warnings embree OpenImageIO::OpenImageIO TinyGLTF::TinyGLTF TBB::tbb
+  PRIVATE glint_warnings embree TinyGLTF::TinyGLTF TBB::tbb
           fmt::fmt nlohmann_json::nlohmann_json draco::draco
-          meshoptimizer::meshoptimizer Threads::Threads)
+          meshoptimizer::meshoptimizer Threads::Threads
+          OpenEXR::OpenEXR PNG::PNG JPEG::JPEG PkgConfig::WEBP ${CMAKE_DL_LIBS})
+
+# --- The OpenImageIO module --------------------------------------------------------------
+# OpenImageIO pulls in ~250 shared libraries (0.5 s of dynamic linking per process), so
+# glint links none of it: src/io/oiio_loader.cpp dlopen()s this module only to read a
+# format without a native codec or to write an animated GIF. It sits beside the glint
+# executable in the build tree and in ${CMAKE_INSTALL_LIBDIR}/glint when installed.
+add_library(glint_oiio MODULE ${PROJECT_SOURCE_DIR}/src/io/oiio_module/oiio_module.cpp)
+target_include_directories(glint_oiio PRIVATE ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(glint_oiio PRIVATE glint_warnings OpenImageIO::OpenImageIO)
+set_target_properties(glint_oiio PROPERTIES
+  LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}
+  CXX_VISIBILITY_PRESET hidden)
+target_compile_definitions(glint_lib PRIVATE
+  GLINT_OIIO_MODULE_FILE="$<TARGET_FILE_NAME:glint_oiio>"
+  GLINT_OIIO_MODULE_BUILD_PATH="$<TARGET_FILE:glint_oiio>"
+  GLINT_OIIO_MODULE_INSTALL_PATH="${CMAKE_INSTALL_FULL_LIBDIR}/glint/$<TARGET_FILE_NAME:glint_oiio>")
 
 # --- The executable ----------------------------------------------------------------------
 file(GLOB GLINT_APP_SOURCES CONFIGURE_DEPENDS
@@ -96,6 +123,9 @@ target_include_directories(glint PRIVATE ${PROJECT_SOURCE_DIR}/src/apps)
 target_compile_definitions(glint PRIVATE GLINT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(glint PRIVATE glint_lib glint_warnings CLI11::CLI11 fmt::fmt
                       nlohmann_json::nlohmann_json TBB::tbb)
+add_dependencies(glint glint_oiio)
+install(TARGETS glint RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS glint_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/glint)
 
 if(GLINT_BUILD_TESTS)
   enable_testing()

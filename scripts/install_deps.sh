@@ -6,6 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config git
   libembree-dev libopenimageio-dev openimageio-tools libopenexr-dev
+  libpng-dev libjpeg62-turbo-dev libwebp-dev
   libtinygltf-dev libstb-dev libglm-dev libtbb-dev
   libcli11-dev libfmt-dev nlohmann-json3-dev
   libdraco-dev libmeshoptimizer-dev

@@ -31,6 +31,16 @@ file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/output)
 glint_gtest_dir(unit unit)
 glint_gtest_dir(render render)
 
+# The image I/O tests make reference encodings with the codec libraries themselves and
+# checks glint's native decoders against OpenImageIO as an independent oracle (glint
+# itself reaches OpenImageIO only through its on-demand module).
+foreach(_oracle_test glint_unit_image_io_test glint_unit_image_codecs_test)
+  if(TARGET ${_oracle_test})
+    target_link_libraries(${_oracle_test} PRIVATE OpenImageIO::OpenImageIO PNG::PNG
+                          JPEG::JPEG PkgConfig::WEBP)
+  endif()
+endforeach()
+
 # End-to-end runs of the glint executable.
 include(${CMAKE_CURRENT_SOURCE_DIR}/cli/glint_cli_test.cmake)
 file(GLOB _cli_suites CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*_tests.cmake)

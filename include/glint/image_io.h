@@ -1,7 +1,9 @@
 // Image input and output for glint: decoding glTF texture bytes into RGBA8 pixels,
 // reading environment maps and images to compare, and writing EXR (linear, multi-layer),
-// PNG (8-bit RGBA with text metadata) and animated GIF. OpenImageIO sits behind this
-// header (src/io/); no third-party type appears here. Every write is atomic.
+// PNG (8-bit RGBA with text metadata) and animated GIF. Behind this header (src/io/):
+// native codecs for PNG (libpng), JPEG (libjpeg-turbo), WebP (libwebp), OpenEXR and
+// Radiance HDR, and an OpenImageIO module loaded only on demand for every other format
+// read and for GIF output. No third-party type appears here. Every write is atomic.
 #pragma once
 
 #include <cstdint>
@@ -81,7 +83,8 @@ struct ImageMetadata {
 
 // What read_image() found out about a file besides its pixels.
 struct ImageFileInfo {
-    std::string format;           // OpenImageIO format name: "openexr", "hdr", "png", ...
+    std::string format;           // OpenImageIO's format names: "openexr", "hdr", "png",
+                                  // "jpeg", "webp", "gif", "tiff", ...
     int bits_per_sample = 0;      // as stored: 8, 16, 32 (float), ...
     bool float_data = false;      // stored as half/float: values are scene-linear
     // True when the stored values are display-encoded (8/16-bit integer formats such as
@@ -94,14 +97,18 @@ struct ImageFileInfo {
     int subimages = 1;            // frames of an animation (GIF), parts of a multi-part EXR
 };
 
-// Reads the first subimage of any file OpenImageIO can read (EXR, HDR, PNG, JPEG, ...)
-// into a FloatImage, with the file's channel names (EXR layers such as "albedo.R" kept;
-// OpenImageIO may reorder channels, so look them up by name). Values are the stored
-// values converted to float, NOT colour-converted: float formats (.hdr, .exr) are linear
-// as stored; integer formats are scaled to [0, 1] and remain display-encoded (see
+// Reads the first subimage of an image file into a FloatImage, with the file's channel
+// names (EXR layers such as "albedo.R" kept; bare R, G, B, A come first, other channels
+// may be reordered, so look them up by name). The format is recognised by the file's
+// signature bytes, not its name: PNG, JPEG, WebP, OpenEXR and Radiance HDR are read by
+// glint's own codecs; anything else (TIFF, PNM, BMP, GIF, ...) through the OpenImageIO
+// module, which is loaded on this first use (an error names the module file and where
+// it was looked for when it is missing). Values are the stored values converted to
+// float, NOT colour-converted: float formats (.hdr, .exr) are linear as stored; integer
+// formats are scaled to [0, 1] and remain display-encoded (see
 // ImageFileInfo::display_encoded). Alpha is returned as stored: straight for PNG,
-// premultiplied RGB for EXR (OpenEXR's convention). Errors: unreadable, missing or
-// unsupported file; the message names the path and carries OpenImageIO's reason.
+// premultiplied RGB for EXR (OpenEXR's convention). Errors: unreadable, missing,
+// corrupt or unsupported file; the message names the path and carries the reason.
 Result<FloatImage> read_image(const std::string& path, ImageFileInfo* info = nullptr);
 
 // ---------------------------------------------------------------------------------------
@@ -110,20 +117,25 @@ Result<FloatImage> read_image(const std::string& path, ImageFileInfo* info = nul
 
 // Writes `image` as a 32-bit float OpenEXR file, one EXR channel per FloatImage channel
 // with the same names (layer-style "albedo.R", "normal.X", "depth.Z"), ZIP compression,
-// and `meta` as string attributes. Error: empty image, data size mismatch, or an
-// OpenImageIO/file-system failure (message names the path).
+// and `meta` as string attributes (written with OpenEXR directly). Error: empty image,
+// data size mismatch, duplicate channel names, a metadata key that clashes with a
+// standard EXR attribute of another type, or an OpenEXR/file-system failure (message
+// names the path).
 Status write_exr(const std::string& path, const FloatImage& image,
                  const ImageMetadata& meta);
 
 // Writes an 8-bit RGBA PNG (straight alpha, sRGB-encoded values as given) with `meta`
 // as tEXt chunks. `rgba8` holds w * h * 4 bytes, row 0 at the top. PNG keywords must be
 // 1-79 printable Latin-1 characters (PNG spec 11.3.4.2); other keys are an error.
+// Written with libpng at a fixed zlib level and no time stamp, so the same pixels and
+// metadata always give the same bytes.
 Status write_png(const std::string& path, const std::vector<uint8_t>& rgba8, int w, int h,
                  const ImageMetadata& meta);
 
 // Writes an animated GIF looping forever at `fps` frames per second (GIF stores frame
 // delays in 1/100 s, so the rate is rounded to that). Each frame is w * h * 4 RGBA8
-// bytes; OpenImageIO quantises to a 256-colour palette per frame and GIF has 1-bit
+// bytes; OpenImageIO (through its on-demand module: an error when it cannot be loaded)
+// quantises to a 256-colour palette per frame and GIF has 1-bit
 // transparency. The path must end in ".gif": OpenImageIO 2.4 writes single-image WebP
 // only, so animated WebP is not offered. Composite over a solid background first
 // (BackgroundMode::Color): partial alpha does not survive GIF. Determinism: pixels are

@@ -1,15 +1,14 @@
-// decode_images(): glTF texture bytes -> RGBA8 pixels through OpenImageIO, reading from
-// memory (Filesystem::IOMemReader), after the declared sizes have passed the limits.
-// Runs per image in parallel with TBB; each task owns its image and its warning, which
-// are merged in image order, so the outcome never depends on scheduling.
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
+// decode_images(): glTF texture bytes -> RGBA8 pixels with glint's native codecs
+// (libpng, libjpeg-turbo, libwebp; io/codecs.h), from memory, after the declared sizes
+// have passed the limits. Runs per image in parallel with TBB; each task owns its image
+// and its warning, which are merged in image order, so the outcome never depends on
+// scheduling.
 #include <tbb/parallel_for.h>
 
 #include <filesystem>
-#include <memory>
 
 #include "glint/image_io.h"
+#include "io/codecs.h"
 #include "io/image_header.h"
 
 namespace glint {
@@ -22,64 +21,30 @@ std::string image_context(const std::string& asset, size_t index, const Image& i
            (image.source.empty() ? std::string("no source") : image.source) + "): ";
 }
 
-std::string first_line(const std::string& text) {
-    const size_t end = text.find('\n');
-    return end == std::string::npos ? text : text.substr(0, end);
-}
-
-// Decodes one image whose header passed the limits. Returns "" on success or the
-// problem text.
+// Decodes one image whose header passed the limits with the native codec for its
+// format, straight into its final RGBA8 buffer. Returns "" on success or the problem.
 std::string decode_one(Image& image, const EncodedHeader& header) {
-    using namespace OIIO;
-    Filesystem::IOMemReader reader(image.encoded.data(), image.encoded.size());
-    std::unique_ptr<ImageInput> input =
-        ImageInput::create(oiio_format_name(header.format), false, nullptr, &reader);
-    if (!input) return "OpenImageIO has no " + std::string(oiio_format_name(header.format)) +
-                       " reader: " + first_line(OIIO::geterror());
-    // Keep alpha straight: glTF texels are unassociated (glTF 2.0, 3.9.2 base colour
-    // alpha is coverage), and OIIO would premultiply PNG and WebP alpha by default.
-    ImageSpec config;
-    config.attribute("oiio:UnassociatedAlpha", 1);
-    void* proxy = &reader;
-    config.attribute("oiio:ioproxy", TypeDesc::PTR, &proxy);
-    ImageSpec spec;
-    if (!input->open("memory", spec, config))
-        return "corrupt image data: " + first_line(input->geterror());
-    if (spec.width != header.width || spec.height != header.height)
-        return "decoder reports " + std::to_string(spec.width) + "x" +
-               std::to_string(spec.height) + " but the header declares " +
-               std::to_string(header.width) + "x" + std::to_string(header.height);
-    const int channels = spec.nchannels;
-    if (channels < 1) return "image has no channels";
-    const size_t pixel_count = size_t(spec.width) * size_t(spec.height);
-    std::vector<uint8_t> raw(pixel_count * size_t(channels));
-    // UINT8 conversion rescales 16-bit samples (v * 255 / 65535, rounded).
-    const bool read_ok = input->read_image(0, 0, 0, channels, TypeDesc::UINT8, raw.data());
-    // libjpeg reports a truncated stream as a warning and returns gray filler; OIIO
-    // records it as an error while returning success, so has_error() decides.
-    if (!read_ok || input->has_error())
-        return "truncated or corrupt image data: " + first_line(input->geterror());
-    input->close();
-
-    // Expand to RGBA: 1 = gray, 2 = gray + alpha, 3 = RGB, 4+ = RGBA (extra dropped).
-    std::vector<uint8_t> rgba(pixel_count * 4);
-    for (size_t i = 0; i < pixel_count; ++i) {
-        const uint8_t* s = raw.data() + i * size_t(channels);
-        uint8_t* d = rgba.data() + i * 4;
-        if (channels <= 2) {
-            d[0] = d[1] = d[2] = s[0];
-            d[3] = channels == 2 ? s[1] : 255;
-        } else {
-            d[0] = s[0];
-            d[1] = s[1];
-            d[2] = s[2];
-            d[3] = channels >= 4 ? s[3] : 255;
-        }
+    Rgba8Image out;
+    const uint8_t* data = image.encoded.data();
+    const size_t size = image.encoded.size();
+    std::string problem;
+    switch (header.format) {
+        case EncodedFormat::Png:
+            problem = decode_png_rgba8(data, size, header.width, header.height, out);
+            break;
+        case EncodedFormat::Jpeg:
+            problem = decode_jpeg_rgba8(data, size, header.width, header.height, out);
+            break;
+        case EncodedFormat::WebP:
+            problem = decode_webp_rgba8(data, size, header.width, header.height, out);
+            break;
+        default: return "no decoder for this format";
     }
-    image.width = spec.width;
-    image.height = spec.height;
-    image.source_channels = channels;
-    image.pixels = std::move(rgba);
+    if (!problem.empty()) return problem;
+    image.width = out.width;
+    image.height = out.height;
+    image.source_channels = out.source_channels;
+    image.pixels = std::move(out.pixels);
     return "";
 }
 
@@ -98,8 +63,7 @@ std::string decode_guarded(Image& image, const EncodedHeader& header) {
 std::string unsupported_problem(const Image& image, const EncodedHeader& header) {
     if (header.format == EncodedFormat::Ktx2 || image.mime_type == "image/ktx2")
         return "KTX2 / Basis Universal image (KHR_texture_basisu) cannot be decoded: "
-               "Debian's OpenImageIO 2.4 has no KTX2 reader and glint bundles no "
-               "transcoder";
+               "glint has no KTX2 reader and bundles no Basis Universal transcoder";
     const std::string mime = image.mime_type.empty() ? "none declared" : image.mime_type;
     return "unsupported image format (mime type " + mime +
            ", " + header.problem + "); glint decodes image/png, image/jpeg (glTF 2.0, "

@@ -1,15 +1,20 @@
-// Image files through OpenImageIO: read_image (any readable format, as stored), and the
-// atomic writers write_exr (float layers + string attributes), write_png (RGBA8 + tEXt)
-// and write_animated (looping GIF). A writer fills a temporary file beside the target
-// and renames it into place, so a crash or failure never leaves a partial image.
-#include <OpenImageIO/imageio.h>
+// Image files: read_image dispatches on the file's signature bytes to glint's own codecs
+// (PNG, JPEG, WebP, OpenEXR, Radiance HDR) and hands anything else to the OpenImageIO
+// module, loaded on demand; the atomic writers write_exr, write_png and write_animated
+// (GIF, through the module) fill a temporary file beside the target and rename it into
+// place, so a crash or failure never leaves a partial image.
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <memory>
 
 #include "glint/image_io.h"
+#include "io/codecs.h"
+#include "io/oiio_loader.h"
 
 namespace glint {
 namespace {
@@ -51,10 +56,6 @@ Status fail_write(const std::string& tmp, const std::string& path, const std::st
     return Error{path + ": cannot write image: " + first_line(why)};
 }
 
-void add_metadata(OIIO::ImageSpec& spec, const ImageMetadata& meta) {
-    for (const auto& [key, value] : meta.entries) spec.attribute(key, value);
-}
-
 // PNG spec 11.3.4.2: keywords are 1-79 Latin-1 printable characters or spaces, no
 // leading, trailing or consecutive spaces.
 bool valid_png_keyword(const std::string& key) {
@@ -68,68 +69,124 @@ bool valid_png_keyword(const std::string& key) {
     return true;
 }
 
-// Writes one or more 8-bit subimages with `format` to a temporary file, then renames.
-Status write_uint8_frames(const std::string& path, const char* format,
-                          const std::vector<const uint8_t*>& frames,
-                          std::vector<OIIO::ImageSpec>& specs) {
-    using namespace OIIO;
+// Reads a whole file into memory. Returns "" or the system's reason.
+std::string read_file(const std::string& path, std::vector<uint8_t>& bytes) {
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) return std::strerror(errno);
+    std::unique_ptr<std::FILE, int (*)(std::FILE*)> closer(f, std::fclose);
+    if (std::fseek(f, 0, SEEK_END) != 0) return std::strerror(errno);
+    const long size = std::ftell(f);
+    if (size < 0 || std::fseek(f, 0, SEEK_SET) != 0) return std::strerror(errno);
+    bytes.resize(size_t(size));
+    if (size > 0 && std::fread(bytes.data(), 1, bytes.size(), f) != bytes.size())
+        return "read error";
+    return "";
+}
+
+// Writes `bytes` to `tmp`, then renames it onto `path`.
+Status write_bytes_atomic(const std::string& path, const std::vector<uint8_t>& bytes) {
     const std::string tmp = temporary_path_for(path);
-    std::unique_ptr<ImageOutput> out = ImageOutput::create(format);
-    if (!out) return Error{path + ": OpenImageIO has no " + format + " writer: " +
-                           first_line(OIIO::geterror())};
-    const int count = static_cast<int>(frames.size());
-    const bool ok_open = count == 1 ? out->open(tmp, specs[0])
-                                    : out->open(tmp, count, specs.data());
-    if (!ok_open) return fail_write(tmp, path, out->geterror());
-    for (int i = 0; i < count; ++i) {
-        if (i > 0 && !out->open(tmp, specs[size_t(i)], ImageOutput::AppendSubimage))
-            return fail_write(tmp, path, out->geterror());
-        if (!out->write_image(TypeDesc::UINT8, frames[size_t(i)]))
-            return fail_write(tmp, path, out->geterror());
-    }
-    if (!out->close()) return fail_write(tmp, path, out->geterror());
+    std::FILE* f = std::fopen(tmp.c_str(), "wb");
+    if (!f) return Error{path + ": cannot write image: " + std::strerror(errno)};
+    const bool written = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
+    const int saved = errno;
+    if (std::fclose(f) != 0 || !written)
+        return fail_write(tmp, path, written ? std::strerror(errno) : std::strerror(saved));
     return commit_temporary(tmp, path);
+}
+
+enum class FileKind { Png, Jpeg, WebP, Exr, Hdr, Other };
+
+FileKind sniff(const uint8_t* d, size_t n) {
+    static const uint8_t kPng[8] = {0x89, 'P', 'N', 'G', 0x0D, 0x0A, 0x1A, 0x0A};
+    if (n >= 8 && std::memcmp(d, kPng, 8) == 0) return FileKind::Png;
+    if (n >= 3 && d[0] == 0xFF && d[1] == 0xD8 && d[2] == 0xFF) return FileKind::Jpeg;
+    if (n >= 12 && std::memcmp(d, "RIFF", 4) == 0 && std::memcmp(d + 8, "WEBP", 4) == 0)
+        return FileKind::WebP;
+    // OpenEXR magic number 20000630, little-endian (OpenEXR file layout, "Magic Number").
+    if (n >= 4 && d[0] == 0x76 && d[1] == 0x2f && d[2] == 0x31 && d[3] == 0x01)
+        return FileKind::Exr;
+    if (n >= 2 && d[0] == '#' && d[1] == '?') return FileKind::Hdr;
+    return FileKind::Other;
+}
+
+// The first bytes of a file, enough for sniff(). Returns "" or the system's reason.
+std::string read_prefix(const std::string& path, std::vector<uint8_t>& prefix) {
+    std::FILE* f = std::fopen(path.c_str(), "rb");
+    if (!f) return std::strerror(errno);
+    prefix.resize(16);
+    prefix.resize(std::fread(prefix.data(), 1, prefix.size(), f));
+    std::fclose(f);
+    return "";
+}
+
+Result<FloatImage> read_through_module(const std::string& path, ImageFileInfo* info) {
+    std::string why;
+    const GlintOiioApi* api = load_oiio_module(
+        "reading " + path + " (not PNG, JPEG, WebP, OpenEXR or Radiance HDR)", why);
+    if (!api) return Error{path + ": cannot read image: " + why};
+    FloatImage image;
+    auto sink = [](void* context, int w, int h, int channels) -> float* {
+        auto* target = static_cast<FloatImage*>(context);
+        try {
+            target->width = w;
+            target->height = h;
+            target->data.resize(size_t(w) * size_t(h) * size_t(channels));
+            return target->data.data();
+        } catch (...) {
+            return nullptr;
+        }
+    };
+    GlintOiioImage read{};
+    if (char* problem = api->read_image(path.c_str(), &image, sink, &read)) {
+        const std::string text = problem;
+        api->free_text(problem);
+        return Error{path + ": cannot read image: " + text};
+    }
+    for (int c = 0; c < read.channels; ++c) image.channels.push_back(read.channel_names[c]);
+    if (info) {
+        *info = ImageFileInfo{};
+        info->format = read.format_name;
+        info->bits_per_sample = read.bits_per_sample;
+        info->float_data = read.float_data != 0;
+        info->display_encoded = !info->float_data;
+        info->color_space = read.color_space;
+        for (int i = 0; i < read.metadata_count; ++i)
+            info->metadata.set(read.metadata_keys[i], read.metadata_values[i]);
+        info->subimages = read.subimages;
+    }
+    api->free_image(&read);
+    return image;
 }
 
 }  // namespace
 
 Result<FloatImage> read_image(const std::string& path, ImageFileInfo* info) {
-    using namespace OIIO;
     try {
-        // Straight alpha for formats that store it so (PNG): values come back as stored.
-        ImageSpec config;
-        config.attribute("oiio:UnassociatedAlpha", 1);
-        std::unique_ptr<ImageInput> input = ImageInput::open(path, &config);
-        if (!input) return Error{path + ": cannot read image: " + first_line(OIIO::geterror())};
-        const ImageSpec& spec = input->spec();
-        if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0 || spec.depth > 1)
-            return Error{path + ": cannot read image: not a 2D image with channels"};
-        std::vector<std::string> names;
-        for (int c = 0; c < spec.nchannels; ++c) {
-            std::string name = spec.channel_name(c);
-            names.push_back(name.empty() ? "channel" + std::to_string(c) : name);
+        std::vector<uint8_t> bytes;
+        if (std::string why = read_prefix(path, bytes); !why.empty())
+            return Error{path + ": cannot read image: " + why};
+        const FileKind kind = sniff(bytes.data(), bytes.size());
+        if (kind == FileKind::Other) return read_through_module(path, info);
+        FloatImage image;
+        ImageFileInfo found;
+        std::string problem;
+        if (kind == FileKind::Exr) {
+            problem = read_exr_file(path, image, found);
+        } else {
+            if (std::string why = read_file(path, bytes); !why.empty())
+                return Error{path + ": cannot read image: " + why};
+            const uint8_t* d = bytes.data();
+            const size_t n = bytes.size();
+            switch (kind) {
+                case FileKind::Png: problem = read_png_file(d, n, image, found); break;
+                case FileKind::Jpeg: problem = read_jpeg_file(d, n, image, found); break;
+                case FileKind::WebP: problem = read_webp_file(d, n, image, found); break;
+                default: problem = read_hdr_file(d, n, image, found); break;
+            }
         }
-        FloatImage image(spec.width, spec.height, names);
-        if (!input->read_image(0, 0, 0, spec.nchannels, TypeDesc::FLOAT, image.data.data()) ||
-            input->has_error())
-            return Error{path + ": cannot read image: " + first_line(input->geterror())};
-        if (info) {
-            *info = ImageFileInfo{};
-            info->format = input->format_name();
-            info->bits_per_sample = static_cast<int>(spec.format.size() * 8);
-            info->float_data = spec.format.is_floating_point();
-            info->display_encoded = !info->float_data;
-            info->color_space = spec.get_string_attribute("oiio:ColorSpace");
-            for (const ParamValue& p : spec.extra_attribs)
-                if (p.type() == TypeDesc::STRING)
-                    info->metadata.set(p.name().string(), p.get_string());
-            // Count subimages (animation frames); capped because only "more than one"
-            // and small counts matter to callers, and each seek parses a header.
-            int count = 1;
-            while (count < 100000 && input->seek_subimage(count, 0)) ++count;
-            info->subimages = count;
-        }
-        input->close();
+        if (!problem.empty()) return Error{path + ": cannot read image: " + problem};
+        if (info) *info = std::move(found);
         return image;
     } catch (const std::exception& e) {
         return Error{path + ": cannot read image: " + e.what()};
@@ -138,28 +195,13 @@ Result<FloatImage> read_image(const std::string& path, ImageFileInfo* info) {
 
 Status write_exr(const std::string& path, const FloatImage& image,
                  const ImageMetadata& meta) {
-    using namespace OIIO;
     if (image.empty()) return Error{path + ": cannot write image: it is empty"};
     if (image.data.size() != size_t(image.width) * size_t(image.height) * image.channels.size())
         return Error{path + ": cannot write image: pixel data does not match its size"};
     try {
-        ImageSpec spec(image.width, image.height, image.channel_count(), TypeDesc::FLOAT);
-        spec.channelnames = image.channels;
-        spec.alpha_channel = image.find_channel("A");
-        spec.z_channel = -1;
-        spec.attribute("compression", "zip");
-        // OpenImageIO stamps the current time as the EXR capDate unless DateTime is
-        // set; an empty value suppresses it, keeping output bit-identical across runs.
-        spec.attribute("DateTime", "");
-        add_metadata(spec, meta);
         const std::string tmp = temporary_path_for(path);
-        std::unique_ptr<ImageOutput> out = ImageOutput::create("openexr");
-        if (!out) return Error{path + ": OpenImageIO has no OpenEXR writer: " +
-                               first_line(OIIO::geterror())};
-        if (!out->open(tmp, spec)) return fail_write(tmp, path, out->geterror());
-        if (!out->write_image(TypeDesc::FLOAT, image.data.data()))
-            return fail_write(tmp, path, out->geterror());
-        if (!out->close()) return fail_write(tmp, path, out->geterror());
+        if (std::string problem = write_exr_file(tmp, image, meta); !problem.empty())
+            return fail_write(tmp, path, problem);
         return commit_temporary(tmp, path);
     } catch (const std::exception& e) {
         return Error{path + ": cannot write image: " + e.what()};
@@ -176,12 +218,11 @@ Status write_png(const std::string& path, const std::vector<uint8_t>& rgba8, int
             return Error{path + ": cannot write image: \"" + entry.first +
                          "\" is not a valid PNG text keyword"};
     try {
-        std::vector<OIIO::ImageSpec> specs(1, OIIO::ImageSpec(w, h, 4, OIIO::TypeDesc::UINT8));
-        specs[0].alpha_channel = 3;
-        // The buffer is straight alpha: tell the writer not to un-premultiply.
-        specs[0].attribute("oiio:UnassociatedAlpha", 1);
-        add_metadata(specs[0], meta);
-        return write_uint8_frames(path, "png", {rgba8.data()}, specs);
+        std::vector<uint8_t> encoded;
+        if (std::string problem = encode_png_rgba8(rgba8.data(), w, h, meta, encoded);
+            !problem.empty())
+            return Error{path + ": cannot write image: " + problem};
+        return write_bytes_atomic(path, encoded);
     } catch (const std::exception& e) {
         return Error{path + ": cannot write image: " + e.what()};
     }
@@ -206,19 +247,24 @@ Status write_animated(const std::string& path,
         pointers.push_back(frame.data());
     }
     try {
-        // OIIO's GIF writer takes FramesPerSecond as a rational; 1/1000 steps suffice
-        // because GIF itself keeps only 1/100 s.
-        const int rate[2] = {static_cast<int>(fps * 1000.0 + 0.5), 1000};
-        std::vector<OIIO::ImageSpec> specs(frames.size(),
-                                           OIIO::ImageSpec(w, h, 4, OIIO::TypeDesc::UINT8));
-        for (auto& spec : specs) {
-            spec.alpha_channel = 3;
-            spec.attribute("FramesPerSecond", OIIO::TypeRational, rate);
-            spec.attribute("gif:LoopCount", 0);  // 0 = loop forever
-            spec.attribute("oiio:UnassociatedAlpha", 1);
-            add_metadata(spec, meta);
+        std::string why;
+        const GlintOiioApi* api = load_oiio_module("writing the animated GIF " + path, why);
+        if (!api) return Error{path + ": cannot write animation: " + why};
+        std::vector<const char*> keys, values;
+        for (const auto& [key, value] : meta.entries) {
+            keys.push_back(key.c_str());
+            values.push_back(value.c_str());
         }
-        return write_uint8_frames(path, "gif", pointers, specs);
+        const std::string tmp = temporary_path_for(path);
+        char* problem = api->write_gif(tmp.c_str(), pointers.data(), int(pointers.size()), w,
+                                       h, static_cast<int>(fps * 1000.0 + 0.5), keys.data(),
+                                       values.data(), int(keys.size()));
+        if (problem) {
+            const std::string text = problem;
+            api->free_text(problem);
+            return fail_write(tmp, path, text);
+        }
+        return commit_temporary(tmp, path);
     } catch (const std::exception& e) {
         return Error{path + ": cannot write animation: " + e.what()};
     }

@@ -127,13 +127,4 @@ EncodedHeader read_encoded_header(const uint8_t* d, size_t n) {
     return h;
 }
 
-const char* oiio_format_name(EncodedFormat format) {
-    switch (format) {
-        case EncodedFormat::Png: return "png";
-        case EncodedFormat::Jpeg: return "jpeg";
-        case EncodedFormat::WebP: return "webp";
-        default: return "";
-    }
-}
-
 }  // namespace glint

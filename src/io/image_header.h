@@ -22,8 +22,4 @@ struct EncodedHeader {
 // `size` bytes.
 EncodedHeader read_encoded_header(const uint8_t* data, size_t size);
 
-// OpenImageIO's format name for a format ("png", "jpeg", "webp"), or "" when OIIO has
-// no reader for it.
-const char* oiio_format_name(EncodedFormat format);
-
 }  // namespace glint

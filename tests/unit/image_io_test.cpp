@@ -1,8 +1,9 @@
-// Image I/O through the OpenImageIO adapter: EXR channel and metadata round trip, PNG
-// RGBA with text chunks, atomic writes, animated GIF, and texture decoding from memory:
-// PNG (written here byte by byte with stored deflate blocks, so expected pixels are
-// known exactly), JPEG and PNG sample assets, corrupt, truncated, unsupported and
-// oversize images turning into warnings.
+// Image I/O: EXR channel and metadata round trip, PNG RGBA with text chunks, atomic
+// writes, animated GIF (through the OpenImageIO module), and texture decoding from
+// memory: PNG (written here byte by byte with stored deflate blocks, so expected pixels
+// are known exactly), JPEG and PNG sample assets, corrupt, truncated, unsupported and
+// oversize images turning into warnings. The native codecs are also checked against
+// OpenImageIO, linked into this test only, as an independent oracle.
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 

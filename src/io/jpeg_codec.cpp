@@ -1,0 +1,181 @@
+// JPEG through libjpeg-turbo, from memory: scanlines go straight into the RGBA8 buffer
+// (JCS_EXT_RGBA; CMYK converted in place). libjpeg's error_exit longjmps to the phase
+// that called it; those phase functions hold only plain data across setjmp. Warnings
+// (a truncated stream, corrupt entropy data) count as failures: libjpeg would otherwise
+// hand back gray filler for the missing part.
+#include <setjmp.h>
+
+#include <cstdio>
+// jpeglib.h needs size_t and FILE declared first.
+#include <jpeglib.h>
+
+#include <cstring>
+
+#include "io/codecs.h"
+
+namespace glint {
+namespace {
+
+struct JpegErrors {
+    jpeg_error_mgr manager;  // first member: libjpeg hands us a jpeg_error_mgr*
+    jmp_buf jump;
+    char message[JMSG_LENGTH_MAX] = {0};
+    int warnings = 0;
+};
+
+void jpeg_error_to_jump(j_common_ptr cinfo) {
+    auto* errors = reinterpret_cast<JpegErrors*>(cinfo->err);
+    (*cinfo->err->format_message)(cinfo, errors->message);
+    longjmp(errors->jump, 1);
+}
+
+// Level -1 is a warning (corrupt data that libjpeg works around); levels >= 0 are trace
+// messages. Keep the first warning's text; print nothing.
+void jpeg_record_message(j_common_ptr cinfo, int level) {
+    if (level >= 0) return;
+    auto* errors = reinterpret_cast<JpegErrors*>(cinfo->err);
+    if (errors->warnings == 0) (*cinfo->err->format_message)(cinfo, errors->message);
+    ++errors->warnings;
+}
+
+void jpeg_output_nothing(j_common_ptr) {}
+
+struct JpegSession {
+    jpeg_decompress_struct cinfo;
+    JpegErrors errors;
+    int created = 0;
+    int cmyk = 0;
+    int source_channels = 0;
+};
+
+// Phase 1: header, output colour space, decompression start (output sizes known).
+int jpeg_begin(JpegSession* s, const uint8_t* data, size_t size) {
+    s->cinfo.err = jpeg_std_error(&s->errors.manager);
+    s->errors.manager.error_exit = jpeg_error_to_jump;
+    s->errors.manager.emit_message = jpeg_record_message;
+    s->errors.manager.output_message = jpeg_output_nothing;
+    if (setjmp(s->errors.jump)) return 0;
+    jpeg_create_decompress(&s->cinfo);
+    s->created = 1;
+    jpeg_mem_src(&s->cinfo, data, static_cast<unsigned long>(size));
+    jpeg_read_header(&s->cinfo, TRUE);
+    switch (s->cinfo.jpeg_color_space) {
+        case JCS_CMYK:
+        case JCS_YCCK:
+            s->cinfo.out_color_space = JCS_CMYK;
+            s->cmyk = 1;
+            s->source_channels = 3;  // converted to RGB, as OpenImageIO reported it
+            break;
+        case JCS_GRAYSCALE:
+            s->cinfo.out_color_space = JCS_EXT_RGBA;
+            s->source_channels = 1;
+            break;
+        default:
+            s->cinfo.out_color_space = JCS_EXT_RGBA;
+            s->source_channels = 3;
+            break;
+    }
+    jpeg_start_decompress(&s->cinfo);
+    return 1;
+}
+
+// Phase 2: every scanline into `rows`, then the end of the stream.
+int jpeg_read_all(JpegSession* s, JSAMPARRAY rows) {
+    if (setjmp(s->errors.jump)) return 0;
+    while (s->cinfo.output_scanline < s->cinfo.output_height) {
+        const JDIMENSION done = s->cinfo.output_scanline;
+        if (jpeg_read_scanlines(&s->cinfo, rows + done, s->cinfo.output_height - done) == 0)
+            return 0;  // suspension cannot happen with a memory source; treat as failure
+    }
+    jpeg_finish_decompress(&s->cinfo);
+    return 1;
+}
+
+class JpegReader {
+public:
+    JpegReader() { std::memset(&session_.cinfo, 0, sizeof session_.cinfo); }
+    ~JpegReader() {
+        if (session_.created) jpeg_destroy_decompress(&session_.cinfo);
+    }
+    JpegReader(const JpegReader&) = delete;
+    JpegReader& operator=(const JpegReader&) = delete;
+    JpegSession* session() { return &session_; }
+
+private:
+    JpegSession session_;
+};
+
+// Adobe-inverted CMYK (what Photoshop and libjpeg's CMYK files hold: 255 = no ink) to
+// RGB: R = C' * K' / 255, rounded, in place over the same 4-byte pixels.
+void cmyk_to_rgba_in_place(uint8_t* p, size_t pixel_count) {
+    for (size_t i = 0; i < pixel_count; ++i, p += 4) {
+        const unsigned k = p[3];
+        p[0] = uint8_t((p[0] * k + 127) / 255);
+        p[1] = uint8_t((p[1] * k + 127) / 255);
+        p[2] = uint8_t((p[2] * k + 127) / 255);
+        p[3] = 255;
+    }
+}
+
+}  // namespace
+
+std::string decode_jpeg_rgba8(const uint8_t* data, size_t size, int expect_w, int expect_h,
+                              Rgba8Image& out) {
+    JpegReader reader;
+    JpegSession* s = reader.session();
+    if (!jpeg_begin(s, data, size)) return std::string("corrupt image data: ") + s->errors.message;
+    const JDIMENSION w = s->cinfo.output_width, h = s->cinfo.output_height;
+    if (int64_t(w) != expect_w || int64_t(h) != expect_h)
+        return "decoder reports " + std::to_string(w) + "x" + std::to_string(h) +
+               " but the header declares " + std::to_string(expect_w) + "x" +
+               std::to_string(expect_h);
+    if (s->cinfo.output_components != 4) return "libjpeg did not produce 4-byte pixels";
+    std::vector<uint8_t> pixels(size_t(w) * size_t(h) * 4);
+    std::vector<JSAMPROW> rows(h);
+    for (size_t y = 0; y < rows.size(); ++y) rows[y] = pixels.data() + y * size_t(w) * 4;
+    if (!jpeg_read_all(s, rows.data()))
+        return std::string("truncated or corrupt image data: ") + s->errors.message;
+    if (s->errors.warnings > 0)
+        return std::string("truncated or corrupt image data: ") + s->errors.message;
+    if (s->cmyk) cmyk_to_rgba_in_place(pixels.data(), size_t(w) * size_t(h));
+    out.width = int(w);
+    out.height = int(h);
+    out.source_channels = s->source_channels;
+    out.pixels = std::move(pixels);
+    return "";
+}
+
+std::string read_jpeg_file(const uint8_t* data, size_t size, FloatImage& out,
+                           ImageFileInfo& info) {
+    // The header check is the decoder's own here: read_image has no declared size to
+    // compare with, so take the frame header's.
+    JpegReader probe;
+    if (!jpeg_begin(probe.session(), data, size))
+        return std::string("corrupt image data: ") + probe.session()->errors.message;
+    const int w = int(probe.session()->cinfo.output_width);
+    const int h = int(probe.session()->cinfo.output_height);
+    Rgba8Image rgba;
+    const std::string problem = decode_jpeg_rgba8(data, size, w, h, rgba);
+    if (!problem.empty()) return problem;
+    const bool gray = rgba.source_channels == 1;
+    FloatImage image;
+    image.width = w;
+    image.height = h;
+    image.channels = gray ? std::vector<std::string>{"Y"}
+                          : std::vector<std::string>{"R", "G", "B"};
+    const size_t nc = image.channels.size();
+    const size_t count = size_t(w) * size_t(h);
+    image.data.resize(count * nc);
+    for (size_t i = 0; i < count; ++i)
+        for (size_t c = 0; c < nc; ++c)
+            image.data[i * nc + c] = float(rgba.pixels[i * 4 + c]) / 255.0f;
+    info = ImageFileInfo{};
+    info.format = "jpeg";
+    info.bits_per_sample = 8;
+    info.display_encoded = true;
+    info.color_space = "sRGB";
+    out = std::move(image);
+    return "";
+}
+
+}  // namespace glint
