@@ -156,7 +156,9 @@ tbb::global_control& two_threads() {
     return control;
 }
 
-enum class Query { RawIntersect1, RawOccluded1, GlintIntersect, GlintOccluded, Packet16 };
+enum class Query {
+    RawIntersect1, RawOccluded1, GlintIntersect, GlintOccluded, Packet16, RawCamera1
+};
 
 void trace(benchmark::State& state, const std::string& name, Query query) {
     two_threads();
@@ -167,7 +169,8 @@ void trace(benchmark::State& state, const std::string& name, Query query) {
     }
     const RTCScene native = native_scene(scene->accel);
     const std::vector<Ray>& rays =
-        query == Query::Packet16 ? scene->camera_rays : scene->random_rays;
+        (query == Query::Packet16 || query == Query::RawCamera1) ? scene->camera_rays
+                                                                   : scene->random_rays;
     std::atomic<uint64_t> hits{0};
     // Process CPU time of all threads: on a shared, loaded machine, rays per CPU-second
     // is the stable figure; times 2 it estimates the uncontended 2-thread rate.
@@ -180,6 +183,7 @@ void trace(benchmark::State& state, const std::string& name, Query query) {
                 RTCIntersectContext context;
                 rtcInitIntersectContext(&context);
                 switch (query) {
+                    case Query::RawCamera1:  // primary rays one at a time, coherent order
                     case Query::RawIntersect1:
                         for (size_t i = range.begin(); i != range.end(); ++i) {
                             RTCRayHit rh;
@@ -280,7 +284,8 @@ void register_all() {
             {"raw_rtcOccluded1", Query::RawOccluded1},
             {"glint_intersect", Query::GlintIntersect},
             {"glint_occluded", Query::GlintOccluded},
-            {"glint_packet16_camera", Query::Packet16}};
+            {"glint_packet16_camera", Query::Packet16},
+            {"raw_rtcIntersect1_camera", Query::RawCamera1}};
         for (const auto& [label, query] : queries) {
             benchmark::RegisterBenchmark(
                 (std::string("trace/") + n + "/" + label).c_str(),

@@ -215,6 +215,7 @@ inline uint32_t sobol_dimension1(uint32_t index) {
 // no state beyond 12 bytes, so the integrator may create one per camera sample.
 class PixelSampler {
 public:
+    PixelSampler() = default;  // a placeholder to assign a real sampler to
     PixelSampler(uint32_t px, uint32_t py, uint32_t sample_index, uint32_t seed)
         : pixel_seed_(hash_u32(px, py, seed, 0x5ca1ab1eu)), sample_index_(sample_index) {}
 
@@ -240,8 +241,8 @@ public:
     uint32_t dimension() const { return dimension_; }
 
 private:
-    uint32_t pixel_seed_;
-    uint32_t sample_index_;
+    uint32_t pixel_seed_ = 0;
+    uint32_t sample_index_ = 0;
     uint32_t dimension_ = 0;
 };
 

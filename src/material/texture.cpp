@@ -12,15 +12,25 @@ float srgb_to_linear(float c) {
     return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f);
 }
 
-const std::array<float, 256>& srgb_decode_table() {
-    static const std::array<float, 256> table = [] {
-        std::array<float, 256> t{};
-        for (int i = 0; i < 256; ++i) t[static_cast<size_t>(i)] = srgb_to_linear(
-            static_cast<float>(i) / 255.0f);
-        return t;
-    }();
-    return table;
-}
+namespace {
+
+// Both decode tables, built once during static initialisation so that a lookup needs no
+// guard: code value -> sRGB EOTF, and code value -> value / 255.
+struct DecodeTables {
+    std::array<float, 256> srgb{};
+    std::array<float, 256> unorm{};
+    DecodeTables() {
+        for (int i = 0; i < 256; ++i) {
+            srgb[static_cast<size_t>(i)] = srgb_to_linear(static_cast<float>(i) / 255.0f);
+            unorm[static_cast<size_t>(i)] = static_cast<float>(i) * (1.0f / 255.0f);
+        }
+    }
+};
+const DecodeTables kTables;
+
+}  // namespace
+
+const std::array<float, 256>& srgb_decode_table() { return kTables.srgb; }
 
 vec2 apply_texture_transform(const TextureTransform& t, const vec2& uv) {
     if (!t.present) return uv;
@@ -86,16 +96,11 @@ int wrap_reduced(int i, int n, WrapMode mode) {
     }
 }
 
-vec4 fetch(const Image& image, int x, int y, const float* rgb_table) {
-    const uint8_t* p = image.pixels.data() +
-                       (static_cast<size_t>(y) * static_cast<size_t>(image.width) +
-                        static_cast<size_t>(x)) * 4u;
-    constexpr float kInv255 = 1.0f / 255.0f;
-    if (rgb_table)
-        return vec4(rgb_table[p[0]], rgb_table[p[1]], rgb_table[p[2]],
-                    static_cast<float>(p[3]) * kInv255);
-    return vec4(static_cast<float>(p[0]) * kInv255, static_cast<float>(p[1]) * kInv255,
-                static_cast<float>(p[2]) * kInv255, static_cast<float>(p[3]) * kInv255);
+// One texel as linear RGBA: RGB through `rgb_table` (sRGB or unorm), alpha unorm.
+inline vec4 fetch(const uint8_t* pixels, int width, int x, int y, const float* rgb_table) {
+    const uint8_t* p = pixels + (static_cast<size_t>(y) * static_cast<size_t>(width) +
+                                 static_cast<size_t>(x)) * 4u;
+    return vec4(rgb_table[p[0]], rgb_table[p[1]], rgb_table[p[2]], kTables.unorm[p[3]]);
 }
 
 }  // namespace
@@ -108,13 +113,14 @@ vec4 sample_image(const Image& image, WrapMode wrap_s, WrapMode wrap_t, bool nea
         image.pixels.size() < static_cast<size_t>(w) * static_cast<size_t>(h) * 4u)
         return vec4(1.0f);
     const float* table =
-        color_space == ColorSpace::Srgb ? srgb_decode_table().data() : nullptr;
+        color_space == ColorSpace::Srgb ? kTables.srgb.data() : kTables.unorm.data();
+    const uint8_t* pixels = image.pixels.data();
     const float x = reduce_coordinate(uv.x, wrap_s) * static_cast<float>(w);
     const float y = reduce_coordinate(uv.y, wrap_t) * static_cast<float>(h);
     if (nearest) {
         const int ix = wrap_reduced(static_cast<int>(std::floor(x)), w, wrap_s);
         const int iy = wrap_reduced(static_cast<int>(std::floor(y)), h, wrap_t);
-        return fetch(image, ix, iy, table);
+        return fetch(pixels, w, ix, iy, table);
     }
     // Bilinear between the four texel centres around (x, y).
     const float fx = x - 0.5f;
@@ -129,11 +135,15 @@ vec4 sample_image(const Image& image, WrapMode wrap_s, WrapMode wrap_t, bool nea
     const int xb = wrap_reduced(x0 + 1, w, wrap_s);
     const int ya = wrap_reduced(y0, h, wrap_t);
     const int yb = wrap_reduced(y0 + 1, h, wrap_t);
-    const vec4 top = glm::mix(fetch(image, xa, ya, table), fetch(image, xb, ya, table), tx);
+    const vec4 top =
+        glm::mix(fetch(pixels, w, xa, ya, table), fetch(pixels, w, xb, ya, table), tx);
     const vec4 bottom =
-        glm::mix(fetch(image, xa, yb, table), fetch(image, xb, yb, table), tx);
+        glm::mix(fetch(pixels, w, xa, yb, table), fetch(pixels, w, xb, yb, table), tx);
     return glm::mix(top, bottom, ty);
 }
+
+// glTF 2.0, 5.26: a texture without a sampler uses repeat wrapping and auto filtering.
+static const Sampler kDefaultSampler{};
 
 vec4 eval_texture_at(const Scene& scene, const TextureRef& ref, const vec2& uv,
                      ColorSpace color_space) {
@@ -144,8 +154,6 @@ vec4 eval_texture_at(const Scene& scene, const TextureRef& ref, const vec2& uv,
         return vec4(1.0f);
     const Image& image = scene.images[static_cast<size_t>(tex.image)];
     if (!image.decoded()) return vec4(1.0f);
-    // glTF 2.0, 5.26: a texture without a sampler uses repeat wrapping and auto filtering.
-    static const Sampler kDefaultSampler;
     const Sampler& sampler =
         (tex.sampler >= 0 && tex.sampler < static_cast<int32_t>(scene.samplers.size()))
             ? scene.samplers[static_cast<size_t>(tex.sampler)]

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/check.h"
 #include "core/rng.h"
 #include "core/sampling.h"
 #include "material/bsdf.h"
@@ -82,20 +83,31 @@ SurfaceAttributes interpolate_hit(const AccelScene& accel, const Hit& hit) {
     return a;
 }
 
-FilmSample trace_camera_sample(const IntegratorContext& ctx, uint32_t px, uint32_t py,
-                               uint32_t sample_index, PathCounters& counters,
-                               vec3* background) {
-    const Scene& scene = *ctx.scene;
-    const AccelScene& accel = *ctx.accel;
-    const LightSampler& lights = *ctx.lights;
-    PixelSampler sampler(px, py, sample_index, ctx.seed);
+namespace {
 
-    FilmSample out;
-    if (background) *background = vec3(0.0f);
+// The camera ray of one sample; consumes the sampler's first (pixel jitter) dimension.
+Ray camera_ray(const IntegratorContext& ctx, uint32_t px, uint32_t py, uint32_t sample_index,
+               PixelSampler& sampler) {
     const vec2 jitter = sampler.next_2d();
     Ray ray = generate_ray(*ctx.camera, static_cast<float>(px) + jitter.x,
                            static_cast<float>(py) + jitter.y);
     ray.seed = hash_u32(px, py, sample_index, ctx.seed);
+    return ray;
+}
+
+// The path of one camera sample from its camera ray. `first` (optional) is the already
+// traced first intersection of `ray` (nullptr: trace it here); `first_hit` says whether
+// there was one.
+FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
+                      uint32_t sample_index, PixelSampler& sampler, Ray ray,
+                      const Hit* first, bool first_hit, PathCounters& counters,
+                      vec3* background) {
+    const Scene& scene = *ctx.scene;
+    const AccelScene& accel = *ctx.accel;
+    const LightSampler& lights = *ctx.lights;
+
+    FilmSample out;
+    if (background) *background = vec3(0.0f);
 
     vec3 radiance(0.0f);
     vec3 beta(1.0f);
@@ -107,7 +119,15 @@ FilmSample trace_camera_sample(const IntegratorContext& ctx, uint32_t px, uint32
     for (int bounce = 0;;) {
         Hit hit;
         ++counters.segments;
-        if (!intersect(accel, ray, hit)) {
+        bool found = false;
+        if (first) {
+            found = first_hit;
+            if (found) hit = *first;
+            first = nullptr;
+        } else {
+            found = intersect(accel, ray, hit);
+        }
+        if (!found) {
             // Escaped: the environment. Seen directly it is background, not part of the
             // beauty (transparent background; the caller composites it if asked).
             const vec3 dir = glm::normalize(ray.direction);
@@ -230,6 +250,35 @@ FilmSample trace_camera_sample(const IntegratorContext& ctx, uint32_t px, uint32
     }
     out.radiance = radiance;
     return out;
+}
+
+}  // namespace
+
+FilmSample trace_camera_sample(const IntegratorContext& ctx, uint32_t px, uint32_t py,
+                               uint32_t sample_index, PathCounters& counters,
+                               vec3* background) {
+    PixelSampler sampler(px, py, sample_index, ctx.seed);
+    const Ray ray = camera_ray(ctx, px, py, sample_index, sampler);
+    return trace_path(ctx, px, py, sample_index, sampler, ray, nullptr, false, counters,
+                      background);
+}
+
+void trace_camera_samples(const IntegratorContext& ctx, uint32_t px, uint32_t py,
+                          uint32_t first_sample, uint32_t count, PathCounters& counters,
+                          FilmSample* out, vec3* background) {
+    GLINT_CHECK_LE(count, kCameraBatch);
+    static_assert(kCameraBatch == kPacketSize, "one camera batch is one Embree packet");
+    PixelSampler samplers[kCameraBatch];
+    Ray rays[kCameraBatch];
+    Hit hits[kCameraBatch];
+    for (uint32_t i = 0; i < count; ++i) {
+        samplers[i] = PixelSampler(px, py, first_sample + i, ctx.seed);
+        rays[i] = camera_ray(ctx, px, py, first_sample + i, samplers[i]);
+    }
+    const uint32_t mask = intersect_packet16(*ctx.accel, rays, count, hits);
+    for (uint32_t i = 0; i < count; ++i)
+        out[i] = trace_path(ctx, px, py, first_sample + i, samplers[i], rays[i], &hits[i],
+                            (mask >> i) & 1u, counters, background ? &background[i] : nullptr);
 }
 
 }  // namespace glint

@@ -332,27 +332,38 @@ Result<RenderResult> render_frame(const Scene& scene, const Pose& pose,
             for (int x = x0; x < x1; ++x) {
                 const size_t pixel = static_cast<size_t>(y) * static_cast<size_t>(w) +
                                      static_cast<size_t>(x);
-                for (uint32_t s = s_begin; s < s_end && !converged[pixel]; ++s) {
-                    vec3 bg;
-                    const FilmSample sample =
-                        trace_camera_sample(ctx, static_cast<uint32_t>(x), static_cast<uint32_t>(y),
-                                            s, counters, settings.record_background ? &bg : nullptr);
-                    if (settings.record_background)
-                        for (int c = 0; c < 3; ++c) background.at(x, y, c) += bg[c];
-                    ++tile_samples;
-                    ++traced[pixel];
-                    if (!film.add_sample(x, y, sample)) ++tile_dropped;
-                    // Adaptive sampling: at power-of-two counts from 16 on, stop when the
-                    // relative standard error of the pixel's luminance is below the
-                    // threshold. Only this pixel's own samples decide, so the result does
-                    // not depend on scheduling.
-                    const uint32_t n = s + 1;
-                    if (settings.noise_threshold > 0.0f && n >= 16 && (n & (n - 1)) == 0) {
-                        const float mean = film.mean_luminance(x, y);
-                        const float err = std::sqrt(film.variance_of_mean(x, y));
-                        // 1e-3: below this luminance a pixel is black for any display.
-                        if (err <= settings.noise_threshold * std::max(mean, 1e-3f))
-                            converged[pixel] = 1;
+                // Samples go in aligned batches of kCameraBatch (one Embree packet of
+                // camera rays). Adaptive stops happen at power-of-two counts >= 16,
+                // which always end a batch, so batching never changes which samples a
+                // pixel gets.
+                for (uint32_t s = s_begin; s < s_end && !converged[pixel];) {
+                    const uint32_t batch_end =
+                        std::min(s_end, (s / kCameraBatch + 1) * kCameraBatch);
+                    const uint32_t count = batch_end - s;
+                    FilmSample batch[kCameraBatch];
+                    vec3 bg[kCameraBatch];
+                    trace_camera_samples(ctx, static_cast<uint32_t>(x),
+                                         static_cast<uint32_t>(y), s, count, counters, batch,
+                                         settings.record_background ? bg : nullptr);
+                    for (uint32_t i = 0; i < count; ++i, ++s) {
+                        const FilmSample& sample = batch[i];
+                        if (settings.record_background)
+                            for (int c = 0; c < 3; ++c) background.at(x, y, c) += bg[i][c];
+                        ++tile_samples;
+                        ++traced[pixel];
+                        if (!film.add_sample(x, y, sample)) ++tile_dropped;
+                        // Adaptive sampling: at power-of-two counts from 16 on, stop when
+                        // the relative standard error of the pixel's luminance is below
+                        // the threshold. Only this pixel's own samples decide, so the
+                        // result does not depend on scheduling.
+                        const uint32_t n = s + 1;
+                        if (settings.noise_threshold > 0.0f && n >= 16 && (n & (n - 1)) == 0) {
+                            const float mean = film.mean_luminance(x, y);
+                            const float err = std::sqrt(film.variance_of_mean(x, y));
+                            // 1e-3: below this luminance a pixel is black for any display.
+                            if (err <= settings.noise_threshold * std::max(mean, 1e-3f))
+                                converged[pixel] = 1;
+                        }
                     }
                 }
             }
