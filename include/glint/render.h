@@ -89,7 +89,9 @@ struct RenderStats {
     double light_setup_s = 0.0;
     double render_s = 0.0;
     double render_cpu_s = 0.0;       // CPU time of all threads during render_s
+    double first_tile_s = 0.0;       // from render_frame() entry to the first finished tile
     uint64_t triangles = 0;          // drawn, instances counted
+    uint64_t geometry_bytes = 0;     // vertex + index data of the flattened scene
     uint64_t camera_samples = 0;
     uint64_t path_segments = 0;      // closest-hit rays traced (camera + indirect)
     uint64_t shadow_rays = 0;

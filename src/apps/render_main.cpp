@@ -102,6 +102,7 @@ int render_main(int argc, char** argv) {
     }
 
     // Render.
+    const double before_render_s = seconds_since_process_start();
     Result<RenderResult> result = render_frame(asset->scene, asset->pose, settings, diagnostics);
     print_warnings("glint render", diagnostics);
     if (!result) {
@@ -141,8 +142,16 @@ int render_main(int argc, char** argv) {
                     st.render_s > 0 ? static_cast<double>(st.path_segments) / st.render_s * 1e-6 : 0.0,
                     static_cast<unsigned long long>(st.shadow_rays),
                     static_cast<unsigned long long>(st.dropped_samples));
-        std::printf("spp: %u of %u\ncamera: %s\npeak memory: %.1f MiB\n", st.spp_used,
-                    settings.spp, st.camera.c_str(), peak_resident_mib());
+        uint64_t texture_bytes = 0;
+        for (const Image& image : asset->scene.images) texture_bytes += image.pixels.size();
+        std::printf("first tile: %.3f s after process start\n",
+                    before_render_s + st.first_tile_s);
+        std::printf("spp: %u of %u\ncamera: %s\n", st.spp_used, settings.spp,
+                    st.camera.c_str());
+        std::printf("peak memory: %.1f MiB (decoded textures %.1f MiB, render geometry "
+                    "%.1f MiB)\n",
+                    peak_resident_mib(), static_cast<double>(texture_bytes) / 1048576.0,
+                    static_cast<double>(st.geometry_bytes) / 1048576.0);
     }
     return exit_code::kOk;
 }

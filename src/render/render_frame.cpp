@@ -254,6 +254,27 @@ OrbitFramingInfo compute_orbit(const std::vector<FramingInfo>& frames,
     return out;
 }
 
+namespace {
+
+// Bytes of vertex and index data the renderer holds for `flat` (the memory figure
+// --stats compares peak RSS against).
+uint64_t render_geometry_bytes(const FlatScene& flat) {
+    auto mesh_bytes = [](const RenderMesh& m) {
+        uint64_t bytes = m.positions.size() * sizeof(vec3) + m.normals.size() * sizeof(vec3) +
+                         m.tangents.size() * sizeof(vec4) + m.colors.size() * sizeof(vec4) +
+                         m.indices.size() * sizeof(uint32_t);
+        for (const auto& set : m.texcoords) bytes += set.size() * sizeof(vec2);
+        return bytes;
+    };
+    uint64_t total = 0;
+    for (const RenderPrototype& p : flat.prototypes)
+        for (const RenderMesh& m : p.primitives) total += mesh_bytes(m);
+    for (const RenderMesh& m : flat.baked) total += mesh_bytes(m);
+    return total;
+}
+
+}  // namespace
+
 Result<RenderResult> render_frame(const Scene& scene, const Pose& pose,
                                   const RenderSettings& settings, Diagnostics& diagnostics) {
     if (settings.width < 1 || settings.height < 1 || settings.width > 32768 ||
@@ -263,12 +284,14 @@ Result<RenderResult> render_frame(const Scene& scene, const Pose& pose,
     if (settings.spp < 1) return Error{"spp must be at least 1"};
     RenderResult result;
     RenderStats& stats = result.stats;
+    const auto frame_start = Clock::now();
 
     // Flatten: morph, skin, normals, tangents -> render meshes.
     auto t0 = Clock::now();
     const FlatScene flat = flatten_scene(scene, pose, FlattenOptions{}, diagnostics);
     stats.flatten_s = seconds_since(t0);
     stats.triangles = flat.triangle_count;
+    stats.geometry_bytes = render_geometry_bytes(flat);
 
     // Embree build, with the alpha test as an intersection filter.
     t0 = Clock::now();
@@ -317,6 +340,7 @@ Result<RenderResult> render_frame(const Scene& scene, const Pose& pose,
     const int tiles_x = (w + kTileSize - 1) / kTileSize;
     const int tiles_y = (h + kTileSize - 1) / kTileSize;
     std::atomic<uint64_t> segments{0}, shadow_rays{0}, dropped{0}, samples{0};
+    std::atomic<bool> first_tile_done{false};
 
     t0 = Clock::now();
     const std::clock_t cpu0 = std::clock();
@@ -371,6 +395,7 @@ Result<RenderResult> render_frame(const Scene& scene, const Pose& pose,
         shadow_rays += counters.shadow_rays;
         dropped += tile_dropped;
         samples += tile_samples;
+        if (!first_tile_done.exchange(true)) stats.first_tile_s = seconds_since(frame_start);
     };
     const int threads = settings.threads > 0 ? settings.threads : tbb::this_task_arena::max_concurrency();
     tbb::task_arena arena(threads);
