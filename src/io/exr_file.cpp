@@ -19,6 +19,7 @@
 #include <thread>
 
 #include "io/codecs.h"
+#include "io/pixel_buffer.h"
 
 namespace glint {
 namespace {
@@ -130,7 +131,7 @@ std::string read_exr_file(const std::string& path, FloatImage& out, ImageFileInf
         image.height = int(h);
         image.channels = ordered;
         const size_t nc = ordered.size();
-        image.data.resize(size_t(w) * size_t(h) * nc);
+        resize_pixel_buffer(image.data, size_t(w) * size_t(h) * nc);
         const size_t x_stride = sizeof(float) * nc;
         const size_t y_stride = x_stride * size_t(w);
         Imf::FrameBuffer frame;

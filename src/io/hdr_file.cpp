@@ -8,6 +8,7 @@
 #include <cstring>
 
 #include "io/codecs.h"
+#include "io/pixel_buffer.h"
 
 namespace glint {
 namespace {
@@ -169,7 +170,7 @@ std::string read_hdr_file(const uint8_t* data, size_t size, FloatImage& out,
     // more than 64 times smaller than its pixels: reserve that much up front.
     const uint64_t plausible = std::min<uint64_t>(uint64_t(w) * uint64_t(h),
                                                   uint64_t(c.left()) * 64 + uint64_t(w));
-    image.data.reserve(size_t(plausible) * 3);
+    reserve_pixel_buffer(image.data, size_t(plausible) * 3);
     std::vector<uint8_t> rgbe(size_t(w) * 4), planes(size_t(w) * 4);
     const size_t row_floats = size_t(w) * 3;
     for (int y = 0; y < h; ++y) {

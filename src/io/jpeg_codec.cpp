@@ -12,6 +12,7 @@
 #include <cstring>
 
 #include "io/codecs.h"
+#include "io/pixel_buffer.h"
 
 namespace glint {
 namespace {
@@ -79,13 +80,40 @@ int jpeg_begin(JpegSession* s, const uint8_t* data, size_t size) {
     return 1;
 }
 
-// Phase 2: every scanline into `rows`, then the end of the stream.
-int jpeg_read_all(JpegSession* s, JSAMPARRAY rows) {
+// Scanlines decoded per block into the cache-sized scratch buffer.
+constexpr JDIMENSION kJpegChunkRows = 16;
+
+// Adobe-inverted CMYK (what Photoshop and libjpeg's CMYK files hold: 255 = no ink) to
+// RGB: R = C' * K' / 255, rounded, in place over the same 4-byte pixels.
+void cmyk_to_rgba_in_place(uint8_t* p, size_t pixel_count) {
+    for (size_t i = 0; i < pixel_count; ++i, p += 4) {
+        const unsigned k = p[3];
+        p[0] = uint8_t((p[0] * k + 127) / 255);
+        p[1] = uint8_t((p[1] * k + 127) / 255);
+        p[2] = uint8_t((p[2] * k + 127) / 255);
+        p[3] = 255;
+    }
+}
+
+// Phase 2: blocks of scanlines into `scratch` (kJpegChunkRows rows of 4-byte pixels),
+// converted from CMYK when needed and appended to `out` (capacity reserved), then the
+// end of the stream.
+int jpeg_read_appending(JpegSession* s, uint8_t* scratch, std::vector<uint8_t>* out) {
     if (setjmp(s->errors.jump)) return 0;
+    const size_t row_bytes = size_t(s->cinfo.output_width) * 4;
+    JSAMPROW rows[kJpegChunkRows];
     while (s->cinfo.output_scanline < s->cinfo.output_height) {
-        const JDIMENSION done = s->cinfo.output_scanline;
-        if (jpeg_read_scanlines(&s->cinfo, rows + done, s->cinfo.output_height - done) == 0)
-            return 0;  // suspension cannot happen with a memory source; treat as failure
+        JDIMENSION want = s->cinfo.output_height - s->cinfo.output_scanline;
+        if (want > kJpegChunkRows) want = kJpegChunkRows;
+        for (JDIMENSION i = 0; i < want; ++i) rows[i] = scratch + size_t(i) * row_bytes;
+        JDIMENSION got = 0;
+        while (got < want) {
+            const JDIMENSION n = jpeg_read_scanlines(&s->cinfo, rows + got, want - got);
+            if (n == 0) return 0;  // suspension cannot happen with a memory source
+            got += n;
+        }
+        if (s->cmyk) cmyk_to_rgba_in_place(scratch, size_t(got) * s->cinfo.output_width);
+        if (!append_within_capacity(*out, scratch, size_t(got) * row_bytes)) return 0;
     }
     jpeg_finish_decompress(&s->cinfo);
     return 1;
@@ -105,18 +133,6 @@ private:
     JpegSession session_;
 };
 
-// Adobe-inverted CMYK (what Photoshop and libjpeg's CMYK files hold: 255 = no ink) to
-// RGB: R = C' * K' / 255, rounded, in place over the same 4-byte pixels.
-void cmyk_to_rgba_in_place(uint8_t* p, size_t pixel_count) {
-    for (size_t i = 0; i < pixel_count; ++i, p += 4) {
-        const unsigned k = p[3];
-        p[0] = uint8_t((p[0] * k + 127) / 255);
-        p[1] = uint8_t((p[1] * k + 127) / 255);
-        p[2] = uint8_t((p[2] * k + 127) / 255);
-        p[3] = 255;
-    }
-}
-
 }  // namespace
 
 std::string decode_jpeg_rgba8(const uint8_t* data, size_t size, int expect_w, int expect_h,
@@ -130,14 +146,18 @@ std::string decode_jpeg_rgba8(const uint8_t* data, size_t size, int expect_w, in
                " but the header declares " + std::to_string(expect_w) + "x" +
                std::to_string(expect_h);
     if (s->cinfo.output_components != 4) return "libjpeg did not produce 4-byte pixels";
-    std::vector<uint8_t> pixels(size_t(w) * size_t(h) * 4);
-    std::vector<JSAMPROW> rows(h);
-    for (size_t y = 0; y < rows.size(); ++y) rows[y] = pixels.data() + y * size_t(w) * 4;
-    if (!jpeg_read_all(s, rows.data()))
-        return std::string("truncated or corrupt image data: ") + s->errors.message;
+    // Scanlines go through a small scratch block and are appended, so the big buffer is
+    // written once (no zero fill first).
+    std::vector<uint8_t> pixels;
+    reserve_pixel_buffer(pixels, size_t(w) * size_t(h) * 4);
+    std::vector<uint8_t> scratch(size_t(w) * 4 * kJpegChunkRows);
+    if (!jpeg_read_appending(s, scratch.data(), &pixels))
+        return std::string("truncated or corrupt image data: ") +
+               (s->errors.message[0] ? s->errors.message : "libjpeg stopped early");
     if (s->errors.warnings > 0)
         return std::string("truncated or corrupt image data: ") + s->errors.message;
-    if (s->cmyk) cmyk_to_rgba_in_place(pixels.data(), size_t(w) * size_t(h));
+    if (pixels.size() != size_t(w) * size_t(h) * 4)
+        return "libjpeg returned fewer scanlines than the image has";
     out.width = int(w);
     out.height = int(h);
     out.source_channels = s->source_channels;

@@ -9,6 +9,7 @@
 #include <new>
 
 #include "io/codecs.h"
+#include "io/pixel_buffer.h"
 
 namespace glint {
 namespace {
@@ -33,6 +34,7 @@ struct PngLayout {
     int bit_depth = 0;      // of the output rows: 8 or 16
     int channels = 0;       // of the output rows: 1-4
     size_t rowbytes = 0;
+    bool interlaced = false;
 };
 
 void store_message(char* dst, size_t cap, const char* text) {
@@ -95,14 +97,35 @@ int png_read_layout(PngReadSession* s, PngMode mode, PngLayout* layout) {
     layout->bit_depth = png_get_bit_depth(s->png, s->info);
     layout->channels = png_get_channels(s->png, s->info);
     layout->rowbytes = png_get_rowbytes(s->png, s->info);
+    layout->interlaced = interlace != PNG_INTERLACE_NONE;
     return 1;
 }
 
-// Phase 2: all rows (every Adam7 pass when interlaced), then the chunks after the data
-// up to IEND, so a file cut after its image data is still reported.
-int png_read_rows(PngReadSession* s, png_bytepp rows) {
+// Phase 2, interlaced: every Adam7 pass into the full image, then the chunks after the
+// data up to IEND, so a file cut after its image data is still reported.
+int png_read_interlaced(PngReadSession* s, png_bytepp rows) {
     if (setjmp(png_jmpbuf(s->png))) return 0;
     png_read_image(s->png, rows);
+    png_read_end(s->png, s->end_info);
+    return 1;
+}
+
+// Rows decoded per png_read_rows call into the cache-sized scratch block.
+constexpr uint32_t kPngChunkRows = 16;
+
+// Phase 2, progressive rows: blocks of rows into `scratch` (kPngChunkRows * rowbytes),
+// appended to `out` (capacity reserved), then the chunks up to IEND.
+int png_read_appending(PngReadSession* s, const PngLayout* layout, png_bytep scratch,
+                       std::vector<uint8_t>* out) {
+    if (setjmp(png_jmpbuf(s->png))) return 0;
+    png_bytep rows[kPngChunkRows];
+    for (uint32_t y = 0; y < layout->height; y += kPngChunkRows) {
+        const uint32_t n = layout->height - y < kPngChunkRows ? layout->height - y : kPngChunkRows;
+        for (uint32_t i = 0; i < n; ++i) rows[i] = scratch + size_t(i) * layout->rowbytes;
+        png_read_rows(s->png, rows, nullptr, n);
+        if (!append_within_capacity(*out, scratch, size_t(n) * layout->rowbytes))
+            png_error(s->png, "decoded rows exceed the image size");
+    }
     png_read_end(s->png, s->end_info);
     return 1;
 }
@@ -141,11 +164,24 @@ std::string png_decode(PngMode mode, PngReader& reader, PngLayout& layout,
     if (!reader.created()) return "libpng could not allocate its decoder";
     if (!png_read_layout(reader.session(), mode, &layout))
         return "corrupt image data: " + reader.message();
-    pixels.resize(layout.rowbytes * layout.height);
-    std::vector<png_bytep> rows(layout.height);
-    for (size_t y = 0; y < rows.size(); ++y) rows[y] = pixels.data() + y * layout.rowbytes;
-    if (!png_read_rows(reader.session(), rows.data()))
+    const size_t total = layout.rowbytes * layout.height;
+    if (layout.interlaced) {
+        // Adam7 revisits every row on each pass, so it needs the whole image at once.
+        resize_pixel_buffer(pixels, total);
+        std::vector<png_bytep> rows(layout.height);
+        for (size_t y = 0; y < rows.size(); ++y) rows[y] = pixels.data() + y * layout.rowbytes;
+        if (!png_read_interlaced(reader.session(), rows.data()))
+            return "truncated or corrupt image data: " + reader.message();
+        return "";
+    }
+    // Rows are decoded into a small scratch block and appended, so the big buffer is
+    // written once (no zero fill first).
+    pixels.clear();
+    reserve_pixel_buffer(pixels, total);
+    std::vector<uint8_t> scratch(layout.rowbytes * kPngChunkRows);
+    if (!png_read_appending(reader.session(), &layout, scratch.data(), &pixels))
         return "truncated or corrupt image data: " + reader.message();
+    if (pixels.size() != total) return "libpng returned fewer rows than the image has";
     return "";
 }
 

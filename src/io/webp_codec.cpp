@@ -4,6 +4,7 @@
 #include <webp/decode.h>
 
 #include "io/codecs.h"
+#include "io/pixel_buffer.h"
 
 namespace glint {
 namespace {
@@ -35,7 +36,8 @@ std::string webp_decode(const uint8_t* data, size_t size, int expect_w, int expe
                " but the header declares " + std::to_string(expect_w) + "x" +
                std::to_string(expect_h);
     if (f.width <= 0 || f.height <= 0) return "corrupt image data: WebP has no pixels";
-    std::vector<uint8_t> pixels(size_t(f.width) * size_t(f.height) * 4);
+    std::vector<uint8_t> pixels;
+    resize_pixel_buffer(pixels, size_t(f.width) * size_t(f.height) * 4);
     config.output.colorspace = MODE_RGBA;
     config.output.is_external_memory = 1;
     config.output.u.RGBA.rgba = pixels.data();
