@@ -13,7 +13,7 @@ const std::vector<ExtensionSupport>& known_extensions() {
         {"EXT_meshopt_compression", SupportLevel::Full, "decoded with libmeshoptimizer"},
         {"KHR_lights_punctual", SupportLevel::Full, "point, spot and directional lights"},
         {"EXT_mesh_gpu_instancing", SupportLevel::Full, "instances placed"},
-        {"EXT_texture_webp", SupportLevel::Full, "WebP decoded with OpenImageIO"},
+        {"EXT_texture_webp", SupportLevel::Full, "WebP decoded with libwebp"},
         {"KHR_animation_pointer", SupportLevel::Partial,
          "node translation/rotation/scale/weights pointers only"},
         {"KHR_texture_basisu", SupportLevel::Ignored,

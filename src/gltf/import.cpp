@@ -654,7 +654,7 @@ void Importer::read_samplers_textures() {
         out.image = ref(t, "source", scene_.images.size(), where, "image",
                         "materials using it fall back to their factors");
         // EXT_texture_webp and MSFT_texture_dds-style extensions name an alternative
-        // source; WebP decodes through OpenImageIO, so prefer it when present.
+        // source; glint decodes WebP (libwebp), so prefer it when present.
         if (const json* webp = extension(t, "EXT_texture_webp")) {
             const int32_t s = ref(*webp, "source", scene_.images.size(),
                                   where + ".extensions.EXT_texture_webp", "image");
