@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Runs glint's benchmarks on an otherwise idle machine and prints the figures the
 # issues ask for: raw Embree throughput on DamagedHelmet's scene, glint's own path
-# segments per second on the same scene, and their ratio, plus posing speed.
+# segments per second on the same scene, and their ratio, plus posing speed, then the
+# scaling tables (build and render time vs triangles, resolution and spp).
 # Usage: scripts/bench.sh [build-dir]   (build with scripts/build.sh first)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -26,3 +27,7 @@ for name, b in ren.items():
           f"(ratio to raw rtcIntersect1 {seg/ri:.2f}), {b['rays/s']/1e6:.2f} M rays/s incl. "
           f"shadow rays, {b['samples/s']/1e6:.2f} M samples/s")
 PY
+if [ -x "$b/bench/glint_scaling_bench" ]; then
+    # Medians of GLINT_SCALING_REPS runs per row (default 3); about a minute on 2 cores.
+    "$b/bench/glint_scaling_bench" --reps "${GLINT_SCALING_REPS:-3}"
+fi
