@@ -92,6 +92,32 @@ def cmd_camera(args):
     print(fmt(pos), fmt(centre))
 
 
+def cmd_make_env(args):
+    # A directional sky in glint's convention (README.md "Lighting"): a dim uniform floor,
+    # a bluish sky rising toward +Y and a warm soft lobe from (1, 1, 0.6) (glTF space,
+    # right-upper-front), so normal maps and orientation show in the shading.
+    w, h = args.width, args.width // 2
+    u = (np.arange(w) + 0.5) / w
+    v = (np.arange(h) + 0.5) / h
+    uu, vv = np.meshgrid(u, v)
+    theta = vv * math.pi
+    phi = (uu - 0.5) * 2.0 * math.pi
+    x = np.sin(theta) * np.sin(phi)
+    y = np.cos(theta)
+    z = -np.sin(theta) * np.cos(phi)
+    s = np.array([1.0, 1.0, 0.6]); s /= np.linalg.norm(s)
+    lobe = np.maximum(0.0, x * s[0] + y * s[1] + z * s[2]) ** 16
+    sky = np.maximum(0.0, y)
+    img = np.zeros((h, w, 3), dtype=np.float32)
+    for c, (floor, skyc, sun) in enumerate(zip((0.05, 0.05, 0.05), (0.2, 0.35, 0.6),
+                                               (6.0, 5.0, 3.5))):
+        img[..., c] = floor + skyc * sky + sun * lobe
+    out = oiio.ImageOutput.create(args.out)
+    out.open(args.out, oiio.ImageSpec(w, h, 3, oiio.FLOAT))
+    out.write_image(img)
+    out.close()
+
+
 def cmd_compare(args):
     a, a_extra = read_rgba(args.glint)
     b, _ = read_rgba(args.cycles)
@@ -124,11 +150,20 @@ def cmd_compare(args):
         # base-colour mistake shows as channels disagreeing with each other.
         res["covered_channel_ratio"] = [
             float(a[covered, c].mean() / max(b[covered, c].mean(), 1e-12)) for c in range(3)]
-        # Structure: the RMSE left after scaling Cycles by the global mean ratio, relative
-        # to the mean. A BRDF difference that brightens everything alike vanishes here;
-        # a misplaced texture, a flipped normal map or a wrong orientation does not.
-        k = ma / mb if mb > 0 else 1.0
-        struct = float(np.sqrt(np.mean((a[covered, :3] - k * b[covered, :3]) ** 2)))
+        # Structure: the RMSE left after fitting Cycles' colour as an affine function of
+        # glint's, per channel (b ~ k a + c, least squares), relative to glint's mean.
+        # The expected BRDF differences are smooth: Burley's diffuse scales the diffuse
+        # (k), Principled v1's specular added on top of the full diffuse is a nearly
+        # constant offset under a uniform sky (c). A misplaced or mirrored texture, a
+        # flipped normal map or a wrong orientation is not affine and stays.
+        resid = []
+        for ch in range(3):
+            x = a[covered, ch]
+            y = b[covered, ch]
+            design = np.stack([x, np.ones_like(x)], axis=1)
+            coef, *_ = np.linalg.lstsq(design, y, rcond=None)
+            resid.append(y - design @ coef)
+        struct = float(np.sqrt(np.mean(np.concatenate(resid) ** 2)))
         res["covered_struct_rel_rmse"] = struct / ma if ma > 0 else float("nan")
         # glint's noise floor: variance.Y is the per-pixel sample variance of luminance;
         # the standard error of the pixel mean is sqrt(var / n). Both renderers are
@@ -170,6 +205,10 @@ def main():
     c.add_argument("--fov", type=float, default=40.0)
     c.add_argument("--margin", type=float, default=1.05)
     c.set_defaults(func=cmd_camera)
+    c = sub.add_parser("make-env", help="directional test sky, glint's mapping")
+    c.add_argument("out")
+    c.add_argument("--width", type=int, default=512)
+    c.set_defaults(func=cmd_make_env)
     c = sub.add_parser("compare", help="glint EXR vs Cycles EXR")
     c.add_argument("glint")
     c.add_argument("cycles")

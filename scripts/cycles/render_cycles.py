@@ -52,7 +52,15 @@ def parse_args():
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--max-bounces", type=int, default=8)
     p.add_argument("--env-color", type=parse_vec3, default=[1.0, 1.0, 1.0])
+    p.add_argument("--env-map", default=None,
+                   help="equirectangular map in glint's convention (see README.md); "
+                        "replaces --env-color")
     return p.parse_args(argv)
+
+
+# Column shift between glint's equirectangular convention and Blender's, as a fraction
+# of the width (derived in README.md and checked by a render, see there).
+ENV_U_SHIFT = float(os.environ.get("GLINT_CYCLES_ENV_SHIFT", "0.25"))
 
 
 def gltf_to_blender(v):
@@ -95,7 +103,27 @@ def import_gltf(path):
             bpy.data.objects.remove(obj, do_unlink=True)
 
 
-def set_world(scene, color):
+def load_env_map(path):
+    # glint maps a glTF direction to u = 0.5 + atan2(x, -z) / (2 pi); Blender's
+    # equirectangular texture, after the importer's (x, y, z) -> (x, -z, y), reads the
+    # same direction at u - ENV_U_SHIFT. Rolling the columns by that shift makes both
+    # renderers see one sky (rows agree: both put +Y / +Z up at the top row).
+    import numpy
+    src = bpy.data.images.load(path, check_existing=False)
+    src.colorspace_settings.name = "Linear"
+    w, h = src.size
+    px = numpy.array(src.pixels[:], dtype=numpy.float32).reshape(h, w, 4)
+    shift = int(round(ENV_U_SHIFT * w))
+    # A new in-memory float image: Cycles reads its pixels from Blender, whereas a
+    # file-backed image would be read again from the file, unrolled.
+    img = bpy.data.images.new("glint_env", w, h, alpha=True, float_buffer=True)
+    img.colorspace_settings.name = "Linear"
+    img.pixels.foreach_set(numpy.roll(px, -shift, axis=1).ravel())
+    img.update()
+    return img
+
+
+def set_world(scene, color, env_map=None):
     world = bpy.data.worlds.new("uniform") if scene.world is None else scene.world
     scene.world = world
     world.use_nodes = True
@@ -103,6 +131,12 @@ def set_world(scene, color):
     nodes.clear()
     bg = nodes.new("ShaderNodeBackground")
     bg.inputs["Color"].default_value = (color[0], color[1], color[2], 1.0)
+    if env_map:
+        tex = nodes.new("ShaderNodeTexEnvironment")
+        tex.image = load_env_map(env_map)
+        tex.interpolation = "Linear"
+        tex.projection = "EQUIRECTANGULAR"
+        world.node_tree.links.new(tex.outputs["Color"], bg.inputs["Color"])
     bg.inputs["Strength"].default_value = 1.0
     out = nodes.new("ShaderNodeOutputWorld")
     world.node_tree.links.new(bg.outputs["Background"], out.inputs["Surface"])
@@ -246,7 +280,7 @@ def main():
     t_import = time.perf_counter() - t0
     scene = bpy.context.scene
     scene.frame_set(scene.frame_start)
-    set_world(scene, args.env_color)
+    set_world(scene, args.env_color, args.env_map)
     add_camera(scene, args)
     principled = configure_materials()
     configure_cycles(scene, args)
