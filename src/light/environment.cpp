@@ -94,19 +94,47 @@ Environment Environment::make_studio(float rotation_rad, float intensity) {
 void Environment::build_distribution() {
     const auto w = static_cast<size_t>(width_);
     const auto h = static_cast<size_t>(height_);
-    std::vector<float> weights(w * h);
+    texels_.assign(w * h, vec4(0.0f));
+    double sum = 0.0;
     for (size_t y = 0; y < h; ++y) {
         const float sin_theta =
             std::sin(kPi * (static_cast<float>(y) + 0.5f) / static_cast<float>(h));
         const float* row = rgb_.data() + y * w * 3u;
-        float* out = weights.data() + y * w;
-        for (size_t x = 0; x < w; ++x)
-            out[x] = luminance(vec3(row[3 * x], row[3 * x + 1], row[3 * x + 2])) * sin_theta;
+        vec4* out = texels_.data() + y * w;
+        for (size_t x = 0; x < w; ++x) {
+            const vec3 rgb(row[3 * x], row[3 * x + 1], row[3 * x + 2]);
+            out[x] = vec4(rgb, luminance(rgb) * sin_theta);
+            sum += out[x].w;
+        }
     }
-    distribution_.build(std::move(weights), width_, height_);
+    std::vector<float>().swap(rgb_);
+    fine_mean_ = w * h > 0 ? static_cast<float>(sum / static_cast<double>(w * h)) : 0.0f;
     // Each texel spans (2 pi / w) (pi / h) sin(theta) steradians, so the integral of the
-    // luminance is 2 pi^2 times the mean of the weights (the distribution's integral).
-    luminance_integral_ = 2.0f * kPi * kPi * distribution_.integral();
+    // luminance is 2 pi^2 times the mean of the weights.
+    luminance_integral_ = 2.0f * kPi * kPi * fine_mean_;
+
+    // Blocks: halve the coarse grid while it is wider than 256 cells and the map divides
+    // evenly; 256 x 128 cells keep the coarse tables near 256 KB.
+    constexpr size_t kMaxCoarseWidth = 256;
+    size_t f = 1;
+    while (w / f > kMaxCoarseWidth && w % (2 * f) == 0 && h % (2 * f) == 0) f *= 2;
+    block_ = static_cast<int>(f);
+    const size_t cw = w / f, ch = h / f, n = f * f;
+    std::vector<float> coarse(cw * ch, 0.0f);
+    cell_cdf_.assign(cw * ch * n, 0.0f);
+    for (size_t cy = 0; cy < ch; ++cy)
+        for (size_t cx = 0; cx < cw; ++cx) {
+            float* cdf = cell_cdf_.data() + (cy * cw + cx) * n;
+            double acc = 0.0;
+            for (size_t k = 0; k < n; ++k) {
+                acc += texels_[(cy * f + k / f) * w + cx * f + k % f].w;
+                cdf[k] = static_cast<float>(acc);
+            }
+            coarse[cy * cw + cx] = static_cast<float>(acc);
+            for (size_t k = 0; k < n; ++k) cdf[k] = acc > 0.0 ? cdf[k] / static_cast<float>(acc) : 0.0f;
+            if (acc > 0.0) cdf[n - 1] = 1.0f;
+        }
+    coarse_.build(std::move(coarse), static_cast<int>(cw), static_cast<int>(ch));
 }
 
 vec3 Environment::to_local(const vec3& d) const {
@@ -121,10 +149,8 @@ vec3 Environment::to_world(const vec3& d) const {
 vec3 Environment::texel(int x, int y) const {
     x = std::clamp(x, 0, width_ - 1);
     y = std::clamp(y, 0, height_ - 1);
-    const float* p =
-        rgb_.data() + (static_cast<size_t>(y) * static_cast<size_t>(width_) +
-                       static_cast<size_t>(x)) * 3u;
-    return vec3(p[0], p[1], p[2]);
+    return vec3(texels_[static_cast<size_t>(y) * static_cast<size_t>(width_) +
+                        static_cast<size_t>(x)]);
 }
 
 vec3 Environment::eval(const vec3& dir) const {
@@ -145,13 +171,42 @@ EnvironmentSample Environment::sample(const vec2& u) const {
         return s;
     }
     if (is_black()) return s;
-    float pdf_uv = 0.0f;
-    const vec2 uv = distribution_.sample_continuous(u, &pdf_uv);
+    // Level 1: a cell of the coarse grid, and the position inside it.
+    float pdf_cell = 0.0f;
+    const vec2 c = coarse_.sample_continuous(u, &pdf_cell);
+    if (!(pdf_cell > 0.0f)) return s;
+    const int cw = coarse_.width(), ch = coarse_.height(), f = block_;
+    const float cx_f = c.x * static_cast<float>(cw), cy_f = c.y * static_cast<float>(ch);
+    const int cx = std::min(static_cast<int>(cx_f), cw - 1);
+    const int cy = std::min(static_cast<int>(cy_f), ch - 1);
+    const float fx = std::clamp(cx_f - static_cast<float>(cx), 0.0f, kOneMinusEpsilon);
+    float fy = std::clamp(cy_f - static_cast<float>(cy), 0.0f, kOneMinusEpsilon);
+    // Level 2: the texel inside the cell by its CDF (fy picks it and is rescaled to a
+    // fresh uniform number inside the texel; fx is kept as the texel's u offset).
+    const auto n = static_cast<size_t>(f) * static_cast<size_t>(f);
+    const float* cdf = cell_cdf_.data() +
+                       (static_cast<size_t>(cy) * static_cast<size_t>(cw) +
+                        static_cast<size_t>(cx)) * n;
+    size_t k = 0;
+    while (k + 1 < n && !(fy < cdf[k])) ++k;
+    const float lo = k > 0 ? cdf[k - 1] : 0.0f;
+    const float width = cdf[k] - lo;
+    fy = std::clamp(width > 0.0f ? (fy - lo) / width : 0.5f, 0.0f, kOneMinusEpsilon);
+    const int tx = cx * f + static_cast<int>(k % static_cast<size_t>(f));
+    const int ty = cy * f + static_cast<int>(k / static_cast<size_t>(f));
+    const vec4& record = texels_[static_cast<size_t>(ty) * static_cast<size_t>(width_) +
+                                 static_cast<size_t>(tx)];
+    const float weight = record.w;
+    if (!(weight > 0.0f)) return s;
+    const float pdf_uv = weight / fine_mean_;
+    const vec2 uv(std::min((static_cast<float>(tx) + fx) / static_cast<float>(width_),
+                           kOneMinusEpsilon),
+                  std::min((static_cast<float>(ty) + fy) / static_cast<float>(height_),
+                           kOneMinusEpsilon));
     const float sin_theta = std::sin(uv.y * kPi);
-    if (!(pdf_uv > 0.0f) || !(sin_theta > 0.0f)) return s;
+    if (!(sin_theta > 0.0f)) return s;
     s.wi = to_world(equirect_to_direction(uv));
-    s.radiance = texel(static_cast<int>(uv.x * static_cast<float>(width_)),
-                       static_cast<int>(uv.y * static_cast<float>(height_)));
+    s.radiance = vec3(record);
     // Jacobian of (u, v) -> direction: d omega = 2 pi^2 sin(theta) du dv.
     s.pdf = pdf_uv / (2.0f * kPi * kPi * sin_theta);
     return s;
@@ -167,7 +222,11 @@ float Environment::pdf(const vec3& dir) const {
     // sin(theta) from x and z: exact near the poles, where 1 - y^2 cancels.
     const float sin_theta = std::sqrt(local.x * local.x + local.z * local.z);
     if (!(sin_theta > 0.0f)) return 0.0f;
-    return distribution_.pdf(uv) / (2.0f * kPi * kPi * sin_theta);
+    const int x = std::min(static_cast<int>(uv.x * static_cast<float>(width_)), width_ - 1);
+    const int y = std::min(static_cast<int>(uv.y * static_cast<float>(height_)), height_ - 1);
+    const float weight =
+        texels_[static_cast<size_t>(y) * static_cast<size_t>(width_) + static_cast<size_t>(x)].w;
+    return weight / fine_mean_ / (2.0f * kPi * kPi * sin_theta);
 }
 
 // ---------------------------------------------------------------------------------------

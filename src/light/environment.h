@@ -71,8 +71,20 @@ private:
     vec3 uniform_{0.0f};
     int width_ = 0;
     int height_ = 0;
-    std::vector<float> rgb_;  // width * height * 3, intensity applied
-    Distribution2D distribution_;
+    std::vector<float> rgb_;  // width * height * 3, intensity applied; freed once built
+    // width * height texels: RGB radiance and, in w, the sampling weight luminance x
+    // sin(theta). One record per texel, so eval() and pdf() of a direction (which the
+    // integrator asks together on every escaped ray) cost one cache line, not two.
+    std::vector<vec4> texels_;
+    // Importance sampling in two levels, exact at texel resolution: `coarse_` picks a
+    // block of block_ x block_ texels (its tables stay cache-resident: 256 x 128 cells
+    // for a 1k map instead of 1024 x 512), then the block's own CDF picks the texel.
+    // The density is the full-resolution piecewise-constant one either way:
+    // pdf(uv) = texels_[texel].w / fine_mean_.
+    Distribution2D coarse_;
+    std::vector<float> cell_cdf_;  // per cell, block_^2 inclusive cumulative fractions
+    float fine_mean_ = 0.0f;
+    int block_ = 1;
     float cos_rot_ = 1.0f;
     float sin_rot_ = 0.0f;
     float luminance_integral_ = 0.0f;

@@ -130,8 +130,9 @@ FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
         if (!found) {
             // Escaped: the environment. Seen directly it is background, not part of the
             // beauty (transparent background; the caller composites it if asked).
-            const vec3 dir = glm::normalize(ray.direction);
-            if (ctx.environment) {
+            // A camera ray's miss only matters when the caller records the background.
+            if (ctx.environment && (!camera_ray || background)) {
+                const vec3 dir = glm::normalize(ray.direction);
                 const vec3 le = ctx.environment->eval(dir);
                 if (camera_ray) {
                     if (background) *background = le;

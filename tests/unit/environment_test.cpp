@@ -100,6 +100,47 @@ TEST(Environment, SamplePdfMatchesPdfAndEval) {
     EXPECT_GT(checked, 19000);
 }
 
+// A 1k map is sampled in two levels (blocks of 4 x 4 texels, then the texel inside the
+// block); the density must still be the full-resolution one. A one-texel "sun" holding
+// most of the luminance is hit with exactly its texel probability, and every sample's
+// pdf and radiance agree with pdf() and eval().
+TEST(Environment, TwoLevelSamplingIsExactAtTexelResolution) {
+    constexpr int w = 1024, h = 512;
+    std::vector<float> rgb(static_cast<size_t>(w) * h * 3, 0.05f);
+    const int sun_x = 601, sun_y = 203;  // not on a block boundary
+    for (int c = 0; c < 3; ++c) rgb[(static_cast<size_t>(sun_y) * w + sun_x) * 3 + c] = 2.0e5f;
+    const Environment env = Environment::make_from_rgb(w, h, rgb, 0.0f, 1.0f);
+    // The sun's texel probability: its weight over all weights (luminance x sin(theta)
+    // of the texel row; luminance of grey v is v).
+    double total = 0.0, sun = 0.0;
+    for (int y = 0; y < h; ++y) {
+        const double s = std::sin(kPi * (y + 0.5) / h);
+        total += s * 0.05 * (w - (y == sun_y ? 1 : 0));
+        if (y == sun_y) sun = s * 2.0e5;
+    }
+    total += sun;
+    const double p_sun = sun / total;
+    Pcg32 rng(7);
+    constexpr int n = 40000;
+    int on_sun = 0;
+    for (int i = 0; i < n; ++i) {
+        const EnvironmentSample s = env.sample(vec2(rng.next_float(), rng.next_float()));
+        ASSERT_GT(s.pdf, 0.0f);
+        vec2 uv = direction_to_equirect(s.wi);
+        uv.x -= std::floor(uv.x);
+        const float fx = uv.x * w, fy = uv.y * h;
+        if (std::abs(fx - std::round(fx)) < 1e-2f || std::abs(fy - std::round(fy)) < 1e-2f)
+            continue;  // the direction round trip may cross a texel border
+        on_sun += static_cast<int>(fx) == sun_x && static_cast<int>(fy) == sun_y;
+        EXPECT_NEAR(env.pdf(s.wi), s.pdf, 2e-3f * s.pdf);
+        EXPECT_EQ(env.eval(s.wi), s.radiance);
+    }
+    const double sigma = std::sqrt(n * p_sun * (1.0 - p_sun));
+    // Samples skipped at borders are at most a few percent; compare with slack for them.
+    EXPECT_NEAR(on_sun, n * p_sun, 5.0 * sigma + 0.05 * n * p_sun);
+    EXPECT_GT(on_sun, n * p_sun * 0.9);
+}
+
 TEST(Environment, PdfIntegratesToOne) {
     const Environment env = make_test_map(64, 32, 0.3f);
     // Midpoint quadrature in (theta, phi) with the sin(theta) Jacobian, 8x finer than
