@@ -34,10 +34,10 @@ export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1}
 
 # One file: four runs, one TSV line each:
-# file, subcommand, verdict, exit status, names-file (yes/no/-), sanitizer (yes/no), first
-# error line.
+# file, subcommand, verdict, exit status, names-file (yes/no/-), sanitizer (yes/no),
+# warnings, message.
 run_file() {
-  local file=$1 id sub out rc verdict names san msg
+  local file=$1 id sub out rc verdict names san msg warnings
   id=$(printf '%s' "$file" | md5sum | cut -c1-12)
   for sub in inspect pose render thumb; do
     out="$work/$id.$sub"
@@ -70,10 +70,19 @@ run_file() {
     if [ "$verdict" = error ]; then
       if grep -qF "$(basename "$file")" "$out/stderr"; then names=yes; else names=no; fi
     fi
-    msg=$(grep -m1 -iE 'error|AddressSanitizer|runtime error' "$out/stderr" | tr '\t' ' ' |
-          cut -c1-200 || true)
-    printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "${file#"$FOLDER_PREFIX"}" "$sub" "$verdict" "$rc" \
-      "$names" "$san" "$msg"
+    # The message: the sanitizer's first line, else the last line (glint prints the
+    # failure last), else nothing for a clean run; plus the number of warnings.
+    if [ "$san" = yes ]; then
+      msg=$(grep -m1 -hE 'AddressSanitizer|LeakSanitizer|runtime error' "$out/stderr" "$out/stdout")
+    elif [ "$verdict" != ok ]; then
+      msg=$(tail -n1 "$out/stderr")
+    else
+      msg=
+    fi
+    msg=$(printf '%s' "$msg" | tr '\t' ' ' | cut -c1-200)
+    warnings=$(grep -c 'warning:' "$out/stderr" || true)
+    printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "${file#"$FOLDER_PREFIX"}" "$sub" "$verdict" \
+      "$rc" "$names" "$san" "$warnings" "$msg"
   done
 }
 export -f run_file
@@ -93,12 +102,14 @@ crash=$(awk -F'\t' '$3 ~ /^crash/' "$report" | wc -l)
 odd=$(count unexpected-status)
 unnamed=$(awk -F'\t' '$3 == "error" && $5 == "no"' "$report" | wc -l)
 files_err=$(awk -F'\t' '$3 != "ok"' "$report" | cut -f1 | sort -u | wc -l)
+warned=$(awk -F'\t' '$3 == "ok" && $7 > 0' "$report" | wc -l)
 
-echo "file	subcommand	verdict	status	names-file	sanitizer	message"
+echo "file	subcommand	verdict	status	names-file	sanitizer	warnings	message"
 cat "$report"
 echo
 echo "foreign corpus: $files files, $runs runs in ${elapsed} s (limit ${limit} s per run)"
-echo "  runs ok $ok, error $err (files with an error in some subcommand: $files_err)"
+echo "  runs ok $ok ($warned of them with warnings), error $err (files with an error in" \
+     "some subcommand: $files_err)"
 echo "  crashes $crash, sanitizer reports $san, timeouts $to, undocumented statuses $odd," \
      "errors not naming the file $unnamed"
 echo "  report: $report; outputs: $work"
