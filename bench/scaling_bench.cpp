@@ -1,9 +1,9 @@
-// Scaling of glint's cost (issue #7): BVH build and render time against triangle count
-// (generated displaced spheres, 1k..1M), then render time against resolution and spp.
-// A plain main() printing tables, not Google Benchmark: the figures are ratios across
-// rows (vs the 1k scene, per n log2 n) and come from RenderStats, which gbench cannot
-// show. Usage: glint_scaling_bench [--reps N] [--max-triangles N]   (2 threads, medians
-// of N)
+// Scaling of glint's cost (issue #7): flatten, BVH build and render time against triangle
+// count (generated bumpy spheres, 1k..1M), then against resolution and spp, on 2 threads.
+// A plain main() printing tables, not Google Benchmark: the figures are ratios across rows
+// (vs the first row, per n log2 n) of RenderStats phases, which gbench cannot show.
+// Usage: glint_scaling_bench [--reps N] [--max-triangles N]   (medians of N runs)
+#include <sys/resource.h>
 #include <tbb/global_control.h>
 #include <unistd.h>
 
@@ -13,7 +13,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <ctime>
 #include <string>
 #include <vector>
 
@@ -136,7 +135,45 @@ double median(std::vector<double> v) {
     return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
 }
 
-double cpu_now() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
+// CPU seconds (user, system) and minor page faults of this process so far. System time
+// here is mostly the kernel zeroing freshly faulted pages.
+struct CpuClock {
+    double user_s = 0, sys_s = 0;
+    long faults = 0;
+};
+CpuClock cpu_clock() {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    auto sec = [](const timeval& t) {
+        return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec);
+    };
+    return {sec(u.ru_utime), sec(u.ru_stime), u.ru_minflt};
+}
+
+// Medians of wall, CPU (user + system) and system seconds and of page faults over runs
+// of `step`: at least `reps` runs, and for short steps more, until `min_cpu_s` is spent
+// (at most 200 runs), so a median is not one scheduler tick on a shared machine.
+struct Timing {
+    double wall_s = 0, cpu_s = 0, sys_s = 0, faults = 0;
+};
+template <typename Step>
+Timing time_runs(int reps, double min_cpu_s, Step step) {
+    std::vector<double> wall, cpu, sys, faults;
+    double spent = 0.0;
+    for (int r = 0; r < reps || (spent < min_cpu_s && r < 200); ++r) {
+        const CpuClock c0 = cpu_clock();
+        const auto t0 = std::chrono::steady_clock::now();
+        step();
+        const auto t1 = std::chrono::steady_clock::now();
+        const CpuClock c1 = cpu_clock();
+        wall.push_back(std::chrono::duration<double>(t1 - t0).count());
+        sys.push_back(c1.sys_s - c0.sys_s);
+        cpu.push_back(c1.user_s - c0.user_s + sys.back());
+        faults.push_back(static_cast<double>(c1.faults - c0.faults));
+        spent += cpu.back();
+    }
+    return {median(wall), median(cpu), median(sys), median(faults)};
+}
 
 // One render measurement: medians over repetitions of the RenderStats figures.
 struct RenderRow {
@@ -191,12 +228,6 @@ RenderRow measure_render(const Asset& a, int size, uint32_t spp, int reps) {
     return row;
 }
 
-struct BuildRow {
-    double wall_s = 0, cpu_s = 0;
-    double rss_growth_mb = 0;  // resident memory added by the first build (BVH size)
-    std::string quality;
-};
-
 // Resident set size of this process in MB (Linux /proc/self/statm; 0 elsewhere).
 double resident_mb() {
     std::FILE* f = std::fopen("/proc/self/statm", "r");
@@ -209,37 +240,34 @@ double resident_mb() {
            1e6;
 }
 
+struct BuildRow {
+    Timing t;
+    double rss_growth_mb = 0;  // resident memory added by the first run, BVH alive
+    std::string quality;       // the quality build_accel picked
+    bool ok = true;
+};
+
 // build_accel alone on the FlatScene render_frame builds (one rigid instance), ROBUST
 // on as in render_frame; the scene is opaque, so render_frame's alpha filter is inert.
-BuildRow measure_build(const FlatScene& flat, BuildQuality quality, int reps) {
-    std::vector<double> wall, cpu;
+BuildRow measure_build(const FlatScene& flat, BuildQuality quality, int reps,
+                       double min_cpu_s = 0.1) {
     BuildRow row;
     AccelOptions options;
     options.quality = quality;
-    // Small builds take well under a millisecond: repeat until 0.1 CPU-s is spent (at
-    // most 200 times) so the median is not one scheduler tick on a shared machine.
-    double spent = 0.0;
-    for (int r = 0; r < reps || (spent < 0.1 && r < 200); ++r) {
+    bool first = true;
+    row.t = time_runs(reps, min_cpu_s, [&] {
         Diagnostics d;
-        const double rss0 = resident_mb();
-        const double c0 = cpu_now();
-        const auto t0 = std::chrono::steady_clock::now();
+        const double rss0 = first ? resident_mb() : 0.0;
         Result<AccelScene> accel = build_accel(flat, options, d);
-        const double w =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        cpu.push_back(cpu_now() - c0);
-        wall.push_back(w);
-        spent += cpu.back();
-        // Only the first build: later ones may reuse pages the previous one freed.
-        if (r == 0) row.rss_growth_mb = resident_mb() - rss0;
+        if (first) row.rss_growth_mb = resident_mb() - rss0;
+        first = false;
         if (!accel) {
             std::fprintf(stderr, "build_accel: %s\n", accel.error().message.c_str());
-            return row;
+            row.ok = false;
+            return;
         }
         row.quality = to_string(accel->stats().quality);
-    }
-    row.wall_s = median(wall);
-    row.cpu_s = median(cpu);
+    });
     return row;
 }
 
@@ -274,52 +302,84 @@ void print_triangle_scaling(int reps, uint64_t max_triangles) {
     Asset warm = make_asset("warm-up", make_bumpy_sphere(16));
     (void)measure_render(warm, 64, 4, 1);
     // The fixed cost of build_accel (Embree device, scenes, commit) on 16 triangles.
-    Diagnostics fd;
     Asset tiny = make_asset("tiny", make_bumpy_sphere(2));
-    const BuildRow fixed =
-        measure_build(flatten_scene(tiny.scene, tiny.pose, FlattenOptions{}, fd),
-                      BuildQuality::Medium, std::max(reps, 5));
+    Diagnostics fd;
+    const FlatScene tiny_flat =
+        flatten_scene(tiny.scene, tiny.pose, FlattenOptions{}, fd);
+    const Timing fixed = measure_build(tiny_flat, BuildQuality::Medium, reps).t;
     std::printf(
         "### BVH build (build_accel on the flattened scene, ROBUST as in "
         "render_frame)\n\n"
         "Fixed cost (16 triangles: Embree device + two scenes + commits): %.2f ms wall, "
-        "%.2f ms CPU. ns/(n log2 n) is (CPU - fixed) / (n log2 n).\n\n",
+        "%.2f ms CPU. Cold: the first build at that size in this process (what one "
+        "`glint render` pays: fresh pages); warm: medians of the builds after it. "
+        "ns/(n log2 n) = (warm Medium CPU - fixed) / (n log2 n).\n\n",
         1e3 * fixed.wall_s, 1e3 * fixed.cpu_s);
     std::printf(
-        "| triangles | auto picks | auto wall ms | auto CPU ms | Medium CPU ms | "
-        "High CPU ms | High/Medium | Medium ns/(n log2 n) | RSS growth MB |\n");
-    std::printf("|---:|:---:|---:|---:|---:|---:|---:|---:|---:|\n");
+        "| triangles | auto picks | cold wall ms | cold CPU ms | cold sys ms | "
+        "BVH MB (RSS growth) | Auto CPU ms | Medium CPU ms | High CPU ms | High/Medium | "
+        "Medium ns/(n log2 n) |\n");
+    std::printf("|---:|:---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
     struct Row {
         uint64_t n;
+        Timing flatten;
         RenderRow r;
     };
     std::vector<Row> rows;
     std::vector<double> nlogn_x, build_y;
     for (uint32_t n : {16u, 32u, 64u, 128u, 256u, 512u}) {
         if (4ull * n * n > max_triangles) break;
+        Row row;
         Asset a = make_asset("bumpy sphere", make_bumpy_sphere(n));
+        row.n = a.triangles;
+        // Flatten (the step before the build in render_frame): copies and checks the
+        // mesh, so it should be linear in n.
+        row.flatten = time_runs(reps, 0.1, [&] {
+            Diagnostics d;
+            const FlatScene f = flatten_scene(a.scene, a.pose, FlattenOptions{}, d);
+            if (f.triangle_count != a.triangles)
+                std::fprintf(stderr, "flatten dropped\n");
+        });
         Diagnostics d;
         const FlatScene flat = flatten_scene(a.scene, a.pose, FlattenOptions{}, d);
+        const BuildRow cold = measure_build(flat, BuildQuality::Auto, 1, 0.0);
+        // Two untimed builds: glibc's heap keeps growing (and faulting) for the first
+        // few builds at a new size, which would land on whichever column comes first.
+        (void)measure_build(flat, BuildQuality::Auto, 2, 0.0);
         const BuildRow au = measure_build(flat, BuildQuality::Auto, reps);
         const BuildRow me = measure_build(flat, BuildQuality::Medium, reps);
         const BuildRow hi = measure_build(flat, BuildQuality::High, reps);
+        if (!cold.ok || !au.ok || !me.ok || !hi.ok) return;
         const double nlogn = static_cast<double>(a.triangles) *
                              std::log2(static_cast<double>(a.triangles));
         nlogn_x.push_back(nlogn);
-        build_y.push_back(me.cpu_s);
-        std::printf("| %llu | %s | %.1f | %.1f | %.1f | %.1f | %.2f | %.2f | %.0f |\n",
-                    static_cast<unsigned long long>(a.triangles), au.quality.c_str(),
-                    1e3 * au.wall_s, 1e3 * au.cpu_s, 1e3 * me.cpu_s, 1e3 * hi.cpu_s,
-                    hi.cpu_s / me.cpu_s, 1e9 * (me.cpu_s - fixed.cpu_s) / nlogn,
-                    au.rss_growth_mb);
+        build_y.push_back(me.t.cpu_s);
+        std::printf(
+            "| %llu | %s | %.1f | %.1f | %.1f | %.0f | %.1f | %.1f | %.1f | %.2f | %.2f "
+            "|\n",
+            static_cast<unsigned long long>(a.triangles), au.quality.c_str(),
+            1e3 * cold.t.wall_s, 1e3 * cold.t.cpu_s, 1e3 * cold.t.sys_s,
+            cold.rss_growth_mb, 1e3 * au.t.cpu_s, 1e3 * me.t.cpu_s, 1e3 * hi.t.cpu_s,
+            hi.t.cpu_s / me.t.cpu_s, 1e9 * (me.t.cpu_s - fixed.cpu_s) / nlogn);
         std::fflush(stdout);
-        rows.push_back({a.triangles, measure_render(a, 256, 16, reps)});
+        row.r = measure_render(a, 256, 16, reps);
+        rows.push_back(row);
     }
     if (rows.size() >= 2) {
         const Line2 f = fit_line(nlogn_x, build_y);
         std::printf("\nFit: Medium CPU s = %.2f ms + %.2f ns x n log2 n.\n", 1e3 * f.a,
                     1e9 * f.b);
     }
+    std::printf(
+        "\n### Flatten (flatten_scene, the step before the build; medians)\n\n"
+        "| triangles | wall ms | CPU ms | CPU ns/triangle | sys ms | minor page faults "
+        "|\n|---:|---:|---:|---:|---:|---:|\n");
+    for (const Row& l : rows)
+        std::printf("| %llu | %.2f | %.2f | %.1f | %.2f | %.0f |\n",
+                    static_cast<unsigned long long>(l.n), 1e3 * l.flatten.wall_s,
+                    1e3 * l.flatten.cpu_s,
+                    1e9 * l.flatten.cpu_s / static_cast<double>(l.n),
+                    1e3 * l.flatten.sys_s, l.flatten.faults);
     if (rows.empty() || !rows[0].r.ok) return;
     std::printf(
         "\n### Render (render_frame; render phase only; ratios vs the first row)\n\n");
