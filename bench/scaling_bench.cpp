@@ -1,7 +1,7 @@
 // Scaling of glint's cost (issue #7): flatten, BVH build and render time against triangle
 // count (generated bumpy spheres, 1k..1M), then against resolution and spp, on 2 threads.
-// A plain main() printing tables, not Google Benchmark: the figures are ratios across rows
-// (vs the first row, per n log2 n) of RenderStats phases, which gbench cannot show.
+// A plain main() printing tables, not Google Benchmark: the figures are ratios across
+// rows (vs the first row, per n log2 n) of RenderStats phases, which gbench cannot show.
 // Usage: glint_scaling_bench [--reps N] [--max-triangles N]   (medians of N runs)
 #include <sys/resource.h>
 #include <tbb/global_control.h>
@@ -431,7 +431,9 @@ void print_sample_scaling(const Asset& a, int reps) {
         int size;
         uint32_t spp;
     };
-    // 256x256 at 1 spp is beyond the issue's list: it shows the packet effect (below).
+    // 256x256 at 1 spp is beyond the issue's list. It shows a per-pixel cost: camera
+    // rays go in one 16-wide Embree packet per pixel (integrator.h, kCameraBatch), so
+    // below 16 spp a packet carries spp rays and costs nearly as much as a full one.
     const Config configs[] = {{128, 16}, {256, 16}, {512, 16},
                               {256, 1},  {256, 4},  {256, 64}};
     std::vector<RenderRow> rows;
