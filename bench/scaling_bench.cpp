@@ -433,7 +433,7 @@ void print_sample_scaling(const Asset& a, int reps) {
     };
     // 256x256 at 1 spp is beyond the list. It shows a per-pixel cost: camera
     // rays go in one 16-wide Embree packet per pixel (integrator.h, kCameraBatch), so
-    // below 16 spp a packet carries spp rays and costs nearly as much as a full one.
+    // below 16 spp fewer samples share one packet traversal and the per-pixel setup.
     const Config configs[] = {{128, 16}, {256, 16}, {512, 16},
                               {256, 1},  {256, 4},  {256, 64}};
     std::vector<RenderRow> rows;
