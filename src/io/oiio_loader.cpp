@@ -7,6 +7,7 @@
 #include <dlfcn.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <mutex>
@@ -38,7 +39,12 @@ std::vector<std::string> oiio_module_candidates() {
 #ifdef GLINT_OIIO_MODULE_INSTALL_PATH
     out.push_back(GLINT_OIIO_MODULE_INSTALL_PATH);
 #endif
-    return out;
+    // The executable's directory is the build tree when glint runs from it: keep the
+    // first occurrence of each place only.
+    std::vector<std::string> unique;
+    for (const std::string& path : out)
+        if (std::find(unique.begin(), unique.end(), path) == unique.end()) unique.push_back(path);
+    return unique;
 }
 
 const GlintOiioApi* load_oiio_module_from(const std::vector<std::string>& candidates,
@@ -69,7 +75,7 @@ const GlintOiioApi* load_oiio_module_from(const std::vector<std::string>& candid
         }
         return api;
     }
-    failure = "the OpenImageIO module " GLINT_OIIO_MODULE_FILE " could not be loaded "
+    failure = "the OpenImageIO module " GLINT_OIIO_MODULE_FILE ", which could not be loaded "
               "(looked in: " + (tried.empty() ? std::string("nowhere") : tried) +
               "); set GLINT_OIIO_MODULE to its path";
     return nullptr;
