@@ -1,4 +1,6 @@
 // glint: entry point. Dispatches to one subcommand per file (src/apps/<name>_main.cpp).
+#include <malloc.h>
+
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -45,6 +47,14 @@ void print_help(std::FILE* out) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    // glibc returns freed blocks above 128 KiB straight to the kernel (mmap threshold)
+    // and trims the heap top, so every frame of a turntable or batch re-faults the
+    // mesh arrays it just freed: at 1M triangles, flatten took 84 ns per triangle with
+    // ~6,000 page faults instead of 14 ns (bench/scaling_bench). Keeping freed memory
+    // for reuse raises resident memory only to the largest frame's, which is the peak
+    // anyway. Texture pixels are allocated separately (huge pages) and are not affected.
+    mallopt(M_MMAP_THRESHOLD, 256 << 20);
+    mallopt(M_TRIM_THRESHOLD, 1 << 30);
     if (argc < 2) {
         print_help(stderr);
         return glint::exit_code::kUsage;

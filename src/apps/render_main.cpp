@@ -102,7 +102,8 @@ int render_main(int argc, char** argv) {
     }
 
     // Render.
-    const double before_render_s = seconds_since_process_start();
+    // Only with --stats: reading /proc is not part of a plain render's file access.
+    const double before_render_s = stats ? seconds_since_process_start() : 0.0;
     Result<RenderResult> result = render_frame(asset->scene, asset->pose, settings, diagnostics);
     print_warnings("glint render", diagnostics);
     if (!result) {

@@ -408,18 +408,37 @@ Result<RenderResult> render_frame(const Scene& scene, const Pose& pose,
                               });
         });
     };
-    // Time budget: one timed pass of 1 sample per pixel decides how many passes fit;
-    // the image then depends only on that count (reported as spp_used), never on how
-    // the later passes happen to be scheduled.
+    // Time budget: timed passes decide how many samples per pixel fit; the image then
+    // depends only on that count (reported as spp_used), never on how the passes
+    // happen to be scheduled. A 1-spp pass costs about twice as much per sample as
+    // full 16-sample packets (scaling_bench), so it only sizes a second pass of up to
+    // 16 spp, whose rate then sizes the rest.
     uint32_t spp_used = settings.spp;
     if (settings.time_budget_s > 0.0f) {
-        const auto first = Clock::now();
-        run_pass(0, 1);
-        const double pass_s = std::max(1e-6, seconds_since(first));
-        const double affordable = std::floor(static_cast<double>(settings.time_budget_s) / pass_s);
-        spp_used = static_cast<uint32_t>(
-            std::clamp(affordable, 1.0, static_cast<double>(settings.spp)));
-        if (spp_used > 1) run_pass(1, spp_used);
+        const double budget = static_cast<double>(settings.time_budget_s);
+        const auto start = Clock::now();
+        uint32_t done = 0;
+        auto timed_pass = [&](uint32_t end) {
+            const auto pass_start = Clock::now();
+            run_pass(done, end);
+            const double per_spp =
+                std::max(1e-9, seconds_since(pass_start)) / static_cast<double>(end - done);
+            done = end;
+            return per_spp;
+        };
+        auto affordable = [&](double per_spp, uint32_t cap) {
+            const double left = budget - seconds_since(start);
+            const double more = left > 0.0 ? std::floor(left / per_spp) : 0.0;
+            return static_cast<uint32_t>(std::clamp(static_cast<double>(done) + more,
+                                                    static_cast<double>(done),
+                                                    static_cast<double>(cap)));
+        };
+        double per_spp = timed_pass(1);
+        const uint32_t second = affordable(per_spp, std::min<uint32_t>(settings.spp, 16));
+        if (second > done) per_spp = timed_pass(second);
+        const uint32_t total = affordable(per_spp, settings.spp);
+        if (total > done) run_pass(done, total);
+        spp_used = std::max<uint32_t>(1, std::max(done, total));
     } else {
         run_pass(0, settings.spp);
     }

@@ -384,6 +384,42 @@ TEST(Determinism, ThreadCountAndRepeatedRunsGiveBitIdenticalImages) {
     EXPECT_EQ(one.image.channel_count(), 13);
 }
 
+// Issue 7: the time budget and adaptive sampling trade time for quality but stay
+// deterministic. A budgeted render picks its sample count from timing; rendering that
+// count without a budget must give the same image bit for bit (the samples, their
+// order per pixel and the film sums are the same). Adaptive stops depend only on each
+// pixel's own samples, so thread count and repetition change nothing.
+TEST(Determinism, TimeBudgetEqualsFixedSppAtTheCountItChose) {
+    const Scene scene = make_mis_scene();
+    RenderSettings s = look_at(32, 4096, vec3(0.0f, 2.0f, 4.0f), vec3(0.0f, 0.4f, 0.0f), 45.0f);
+    s.threads = 2;
+    s.time_budget_s = 0.3f;
+    const RenderResult budgeted = render_or_die(scene, s);
+    const uint32_t n = budgeted.stats.spp_used;
+    ASSERT_GE(n, 1u);
+    ASSERT_LT(n, 4096u) << "the budget should stop well before 4096 spp";
+    s.time_budget_s = 0.0f;
+    s.spp = n;
+    s.threads = 1;
+    const RenderResult fixed = render_or_die(scene, s);
+    EXPECT_EQ(fixed.stats.spp_used, n);
+    EXPECT_TRUE(bit_identical(budgeted.image, fixed.image)) << n << " spp";
+}
+
+TEST(Determinism, AdaptiveSamplingIsIndependentOfThreads) {
+    const Scene scene = make_mis_scene();
+    RenderSettings s = look_at(32, 256, vec3(0.0f, 2.0f, 4.0f), vec3(0.0f, 0.4f, 0.0f), 45.0f);
+    s.noise_threshold = 0.05f;
+    s.threads = 1;
+    const RenderResult one = render_or_die(scene, s);
+    s.threads = 2;
+    const RenderResult two = render_or_die(scene, s);
+    EXPECT_TRUE(bit_identical(one.image, two.image));
+    // It did stop some pixels early: fewer camera samples than the full 256 per pixel.
+    EXPECT_LT(one.stats.camera_samples, uint64_t{256} * 32 * 32);
+    EXPECT_EQ(one.stats.camera_samples, two.stats.camera_samples);
+}
+
 // ---------------------------------------------------------------------------------------
 // Alpha (glTF 2.0, 3.9.4 "Alpha Coverage")
 
