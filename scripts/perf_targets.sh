@@ -30,6 +30,7 @@ best_of() {
     local name=$1; shift
     local best=""
     for _ in $(seq "$repeats"); do
+        rm -f "$out"/*.png  # thumb skips up-to-date outputs
         /usr/bin/time -f "%e %M" -o "$out/time" "$@" > "$out/stdout" 2> "$out/stderr"
         read -r wall rss < "$out/time"
         if [ -z "$best" ] || awk "BEGIN{exit !($wall < $best)}"; then
