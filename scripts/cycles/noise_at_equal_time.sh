@@ -61,7 +61,7 @@ glint() {  # glint OUT SEED ARGS... -> prints "render_seconds wall_seconds spp"
   "$GLINT" render "$file" -o "$o" --seed "$seed" --stats "${common[@]}" "$@" \
     > "$o.log" 2>&1 || { echo "glint failed, see $o.log" >&2; exit 2; }
   local w; w=$(elapsed "$s")
-  local r; r=$(sed -n 's/.*, render \([0-9.]*\) s,.*/\1/p' "$o.log")
+  local r; r=$(sed -n 's/^phases:.*, render \([0-9.]*\) s.*/\1/p' "$o.log")
   local n; n=$(sed -n 's/^spp: \([0-9]*\) of.*/\1/p' "$o.log")
   echo "$r $w $n"
 }
