@@ -153,6 +153,13 @@ json render_one(const ThumbJob& job, const ThumbConfig& cfg) {
     r["output"] = job.output;
     r["triangles"] = 0;
     r["warnings"] = json::array();
+    // The size limit before the hash: hashing a file the importer will refuse anyway
+    // would read all of it (1.1 GB in the hostile corpus).
+    std::error_code size_ec;
+    const auto size = fs::file_size(job.input, size_ec);
+    if (!size_ec && size > cfg.limits.max_file_bytes)
+        return fail(r, fmt::format("{}: file is {} bytes, over the limit of {} bytes; asset "
+                                   "not loaded", job.input, size, cfg.limits.max_file_bytes));
     Result<std::string> digest = sha256_file_hex(job.input);
     if (!digest) return fail(r, digest.error().message);
     r["sha256"] = *digest;
