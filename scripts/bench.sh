@@ -14,13 +14,18 @@ out=$(mktemp -d)
 if [ -x "$b/bench/glint_pose_bench" ]; then "$b/bench/glint_pose_bench"; fi
 python3 - "$out/raw.json" "$out/render.json" <<'PY'
 import json, sys
-raw = {b["name"]: b for b in json.load(open(sys.argv[1]))["benchmarks"]}
-ren = {b["name"]: b for b in json.load(open(sys.argv[2]))["benchmarks"]}
+# Benchmarks registered with UseRealTime() carry a "/real_time" suffix.
+def load(path):
+    return {b["name"].replace("/real_time", ""): b for b in json.load(open(path))["benchmarks"]}
+raw = load(sys.argv[1])
+ren = load(sys.argv[2])
 ri = raw["trace/helmet/raw_rtcIntersect1"]["rays/s"]
 ro = raw["trace/helmet/raw_rtcOccluded1"]["rays/s"]
 pk = raw["trace/helmet/glint_packet16_camera"]["rays/s"]
+pc = raw["trace/helmet/raw_rtcIntersect1_camera"]["rays/s"]
 print(f"raw Embree, DamagedHelmet, 2 threads: rtcIntersect1 {ri/1e6:.2f} M/s, "
-      f"rtcOccluded1 {ro/1e6:.2f} M/s, 16-wide primary packets {pk/1e6:.2f} M/s")
+      f"rtcOccluded1 {ro/1e6:.2f} M/s, primary rays one by one {pc/1e6:.2f} M/s, "
+      f"in 16-wide packets {pk/1e6:.2f} M/s")
 for name, b in ren.items():
     seg = b["segments/s"]
     print(f"{name}: {b['render_s']:.2f} s render, {seg/1e6:.2f} M path segments/s "
