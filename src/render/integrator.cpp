@@ -277,9 +277,18 @@ void trace_camera_samples(const IntegratorContext& ctx, uint32_t px, uint32_t py
         rays[i] = camera_ray(ctx, px, py, first_sample + i, samplers[i]);
     }
     const uint32_t mask = intersect_packet16(*ctx.accel, rays, count, hits);
-    for (uint32_t i = 0; i < count; ++i)
+    for (uint32_t i = 0; i < count; ++i) {
+        // A camera ray that escapes adds nothing to the beauty (transparent background);
+        // unless the background is recorded, its sample is the empty one trace_path
+        // would return, without the call (most samples of a thumbnail miss).
+        if (!((mask >> i) & 1u) && !background) {
+            ++counters.segments;
+            out[i] = FilmSample{};
+            continue;
+        }
         out[i] = trace_path(ctx, px, py, first_sample + i, samplers[i], rays[i], &hits[i],
                             (mask >> i) & 1u, counters, background ? &background[i] : nullptr);
+    }
 }
 
 }  // namespace glint
