@@ -25,6 +25,12 @@ struct Rgba8Image {
     std::vector<uint8_t> pixels;
 };
 
+// read_image()'s view of an 8-bit decode: `channels` (e.g. {"Y"} or {"R","G","B"}) take
+// the first channels.size() bytes of each RGBA8 pixel, scaled to [0, 1] and left
+// display-encoded (sRGB), and `info` describes an 8-bit `format` file.
+void rgba8_to_float_image(const Rgba8Image& rgba, std::vector<std::string> channels,
+                          const char* format, FloatImage& out, ImageFileInfo& info);
+
 // PNG of any colour type, bit depth and interlacing. 16-bit samples are scaled to 8 bits
 // as round(v * 255 / 65535). `expect_w`/`expect_h` are the sizes the header check saw;
 // a decoder that disagrees is reported as a problem.

@@ -178,23 +178,9 @@ std::string read_jpeg_file(const uint8_t* data, size_t size, FloatImage& out,
     const std::string problem = decode_jpeg_rgba8(data, size, w, h, rgba);
     if (!problem.empty()) return problem;
     const bool gray = rgba.source_channels == 1;
-    FloatImage image;
-    image.width = w;
-    image.height = h;
-    image.channels = gray ? std::vector<std::string>{"Y"}
-                          : std::vector<std::string>{"R", "G", "B"};
-    const size_t nc = image.channels.size();
-    const size_t count = size_t(w) * size_t(h);
-    image.data.resize(count * nc);
-    for (size_t i = 0; i < count; ++i)
-        for (size_t c = 0; c < nc; ++c)
-            image.data[i * nc + c] = float(rgba.pixels[i * 4 + c]) / 255.0f;
-    info = ImageFileInfo{};
-    info.format = "jpeg";
-    info.bits_per_sample = 8;
-    info.display_encoded = true;
-    info.color_space = "sRGB";
-    out = std::move(image);
+    rgba8_to_float_image(rgba, gray ? std::vector<std::string>{"Y"}
+                                    : std::vector<std::string>{"R", "G", "B"},
+                         "jpeg", out, info);
     return "";
 }
 

@@ -66,23 +66,10 @@ std::string read_webp_file(const uint8_t* data, size_t size, FloatImage& out,
     Rgba8Image rgba;
     const std::string problem = webp_decode(data, size, 0, 0, false, rgba);
     if (!problem.empty()) return problem;
-    FloatImage image;
-    image.width = rgba.width;
-    image.height = rgba.height;
-    image.channels = rgba.source_channels == 4 ? std::vector<std::string>{"R", "G", "B", "A"}
-                                               : std::vector<std::string>{"R", "G", "B"};
-    const size_t nc = image.channels.size();
-    const size_t count = size_t(rgba.width) * size_t(rgba.height);
-    image.data.resize(count * nc);
-    for (size_t i = 0; i < count; ++i)
-        for (size_t c = 0; c < nc; ++c)
-            image.data[i * nc + c] = float(rgba.pixels[i * 4 + c]) / 255.0f;
-    info = ImageFileInfo{};
-    info.format = "webp";
-    info.bits_per_sample = 8;
-    info.display_encoded = true;
-    info.color_space = "sRGB";
-    out = std::move(image);
+    rgba8_to_float_image(rgba, rgba.source_channels == 4
+                                   ? std::vector<std::string>{"R", "G", "B", "A"}
+                                   : std::vector<std::string>{"R", "G", "B"},
+                         "webp", out, info);
     return "";
 }
 
