@@ -255,15 +255,6 @@ FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
 
 }  // namespace
 
-FilmSample trace_camera_sample(const IntegratorContext& ctx, uint32_t px, uint32_t py,
-                               uint32_t sample_index, PathCounters& counters,
-                               vec3* background) {
-    PixelSampler sampler(px, py, sample_index, ctx.seed);
-    const Ray ray = camera_ray(ctx, px, py, sample_index, sampler);
-    return trace_path(ctx, px, py, sample_index, sampler, ray, nullptr, false, counters,
-                      background);
-}
-
 void trace_camera_samples(const IntegratorContext& ctx, uint32_t px, uint32_t py,
                           uint32_t first_sample, uint32_t count, PathCounters& counters,
                           FilmSample* out, vec3* background) {

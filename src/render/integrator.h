@@ -60,20 +60,13 @@ struct PathCounters {
 // Interpolated vertex data at a hit, in world space (normals unit, front side by winding).
 SurfaceAttributes interpolate_hit(const AccelScene& accel, const Hit& hit);
 
-// Traces one camera sample of pixel (px, py) with sample index `sample_index`.
-// `background` receives the environment radiance seen by the camera ray when it misses
-// (0 when it hits).
-FilmSample trace_camera_sample(const IntegratorContext& ctx, uint32_t px, uint32_t py,
-                               uint32_t sample_index, PathCounters& counters,
-                               vec3* background);
-
-// The same for up to kCameraBatch consecutive samples [first_sample, first_sample +
-// count) of one pixel: their camera rays are traced together as one coherent 16-wide
+// Traces camera samples [first_sample, first_sample + count) of pixel (px, py), count
+// at most kCameraBatch: their camera rays are traced together as one coherent 16-wide
 // Embree packet (primary rays of one pixel are nearly parallel, which packets trace
 // about four times faster than single rays), then each path continues alone. Results
-// equal trace_camera_sample's up to Embree's packet/single-ray arithmetic; they depend
-// only on the pixel and sample indices, never on the thread. `out` and `background`
-// (optional) hold `count` entries.
+// depend only on the pixel and sample indices, never on the thread. `out` and
+// `background` (optional: the environment radiance each camera ray sees when it misses,
+// 0 when it hits) hold `count` entries.
 constexpr uint32_t kCameraBatch = 16;
 void trace_camera_samples(const IntegratorContext& ctx, uint32_t px, uint32_t py,
                           uint32_t first_sample, uint32_t count, PathCounters& counters,
