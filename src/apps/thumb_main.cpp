@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -654,8 +655,17 @@ int thumb_main(int argc, char** argv) {
 
         std::vector<pollfd> pfds(running.size());
         for (size_t i = 0; i < running.size(); ++i) pfds[i] = pollfd{running[i].fd, POLLIN, 0};
-        // 100 ms: often enough for timeouts and the ETA, rare enough to cost nothing.
-        poll(pfds.data(), static_cast<nfds_t>(pfds.size()), 100);
+        // Wake at the earliest --timeout deadline, and at least every 100 ms for the ETA.
+        // Waking only every 100 ms would let a worker that overruns a short --timeout by
+        // less than that finish and count as rendered.
+        int wait_ms = 100;
+        if (cfg.timeout_s > 0)
+            for (const Running& r : running) {
+                const double left =
+                    cfg.timeout_s - std::chrono::duration<double>(Clock::now() - r.start).count();
+                wait_ms = std::min(wait_ms, std::max(0, static_cast<int>(std::ceil(left * 1e3))));
+            }
+        poll(pfds.data(), static_cast<nfds_t>(pfds.size()), wait_ms);
         for (size_t i = 0; i < running.size();) {
             Running& r = running[i];
             bool eof = false;
