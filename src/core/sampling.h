@@ -136,7 +136,7 @@ private:
 
 namespace sampling_detail {
 
-inline uint32_t reverse_bits(uint32_t x) {
+constexpr uint32_t reverse_bits(uint32_t x) {
     x = ((x & 0x55555555u) << 1) | ((x >> 1) & 0x55555555u);
     x = ((x & 0x33333333u) << 2) | ((x >> 2) & 0x33333333u);
     x = ((x & 0x0f0f0f0fu) << 4) | ((x >> 4) & 0x0f0f0f0fu);
@@ -164,6 +164,9 @@ inline uint32_t laine_karras_permutation(uint32_t x, uint32_t seed) {
 // loop this replaces always ran its full length.
 struct Sobol1Tables {
     uint32_t byte[4][256];
+    // reverse_bits() of each entry: bit reversal is linear over GF(2) as well, so the
+    // XOR of reversed entries is the reversed dimension, which the scramble consumes.
+    uint32_t reversed[4][256];
 };
 constexpr Sobol1Tables make_sobol1_tables() {
     Sobol1Tables t{};
@@ -176,6 +179,7 @@ constexpr Sobol1Tables make_sobol1_tables() {
             for (int i = 0; i < 8; ++i)
                 if (value & (1u << i)) x ^= v[8 * b + i];
             t.byte[b][value] = x;
+            t.reversed[b][value] = reverse_bits(x);
         }
     return t;
 }
@@ -201,6 +205,12 @@ inline uint32_t sobol_dimension1(uint32_t index) {
     return t[0][index & 0xffu] ^ t[1][(index >> 8) & 0xffu] ^ t[2][(index >> 16) & 0xffu] ^
            t[3][index >> 24];
 }
+// reverse_bits(sobol_dimension1(index)).
+inline uint32_t sobol_dimension1_reversed(uint32_t index) {
+    const auto& t = sampling_detail::kSobol1.reversed;
+    return t[0][index & 0xffu] ^ t[1][(index >> 8) & 0xffu] ^ t[2][(index >> 16) & 0xffu] ^
+           t[3][index >> 24];
+}
 
 // Deterministic low-discrepancy numbers for one camera sample.
 //
@@ -213,25 +223,37 @@ inline uint32_t sobol_dimension1(uint32_t index) {
 // different pairs and pixels are decorrelated by the independent hashes. 1D requests use
 // dimension 0 the same way. Cost: a handful of integer multiplies per number, no tables,
 // no state beyond 12 bytes, so the integrator may create one per camera sample.
+//
+// The code below computes exactly
+//   index = nested_uniform_scramble(sample_index, s)
+//   x     = nested_uniform_scramble(sobol_dimension0(index), s1)
+//   y     = nested_uniform_scramble(sobol_dimension1(index), s2)
+// with the bit reversals that cancel removed: the reversed sample index is kept,
+// sobol_dimension0 is itself a reversal, and dimension 1 is tabulated reversed. That is
+// three reversals per 2D number instead of seven (sampling_test checks the identity).
 class PixelSampler {
 public:
     PixelSampler() = default;  // a placeholder to assign a real sampler to
     PixelSampler(uint32_t px, uint32_t py, uint32_t sample_index, uint32_t seed)
-        : pixel_seed_(hash_u32(px, py, seed, 0x5ca1ab1eu)), sample_index_(sample_index) {}
+        : pixel_seed_(hash_u32(px, py, seed, 0x5ca1ab1eu)),
+          reversed_index_(sampling_detail::reverse_bits(sample_index)) {}
 
     float next_1d() {
+        using namespace sampling_detail;
         const uint32_t d = dimension_++;
         const uint32_t s = hash_u32(pixel_seed_, d);
-        const uint32_t index = nested_uniform_scramble(sample_index_, s);
-        const uint32_t x = nested_uniform_scramble(sobol_dimension0(index), mix32(s ^ 0x1u));
+        const uint32_t index = reverse_bits(laine_karras_permutation(reversed_index_, s));
+        const uint32_t x = reverse_bits(laine_karras_permutation(index, mix32(s ^ 0x1u)));
         return bits_to_unit_float(x);
     }
     vec2 next_2d() {
+        using namespace sampling_detail;
         const uint32_t d = dimension_++;
         const uint32_t s = hash_u32(pixel_seed_, d);
-        const uint32_t index = nested_uniform_scramble(sample_index_, s);
-        const uint32_t x = nested_uniform_scramble(sobol_dimension0(index), mix32(s ^ 0x1u));
-        const uint32_t y = nested_uniform_scramble(sobol_dimension1(index), mix32(s ^ 0x2u));
+        const uint32_t index = reverse_bits(laine_karras_permutation(reversed_index_, s));
+        const uint32_t x = reverse_bits(laine_karras_permutation(index, mix32(s ^ 0x1u)));
+        const uint32_t y = reverse_bits(
+            laine_karras_permutation(sobol_dimension1_reversed(index), mix32(s ^ 0x2u)));
         return vec2(bits_to_unit_float(x), bits_to_unit_float(y));
     }
 
@@ -242,7 +264,7 @@ public:
 
 private:
     uint32_t pixel_seed_ = 0;
-    uint32_t sample_index_ = 0;
+    uint32_t reversed_index_ = 0;  // reverse_bits(sample index)
     uint32_t dimension_ = 0;
 };
 

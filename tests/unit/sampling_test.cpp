@@ -206,6 +206,28 @@ TEST(Sobol, OwenScrambleIsNestedPermutation) {
         EXPECT_DOUBLE_EQ(sobol_dimension1(i) * 0x1p-32, expected[i]) << i;
 }
 
+// PixelSampler drops the bit reversals that cancel; its numbers must be exactly those of
+// the documented composition of scrambles, for every dimension and sample index.
+TEST(PixelSampler, EqualsTheComposedScrambles) {
+    for (uint32_t sample : {0u, 1u, 7u, 63u, 64u, 1000u, 65535u, 0xfffffffeu}) {
+        PixelSampler sampler(17, 230, sample, 42);
+        const uint32_t pixel_seed = hash_u32(17u, 230u, 42u, 0x5ca1ab1eu);
+        for (uint32_t d = 0; d < 40; ++d) {
+            const uint32_t s = hash_u32(pixel_seed, d);
+            const uint32_t index = nested_uniform_scramble(sample, s);
+            const uint32_t x = nested_uniform_scramble(sobol_dimension0(index), mix32(s ^ 0x1u));
+            const uint32_t y = nested_uniform_scramble(sobol_dimension1(index), mix32(s ^ 0x2u));
+            if (d % 3 == 0) {
+                ASSERT_EQ(sampler.next_1d(), bits_to_unit_float(x)) << sample << " " << d;
+            } else {
+                const vec2 u = sampler.next_2d();
+                ASSERT_EQ(u.x, bits_to_unit_float(x)) << sample << " " << d;
+                ASSERT_EQ(u.y, bits_to_unit_float(y)) << sample << " " << d;
+            }
+        }
+    }
+}
+
 // Counts, for every elementary interval shape 2^-a x 2^-(m-a), how many of the n = 2^m
 // points fall into each interval; a (0,m,2)-net has exactly one in each.
 bool is_net(const std::vector<vec2>& pts, int m) {
