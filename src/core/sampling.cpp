@@ -10,6 +10,7 @@
 
 namespace glint {
 
+
 // ---------------------------------------------------------------------------------------
 // Warps
 
@@ -94,8 +95,8 @@ void Distribution1D::build(const float* values, size_t n) {
 uint32_t Distribution1D::find_bin(float u) const {
     // Largest i with cdf[i] <= u; bins of zero width are never returned because
     // cdf[i] <= u < cdf[i + 1] implies cdf[i] < cdf[i + 1].
-    const auto it = std::upper_bound(cdf_.begin(), cdf_.end(), u);
-    const auto i = static_cast<size_t>(std::max<std::ptrdiff_t>(0, (it - cdf_.begin()) - 1));
+    const size_t end = upper_bound_index(cdf_.data(), cdf_.size(), u);
+    const size_t i = end > 0 ? end - 1 : 0;
     return static_cast<uint32_t>(std::min(i, func_.size() - 1));
 }
 
@@ -184,8 +185,8 @@ vec2 Distribution2D::sample_continuous(const vec2& u, float* pdf_out) const {
     const auto w = static_cast<size_t>(nu_);
     const float* cdf = conditional_.data() + row * (w + 1);
     // Binary search in the row's conditional CDF.
-    const float* it = std::upper_bound(cdf, cdf + w + 1, u.x);
-    size_t col = static_cast<size_t>(std::max<std::ptrdiff_t>(0, (it - cdf) - 1));
+    const size_t end = upper_bound_index(cdf, w + 1, u.x);
+    size_t col = end > 0 ? end - 1 : 0;
     col = std::min(col, w - 1);
     const float width = cdf[col + 1] - cdf[col];
     const float du =

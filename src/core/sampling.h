@@ -131,6 +131,22 @@ private:
     Distribution1D marginal_;
 };
 
+// std::upper_bound over a sorted float array (the index of the first element greater
+// than u, n if none), without data-dependent branches: sampling searches CDFs with
+// random u, where each branch of the usual bisection is a coin flip the CPU mispredicts
+// half the time. The loop length depends only on n. Same predicate as upper_bound
+// (!(u < x)), so the same index for every u, NaN included.
+inline size_t upper_bound_index(const float* a, size_t n, float u) {
+    if (n == 0) return 0;
+    const float* base = a;
+    while (n > 1) {
+        const size_t half = n / 2;
+        base = !(u < base[half]) ? base + half : base;
+        n -= half;
+    }
+    return static_cast<size_t>(base - a) + (!(u < *base) ? 1u : 0u);
+}
+
 // ---------------------------------------------------------------------------------------
 // Low-discrepancy per-pixel sampler
 

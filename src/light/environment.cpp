@@ -181,14 +181,25 @@ EnvironmentSample Environment::sample(const vec2& u) const {
     const int cy = std::min(static_cast<int>(cy_f), ch - 1);
     const float fx = std::clamp(cx_f - static_cast<float>(cx), 0.0f, kOneMinusEpsilon);
     float fy = std::clamp(cy_f - static_cast<float>(cy), 0.0f, kOneMinusEpsilon);
+    // The cell's CDF and then its chosen texel record are both likely cache misses (the
+    // tables of a 1k map are 2 MB and 8 MB, read at random). Fetching the cell's texel
+    // rows now lets the two misses overlap instead of following one another; for blocks
+    // of up to 4 x 4 texels that is two lines per row (the span may straddle a line).
+    if (f <= 4)
+        for (int r = 0; r < f; ++r) {
+            const vec4* row = texels_.data() +
+                              static_cast<size_t>(cy * f + r) * static_cast<size_t>(width_) +
+                              static_cast<size_t>(cx * f);
+            __builtin_prefetch(row);
+            __builtin_prefetch(row + (f - 1));
+        }
     // Level 2: the texel inside the cell by its CDF (fy picks it and is rescaled to a
     // fresh uniform number inside the texel; fx is kept as the texel's u offset).
     const auto n = static_cast<size_t>(f) * static_cast<size_t>(f);
     const float* cdf = cell_cdf_.data() +
                        (static_cast<size_t>(cy) * static_cast<size_t>(cw) +
                         static_cast<size_t>(cx)) * n;
-    size_t k = 0;
-    while (k + 1 < n && !(fy < cdf[k])) ++k;
+    const size_t k = std::min(upper_bound_index(cdf, n, fy), n - 1);
     const float lo = k > 0 ? cdf[k - 1] : 0.0f;
     const float width = cdf[k] - lo;
     fy = std::clamp(width > 0.0f ? (fy - lo) / width : 0.5f, 0.0f, kOneMinusEpsilon);

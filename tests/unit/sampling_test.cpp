@@ -206,6 +206,29 @@ TEST(Sobol, OwenScrambleIsNestedPermutation) {
         EXPECT_DOUBLE_EQ(sobol_dimension1(i) * 0x1p-32, expected[i]) << i;
 }
 
+// The branch-free search must return std::upper_bound's index for every array length,
+// runs of equal values (zero-width CDF bins), values on, between and beyond the
+// entries, and NaN.
+TEST(UpperBoundIndex, MatchesStdUpperBound) {
+    Pcg32 rng(7);
+    for (size_t n = 0; n <= 70; ++n) {
+        std::vector<float> a(n);
+        float acc = 0.0f;
+        for (size_t i = 0; i < n; ++i) {
+            if (rng.next_float() < 0.7f) acc += rng.next_float();  // 30%: repeat the value
+            a[i] = acc;
+        }
+        std::vector<float> queries = {-1.0f, 0.0f, acc, acc + 1.0f, std::nanf("")};
+        for (const float v : a) queries.push_back(v);
+        for (int k = 0; k < 50; ++k) queries.push_back(rng.next_float() * (acc + 0.5f));
+        for (const float u : queries) {
+            const auto expected =
+                static_cast<size_t>(std::upper_bound(a.begin(), a.end(), u) - a.begin());
+            ASSERT_EQ(upper_bound_index(a.data(), n, u), expected) << "n " << n << " u " << u;
+        }
+    }
+}
+
 // PixelSampler drops the bit reversals that cancel; its numbers must be exactly those of
 // the documented composition of scrambles, for every dimension and sample index.
 TEST(PixelSampler, EqualsTheComposedScrambles) {
