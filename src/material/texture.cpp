@@ -4,6 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace glint {
 
@@ -103,6 +108,48 @@ inline vec4 fetch(const uint8_t* pixels, int width, int x, int y, const float* r
     return vec4(rgb_table[p[0]], rgb_table[p[1]], rgb_table[p[2]], kTables.unorm[p[3]]);
 }
 
+#if defined(__SSE2__)
+// The bilinear blend in SSE2 (part of every x86-64 CPU), the renderer's most frequent
+// texture operation: four lanes per texel instead of four scalar lookups and blends.
+// Each operation is the one the scalar code does (the unorm table holds exactly
+// float(i) * (1 / 255); glm::mix is x (1 - a) + y a), so the results are bit-identical.
+inline __m128 texel_sse(const uint8_t* p, bool srgb) {
+    if (srgb) {
+        const float* t = kTables.srgb.data();
+        return _mm_setr_ps(t[p[0]], t[p[1]], t[p[2]], kTables.unorm[p[3]]);
+    }
+    uint32_t bits;
+    std::memcpy(&bits, p, sizeof bits);
+    const __m128i zero = _mm_setzero_si128();
+    const __m128i b = _mm_cvtsi32_si128(static_cast<int>(bits));
+    const __m128i d = _mm_unpacklo_epi16(_mm_unpacklo_epi8(b, zero), zero);
+    return _mm_mul_ps(_mm_cvtepi32_ps(d), _mm_set1_ps(1.0f / 255.0f));
+}
+
+inline __m128 mix_sse(__m128 x, __m128 y, float a) {
+    return _mm_add_ps(_mm_mul_ps(x, _mm_set1_ps(1.0f - a)), _mm_mul_ps(y, _mm_set1_ps(a)));
+}
+
+vec4 bilinear(const uint8_t* pixels, int w, int xa, int xb, int ya, int yb, float tx,
+              float ty, bool srgb) {
+    const uint8_t* row_a = pixels + static_cast<size_t>(ya) * static_cast<size_t>(w) * 4u;
+    const uint8_t* row_b = pixels + static_cast<size_t>(yb) * static_cast<size_t>(w) * 4u;
+    const size_t oa = static_cast<size_t>(xa) * 4u, ob = static_cast<size_t>(xb) * 4u;
+    const __m128 top = mix_sse(texel_sse(row_a + oa, srgb), texel_sse(row_a + ob, srgb), tx);
+    const __m128 bottom =
+        mix_sse(texel_sse(row_b + oa, srgb), texel_sse(row_b + ob, srgb), tx);
+    alignas(16) float out[4];
+    _mm_store_ps(out, mix_sse(top, bottom, ty));
+    return vec4(out[0], out[1], out[2], out[3]);
+}
+#else
+vec4 bilinear(const uint8_t* pixels, int w, int xa, int xb, int ya, int yb, float tx,
+              float ty, bool srgb) {
+    const float* table = srgb ? kTables.srgb.data() : kTables.unorm.data();
+    return bilinear(pixels, w, xa, xb, ya, yb, tx, ty, color_space == ColorSpace::Srgb);
+}
+#endif
+
 }  // namespace
 
 vec4 sample_image(const Image& image, WrapMode wrap_s, WrapMode wrap_t, bool nearest,
@@ -135,11 +182,7 @@ vec4 sample_image(const Image& image, WrapMode wrap_s, WrapMode wrap_t, bool nea
     const int xb = wrap_reduced(x0 + 1, w, wrap_s);
     const int ya = wrap_reduced(y0, h, wrap_t);
     const int yb = wrap_reduced(y0 + 1, h, wrap_t);
-    const vec4 top =
-        glm::mix(fetch(pixels, w, xa, ya, table), fetch(pixels, w, xb, ya, table), tx);
-    const vec4 bottom =
-        glm::mix(fetch(pixels, w, xa, yb, table), fetch(pixels, w, xb, yb, table), tx);
-    return glm::mix(top, bottom, ty);
+    return bilinear(pixels, w, xa, xb, ya, yb, tx, ty, color_space == ColorSpace::Srgb);
 }
 
 // glTF 2.0, 5.26: a texture without a sampler uses repeat wrapping and auto filtering.
