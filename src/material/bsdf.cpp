@@ -93,18 +93,28 @@ float pdf_ggx_reflection(const vec3& wo, const vec3& wi, float alpha) {
     return smith_g1(wo.z, alpha) * d / (4.0f * wo.z);
 }
 
-vec3 eval_bsdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi) {
+namespace {
+
+// f(wo, wi) and, when `pdf` is given, pdf_bsdf(wo, wi) for a known lobe probability
+// `ps`: both need the half vector and D, so sampling and light sampling compute them
+// once. The expressions are exactly those of the separate functions, which call this.
+vec3 eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi, float ps,
+                  float* pdf) {
+    if (pdf) *pdf = 0.0f;
     if (wo.z <= 0.0f || wi.z <= 0.0f) return vec3(0.0f);
     const vec3 hs = wo + wi;
     const float len2 = glm::dot(hs, hs);
-    if (!(len2 > 0.0f)) return vec3(0.0f);
+    if (!(len2 > 0.0f)) {  // wi = -wo: no half vector, only the diffuse lobe's density
+        if (pdf && ps < 1.0f) *pdf = (1.0f - ps) * wi.z * kInvPi;
+        return vec3(0.0f);
+    }
     const vec3 h = hs / std::sqrt(len2);
     const float v_dot_h = std::clamp(glm::dot(wo, h), 0.0f, 1.0f);
+    const float d = ggx_d(h.z, h.x * h.x + h.y * h.y, b.alpha);
 
     // glTF 2.0, Appendix B.3.5 "Fresnel" (Schlick) with (1 - |V.H|)^5.
     const float w = pow5(1.0f - v_dot_h);
-    const float specular = ggx_d(h.z, h.x * h.x + h.y * h.y, b.alpha) *
-                           smith_visibility_height_correlated(wo.z, wi.z, b.alpha);
+    const float specular = d * smith_visibility_height_correlated(wo.z, wi.z, b.alpha);
 
     // Appendix B.3.4: metal_brdf = specular * (baseColor + (1 - baseColor) w);
     // dielectric_brdf = mix(diffuse, specular, 0.04 + 0.96 w) with diffuse = c / pi;
@@ -112,7 +122,24 @@ vec3 eval_bsdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi) {
     const vec3 metal = specular * (b.base_color + (vec3(1.0f) - b.base_color) * w);
     const float fd = kDielectricF0 + (1.0f - kDielectricF0) * w;
     const vec3 dielectric = (1.0f - fd) * kInvPi * b.base_color + vec3(fd * specular);
+    if (pdf) {
+        // pdf_ggx_reflection's value, D_wo(h) / (4 wo.h), with this D.
+        float p = ps * (smith_g1(wo.z, b.alpha) * d / (4.0f * wo.z));
+        if (ps < 1.0f) p += (1.0f - ps) * wi.z * kInvPi;
+        *pdf = p;
+    }
     return (1.0f - b.metallic) * dielectric + b.metallic * metal;
+}
+
+}  // namespace
+
+vec3 eval_bsdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi) {
+    return eval_and_pdf(b, wo, wi, 0.0f, nullptr);
+}
+
+vec3 eval_bsdf_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi, float* pdf) {
+    const float ps = wo.z > 0.0f ? specular_lobe_probability(b, wo) : 0.0f;
+    return eval_and_pdf(b, wo, wi, ps, pdf);
 }
 
 float specular_lobe_probability(const MetalRoughBsdf& b, const vec3& wo) {
@@ -149,10 +176,12 @@ BsdfSample sample_bsdf(const MetalRoughBsdf& b, const vec3& wo, float u_lobe,
     }
     if (!(wi.z > 0.0f)) return s;
     wi = glm::normalize(wi);
-    s.pdf = pdf_bsdf(b, wo, wi);
+    float pdf = 0.0f;
+    const vec3 f = eval_and_pdf(b, wo, wi, ps, &pdf);
+    s.pdf = pdf;
     if (!(s.pdf > 0.0f) || !is_finite(s.pdf)) return s;
     s.wi = wi;
-    s.f = eval_bsdf(b, wo, wi);
+    s.f = f;
     s.weight = s.f * (wi.z / s.pdf);
     s.valid = is_finite(s.weight);
     return s;

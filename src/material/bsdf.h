@@ -54,6 +54,10 @@ vec3 eval_bsdf(const MetalRoughBsdf& bsdf, const vec3& wo, const vec3& wi);
 // p_spec(wo) * pdf_ggx_vndf(wo, wi) + (1 - p_spec(wo)) * cos(wi) / pi.
 float pdf_bsdf(const MetalRoughBsdf& bsdf, const vec3& wo, const vec3& wi);
 
+// eval_bsdf(wo, wi), and pdf_bsdf(wo, wi) in *pdf, the same values for less work than
+// the two calls (next-event estimation needs both for every light sample).
+vec3 eval_bsdf_pdf(const MetalRoughBsdf& bsdf, const vec3& wo, const vec3& wi, float* pdf);
+
 struct BsdfSample {
     vec3 wi{0.0f};      // sampled direction (local frame), unit, wi.z > 0 when valid
     vec3 f{0.0f};       // eval_bsdf(wo, wi), no cosine

@@ -203,7 +203,8 @@ FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
         if (ctx.next_event_estimation && ls.valid && ls.pdf > 0.0f &&
             glm::dot(ls.wi, ng) > 0.0f) {
             const vec3 wi_local = sp.frame.to_local(ls.wi);
-            const vec3 f = eval_bsdf(sp.bsdf, wo_local, wi_local);
+            float bsdf_pdf = 0.0f;
+            const vec3 f = eval_bsdf_pdf(sp.bsdf, wo_local, wi_local, &bsdf_pdf);
             if (f.x > 0.0f || f.y > 0.0f || f.z > 0.0f) {
                 Ray shadow;
                 shadow.origin = offset_origin(p, ng, ls.wi);
@@ -216,9 +217,8 @@ FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
                                         ctx.seed ^ (0x9e3779b9u + static_cast<uint32_t>(bounce)));
                 ++counters.shadow_rays;
                 if (!occluded(accel, shadow)) {
-                    const float w = ls.delta ? 1.0f
-                                             : power_heuristic(1.0f, ls.pdf, 1.0f,
-                                                               pdf_bsdf(sp.bsdf, wo_local, wi_local));
+                    const float w =
+                        ls.delta ? 1.0f : power_heuristic(1.0f, ls.pdf, 1.0f, bsdf_pdf);
                     radiance += beta * f * ls.li * std::fabs(wi_local.z) * (w / ls.pdf);
                 }
             }

@@ -208,6 +208,26 @@ TEST(Bsdf, SampleReturnsConsistentValues) {
     }
 }
 
+// The fused evaluation the integrator uses for light samples gives exactly the values of
+// eval_bsdf and pdf_bsdf, on and off the hemisphere.
+TEST(Bsdf, FusedEvalAndPdfEqualTheSeparateCalls) {
+    Pcg32 rng(11);
+    for (const Config& c : kConfigs) {
+        const MetalRoughBsdf b = make_metal_rough_bsdf(c.base_color, c.metallic, c.roughness);
+        for (int i = 0; i < 2000; ++i) {
+            const vec3 wo = sample_uniform_sphere(vec2(rng.next_float(), rng.next_float()));
+            const vec3 wi = sample_uniform_sphere(vec2(rng.next_float(), rng.next_float()));
+            float pdf = -1.0f;
+            const vec3 f = eval_bsdf_pdf(b, wo, wi, &pdf);
+            const vec3 f_ref = eval_bsdf(b, wo, wi);
+            ASSERT_EQ(f.x, f_ref.x);
+            ASSERT_EQ(f.y, f_ref.y);
+            ASSERT_EQ(f.z, f_ref.z);
+            ASSERT_EQ(pdf, pdf_bsdf(b, wo, wi));
+        }
+    }
+}
+
 // ---------------------------------------------------------------------------------------
 // Closed forms and an independent transcription of Appendix B
 
