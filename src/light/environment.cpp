@@ -162,6 +162,30 @@ vec3 Environment::eval(const vec3& dir) const {
                  static_cast<int>(uv.y * static_cast<float>(height_)));
 }
 
+vec3 Environment::eval(const vec3& dir, float* pdf_out) const {
+    if (kind_ == Kind::Uniform) {
+        *pdf_out = uniform_sphere_pdf();
+        return uniform_;
+    }
+    *pdf_out = 0.0f;
+    if (width_ == 0 || height_ == 0) return vec3(0.0f);
+    // eval() and pdf() share the direction's texel: pdf() clamps uv below 1 where eval()
+    // clamps the texel index, which selects the same texel.
+    const vec3 local = to_local(dir);
+    vec2 uv = direction_to_equirect(local);
+    uv.x -= std::floor(uv.x);
+    uv = glm::min(uv, vec2(kOneMinusEpsilon));
+    const int x = std::min(static_cast<int>(uv.x * static_cast<float>(width_)), width_ - 1);
+    const int y = std::min(static_cast<int>(uv.y * static_cast<float>(height_)), height_ - 1);
+    const vec4& record =
+        texels_[static_cast<size_t>(y) * static_cast<size_t>(width_) + static_cast<size_t>(x)];
+    // sin(theta) from x and z: exact near the poles, where 1 - y^2 cancels.
+    const float sin_theta = std::sqrt(local.x * local.x + local.z * local.z);
+    if (!is_black() && sin_theta > 0.0f)
+        *pdf_out = record.w / fine_mean_ / (2.0f * kPi * kPi * sin_theta);
+    return vec3(record);
+}
+
 EnvironmentSample Environment::sample(const vec2& u) const {
     EnvironmentSample s;
     if (kind_ == Kind::Uniform) {
@@ -224,20 +248,9 @@ EnvironmentSample Environment::sample(const vec2& u) const {
 }
 
 float Environment::pdf(const vec3& dir) const {
-    if (kind_ == Kind::Uniform) return uniform_sphere_pdf();
-    if (is_black()) return 0.0f;
-    const vec3 local = to_local(dir);
-    vec2 uv = direction_to_equirect(local);
-    uv.x -= std::floor(uv.x);
-    uv = glm::min(uv, vec2(kOneMinusEpsilon));
-    // sin(theta) from x and z: exact near the poles, where 1 - y^2 cancels.
-    const float sin_theta = std::sqrt(local.x * local.x + local.z * local.z);
-    if (!(sin_theta > 0.0f)) return 0.0f;
-    const int x = std::min(static_cast<int>(uv.x * static_cast<float>(width_)), width_ - 1);
-    const int y = std::min(static_cast<int>(uv.y * static_cast<float>(height_)), height_ - 1);
-    const float weight =
-        texels_[static_cast<size_t>(y) * static_cast<size_t>(width_) + static_cast<size_t>(x)].w;
-    return weight / fine_mean_ / (2.0f * kPi * kPi * sin_theta);
+    float p = 0.0f;
+    eval(dir, &p);
+    return p;
 }
 
 // ---------------------------------------------------------------------------------------

@@ -51,6 +51,8 @@ public:
     // Radiance arriving from world direction `dir` (unit). Texel lookup is nearest, so
     // that the radiance is exactly the piecewise-constant function the sampler follows.
     vec3 eval(const vec3& dir) const;
+    // eval(dir), and pdf(dir) in *pdf, for the price of one lookup (escaped rays need both).
+    vec3 eval(const vec3& dir, float* pdf) const;
     // Direction with density proportional to luminance x (texel solid angle).
     EnvironmentSample sample(const vec2& u) const;
     // Solid-angle density of sample() producing `dir`.

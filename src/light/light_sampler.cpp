@@ -113,6 +113,10 @@ float LightSampler::pdf_environment(const vec3& dir) const {
     return select_.pmf(0) * environment_->pdf(dir);
 }
 
+float LightSampler::environment_pmf() const {
+    return environment_ && !empty() ? select_.pmf(0) : 0.0f;
+}
+
 float LightSampler::pdf_triangle(uint32_t index, const vec3& p_ref,
                                  const vec3& p_light) const {
     if (index >= triangles_.size() || empty()) return 0.0f;

@@ -62,6 +62,9 @@ public:
     // sample() would have produced a ray escaping in direction dir / hitting triangle
     // `index` at p_light from p_ref. 0 when the light cannot be chosen.
     float pdf_environment(const vec3& dir) const;
+    // The probability of choosing the environment: pdf_environment(dir) is this times
+    // Environment::pdf(dir).
+    float environment_pmf() const;
     float pdf_triangle(uint32_t index, const vec3& p_ref, const vec3& p_light) const;
 
     // Emitted radiance of triangle `index` at barycentrics bary toward p_ref, the same

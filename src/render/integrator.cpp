@@ -133,12 +133,14 @@ FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
             // A camera ray's miss only matters when the caller records the background.
             if (ctx.environment && (!camera_ray || background)) {
                 const vec3 dir = glm::normalize(ray.direction);
-                const vec3 le = ctx.environment->eval(dir);
                 if (camera_ray) {
-                    if (background) *background = le;
+                    if (background) *background = ctx.environment->eval(dir);
                 } else {
+                    float env_pdf = 0.0f;
+                    const vec3 le = ctx.environment->eval(dir, &env_pdf);
+                    // lights.pdf_environment(dir), without a second lookup.
                     const float light_pdf =
-                        ctx.next_event_estimation ? lights.pdf_environment(dir) : 0.0f;
+                        ctx.next_event_estimation ? lights.environment_pmf() * env_pdf : 0.0f;
                     const float w = light_pdf > 0.0f
                                         ? power_heuristic(1.0f, prev_bsdf_pdf, 1.0f, light_pdf)
                                         : 1.0f;

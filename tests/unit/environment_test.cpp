@@ -100,6 +100,28 @@ TEST(Environment, SamplePdfMatchesPdfAndEval) {
     EXPECT_GT(checked, 19000);
 }
 
+// Escaped rays ask for radiance and density in one call; it must pick the same texel
+// as eval(dir) everywhere, the seam at u = 1 and the poles included.
+TEST(Environment, EvalWithPdfEqualsEvalAndPdf) {
+    const Environment env = make_test_map(64, 32, 0.7f);
+    Pcg32 rng(5);
+    std::vector<vec3> dirs = {vec3(0, 1, 0), vec3(0, -1, 0), vec3(0, 0, -1), vec3(0, 0, 1),
+                              glm::normalize(vec3(-1e-7f, 0.3f, 1.0f)),
+                              glm::normalize(vec3(1e-7f, -0.2f, 1.0f))};
+    for (int i = 0; i < 20000; ++i)
+        dirs.push_back(sample_uniform_sphere(vec2(rng.next_float(), rng.next_float())));
+    for (const vec3& d : dirs) {
+        float pdf = -1.0f;
+        const vec3 le = env.eval(d, &pdf);
+        ASSERT_EQ(le, env.eval(d)) << d.x << " " << d.y << " " << d.z;
+        ASSERT_EQ(pdf, env.pdf(d));
+    }
+    const Environment uniform = Environment::make_uniform(vec3(0.5f));
+    float pdf = 0.0f;
+    EXPECT_EQ(uniform.eval(vec3(0, 1, 0), &pdf), vec3(0.5f));
+    EXPECT_EQ(pdf, uniform_sphere_pdf());
+}
+
 // A 1k map is sampled in two levels (blocks of 4 x 4 texels, then the texel inside the
 // block); the density must still be the full-resolution one. A one-texel "sun" holding
 // most of the luminance is hit with exactly its texel probability, and every sample's
