@@ -82,13 +82,30 @@ void decode_images(Scene& scene, const ImageDecodeOptions& options,
     std::vector<EncodedHeader> headers(count);
     std::vector<std::string> problems(count);
     std::vector<char> to_decode(count, 0);
+    // Images the renderer samples (ImageDecodeOptions::only_rendered_images).
+    std::vector<char> rendered(count, options.only_rendered_images ? 0 : 1);
+    if (options.only_rendered_images) {
+        auto mark = [&](const TextureRef& ref) {
+            if (ref.texture < 0 || ref.texture >= static_cast<int32_t>(scene.textures.size()))
+                return;
+            const int32_t image = scene.textures[static_cast<size_t>(ref.texture)].image;
+            if (image >= 0 && static_cast<size_t>(image) < count)
+                rendered[static_cast<size_t>(image)] = 1;
+        };
+        for (const Material& m : scene.materials) {
+            mark(m.base_color_texture);
+            mark(m.metallic_roughness_texture);
+            mark(m.normal_texture);
+            mark(m.emissive_texture);
+        }
+    }
 
     // Phase 1, in image order: formats and declared sizes against the per-image limit
     // and the scene budget, before any pixel memory exists.
     uint64_t budget_used = 0;
     for (size_t i = 0; i < count; ++i) {
         const Image& image = scene.images[i];
-        if (image.encoded.empty()) continue;
+        if (image.encoded.empty() || !rendered[i]) continue;
         headers[i] = read_encoded_header(image.encoded.data(), image.encoded.size());
         const EncodedHeader& h = headers[i];
         if (h.format == EncodedFormat::Unknown || h.format == EncodedFormat::Ktx2) {

@@ -442,6 +442,49 @@ TEST(DecodeImages, OversizeDeclaredDimensionsRejectedFromTheHeader) {
     EXPECT_TRUE(scene.images[0].decode_failed);
 }
 
+// Renders decode only what they sample: an occlusion-only image and an image no
+// material uses stay undecoded, with no warning; an image shared by the occlusion and
+// metallic-roughness slots (a packed ORM map) is decoded. Without the option, all are.
+TEST(DecodeImages, OnlyRenderedImagesSkipsOcclusionAndUnusedImages) {
+    const std::vector<uint8_t> png = make_png(2, 2, 2, 8, std::vector<int>(12, 50));
+    auto make_scene = [&] {
+        Scene scene = scene_with({png, png, png, png, png});
+        for (int i = 0; i < 5; ++i) {
+            Texture t;
+            t.image = i;
+            scene.textures.push_back(t);
+        }
+        Material m;
+        m.base_color_texture.texture = 0;
+        m.occlusion_texture.texture = 1;     // occlusion only
+        m.normal_texture.texture = 3;
+        Material orm;
+        orm.occlusion_texture.texture = 2;   // shared with metallic-roughness
+        orm.metallic_roughness_texture.texture = 2;
+        orm.emissive_texture.texture = 4;
+        scene.materials = {m, orm};
+        scene.textures[4].image = 4;
+        scene.images.push_back(scene.images[0]);  // images[5]: no texture uses it
+        scene.images[5].encoded = png;
+        return scene;
+    };
+    Scene scene = make_scene();
+    ImageDecodeOptions options;
+    options.only_rendered_images = true;
+    Diagnostics diagnostics;
+    decode_images(scene, options, diagnostics);
+    EXPECT_TRUE(diagnostics.empty());
+    const bool expected[] = {true, false, true, true, true, false};
+    for (size_t i = 0; i < 6; ++i) {
+        EXPECT_EQ(scene.images[i].decoded(), expected[i]) << i;
+        EXPECT_FALSE(scene.images[i].decode_failed) << i;
+        EXPECT_TRUE(scene.images[i].encoded.empty()) << i;
+    }
+    Scene all = make_scene();
+    decode_images(all, ImageDecodeOptions{}, diagnostics);
+    for (size_t i = 0; i < 6; ++i) EXPECT_TRUE(all.images[i].decoded()) << i;
+}
+
 TEST(DecodeImages, TotalBudgetCountsInImageOrder) {
     const std::vector<uint8_t> small = make_png(4, 4, 0, 8, std::vector<int>(16, 9));
     Scene scene = scene_with({small, small, small});

@@ -47,6 +47,7 @@ Result<LoadedAsset> load_posed_asset(const std::string& file, const PoseArgs& ar
     ImageDecodeOptions decode;
     decode.max_texture_pixels = options.limits.max_texture_pixels;
     decode.max_total_texture_pixels = options.limits.max_total_texture_pixels;
+    decode.only_rendered_images = true;  // occlusion maps and unused images stay encoded
     t0 = Clock::now();
     if (load_images) decode_images(asset.scene, decode, diagnostics);
     asset.timings.decode_s = seconds_since(t0);
