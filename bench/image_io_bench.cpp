@@ -49,6 +49,28 @@ void BM_DecodeDamagedHelmetTextures(benchmark::State& state) {
 }
 BENCHMARK(BM_DecodeDamagedHelmetTextures)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// One of DamagedHelmet's five 2048^2 JPEGs at a time (image 1, metallic-roughness, is
+// progressive): the per-image costs that bound how well the parallel decode can balance.
+void BM_DecodeDamagedHelmetImage(benchmark::State& state) {
+    const Scene* source = helmet();
+    const auto index = static_cast<size_t>(state.range(0));
+    if (!source || index >= source->images.size()) {
+        state.SkipWithError("DamagedHelmet not available");
+        return;
+    }
+    for (auto _ : state) {
+        state.PauseTiming();
+        Scene scene;
+        scene.images = {source->images[index]};
+        state.ResumeTiming();
+        Diagnostics diagnostics;
+        decode_images(scene, ImageDecodeOptions{}, diagnostics);
+        benchmark::DoNotOptimize(scene.images.data());
+    }
+    state.counters["KiB_encoded"] = double(source->images[index].encoded.size()) / 1024.0;
+}
+BENCHMARK(BM_DecodeDamagedHelmetImage)->DenseRange(0, 4)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 FloatImage test_beauty(int w, int h, float phase) {
     FloatImage image(w, h, {"R", "G", "B", "A"});
     for (int y = 0; y < h; ++y)
