@@ -10,6 +10,7 @@
 #include "glint/gltf_import.h"
 #include "glint/image_diff.h"
 #include "glint/image_io.h"
+#include "glint/process_memory.h"
 
 namespace glint {
 namespace {
@@ -136,4 +137,11 @@ BENCHMARK(BM_WritePng512)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace glint
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+    glint::configure_process_memory();  // as glint itself does
+    benchmark::Initialize(&argc, argv);
+    if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+    benchmark::RunSpecifiedBenchmarks();
+    benchmark::Shutdown();
+    return 0;
+}

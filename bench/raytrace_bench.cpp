@@ -24,6 +24,7 @@
 #include "camera/camera.h"
 #include "glint/gltf_import.h"
 #include "glint/pose.h"
+#include "glint/process_memory.h"
 
 namespace glint {
 namespace {
@@ -318,6 +319,7 @@ void register_all() {
 }  // namespace glint
 
 int main(int argc, char** argv) {
+    glint::configure_process_memory();  // as glint itself does
     glint::register_all();
     benchmark::Initialize(&argc, argv);
     if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;

@@ -10,6 +10,7 @@
 #include "glint/gltf_import.h"
 #include "glint/image_io.h"
 #include "glint/pose.h"
+#include "glint/process_memory.h"
 #include "glint/render.h"
 
 namespace glint {
@@ -79,6 +80,7 @@ void render(benchmark::State& state, uint32_t spp, int size) {
 }  // namespace glint
 
 int main(int argc, char** argv) {
+    glint::configure_process_memory();  // as glint itself does
     benchmark::RegisterBenchmark("render/helmet_512_64spp",
                                  [](benchmark::State& s) { glint::render(s, 64, 512); })
         ->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);

@@ -21,6 +21,7 @@
 #include "glint/gltf_import.h"
 #include "glint/image_io.h"
 #include "glint/pose.h"
+#include "glint/process_memory.h"
 #include "glint/render.h"
 
 namespace glint {
@@ -461,6 +462,7 @@ void print_sample_scaling(const Asset& a, int reps) {
 }  // namespace glint
 
 int main(int argc, char** argv) {
+    glint::configure_process_memory();  // as glint itself does: "cold" is what it pays
     int reps = 3;
     uint64_t max_triangles = 1ull << 20;
     for (int i = 1; i < argc; ++i) {
