@@ -1482,8 +1482,16 @@ void Importer::read_animations() {
             std::string path_name = string(*target, "path");
             int32_t node = ref(*target, "node", scene_.nodes.size(), cw + ".target", "node",
                                "channel ignored");
+            // Nodes the channel drives: `node`, and for a mesh weights pointer every node
+            // that instantiates the mesh.
+            std::vector<int32_t> also;
             // KHR_animation_pointer: node TRS and weights pointers map onto core paths.
+            // "/meshes/N/weights" animates mesh.weights, which every node instantiating
+            // mesh N uses unless it sets node.weights (glTF 2.0, 5.25 "node.weights":
+            // they take the place of the mesh's), so it becomes a weights channel of each
+            // such node.
             if (path_name == "pointer") {
+                const std::string pw = cw + ".target.extensions.KHR_animation_pointer.pointer";
                 const json* ptr = extension(*target, "KHR_animation_pointer");
                 const std::string pointer = ptr ? string(*ptr, "pointer") : "";
                 unsigned long nn = 0;
@@ -1492,9 +1500,25 @@ void Importer::read_animations() {
                     nn < scene_.nodes.size()) {
                     node = static_cast<int32_t>(nn);
                     path_name = prop;
+                } else if (std::sscanf(pointer.c_str(), "/meshes/%lu/%31s", &nn, prop) == 2 &&
+                           std::strcmp(prop, "weights") == 0 && nn < scene_.meshes.size()) {
+                    path_name = "weights";
+                    node = kInvalidIndex;
+                    for (size_t n = 0; n < scene_.nodes.size(); ++n) {
+                        const Node& nd = scene_.nodes[n];
+                        if (nd.mesh != static_cast<int32_t>(nn) || !nd.weights.empty()) continue;
+                        if (node < 0) node = static_cast<int32_t>(n);
+                        else also.push_back(static_cast<int32_t>(n));
+                    }
+                    if (node < 0) {
+                        warn(pw, fmt::format("no node uses mesh {} without weights of its own", nn),
+                             "channel ignored");
+                        continue;
+                    }
                 } else {
-                    warn(cw + ".target.extensions.KHR_animation_pointer.pointer",
-                         "'" + pointer + "' is not a node translation/rotation/scale/weights pointer",
+                    warn(pw,
+                         "'" + pointer + "' is not a node translation/rotation/scale/weights "
+                         "or mesh weights pointer",
                          "channel ignored");
                     continue;
                 }
@@ -1604,6 +1628,7 @@ void Importer::read_animations() {
             tmin = std::min(tmin, as.times.front());
             tmax = std::max(tmax, as.times.back());
             out.channels.push_back(AnimationChannel{found->second, node, path});
+            for (const int32_t n : also) out.channels.push_back(AnimationChannel{found->second, n, path});
         }
         out.start_s = out.channels.empty() ? 0.0f : tmin;
         out.duration_s = out.channels.empty() ? 0.0f : tmax;

@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "glint/gltf_import.h"
+#include "glint/pose.h"
 #include "gltf/accessor.h"
 #include "gltf_fixture.h"
 
@@ -1455,6 +1456,62 @@ TEST(ImportReferences, AnimationKeysMustIncreaseAndMatchTheOutput) {
         EXPECT_WARNING(r.diag, "anim_count.gltf: animations[0].samplers[0]: output has 6 values, "
                                "expected 9 (3 keys x 3); channel 0 ignored");
     }
+}
+
+// KHR_animation_pointer: a node TRS pointer is that node's core channel, and a mesh
+// weights pointer drives every node that instantiates the mesh without weights of its
+// own (node.weights replace the mesh's, glTF 2.0 5.25). Posing then applies it.
+TEST(ImportReferences, AnimationPointersToNodesAndMeshWeights) {
+    const fs::path dir = test_dir();
+    GltfFixture f;
+    const int pos = add_triangle_positions(f);
+    const int delta = f.add_accessor(f.add_view_of(std::vector<float>{0, 0, 1, 0, 0, 1, 0, 0, 1}),
+                                     kGlFloat, 3, "VEC3");
+    f.doc["meshes"] = json::array({{{"primitives", json::array({{{"attributes", {{"POSITION", pos}}},
+                                                                  {"targets", json::array({{{"POSITION", delta}}})}}})},
+                                    {"weights", {0.0}}}});
+    f.doc["nodes"] = json::array({{{"mesh", 0}},
+                                  {{"mesh", 0}, {"weights", {0.25}}},
+                                  {{"mesh", 0}, {"translation", {5, 0, 0}}}});
+    f.doc["scenes"] = json::array({{{"nodes", {0, 1, 2}}}});
+    f.doc["scene"] = 0;
+    const int in = f.add_accessor(f.add_view_of(std::vector<float>{0, 1}), kGlFloat, 2, "SCALAR");
+    const int w = f.add_accessor(f.add_view_of(std::vector<float>{0, 0.75f}), kGlFloat, 2, "SCALAR");
+    const int t = f.add_accessor(f.add_view_of(std::vector<float>{0, 0, 0, 2, 0, 0}), kGlFloat, 2, "VEC3");
+    auto pointer_target = [](const std::string& p) {
+        return json{{"path", "pointer"}, {"extensions", {{"KHR_animation_pointer", {{"pointer", p}}}}}};
+    };
+    f.push("animations",
+           {{"samplers", {{{"input", in}, {"output", w}}, {{"input", in}, {"output", t}}}},
+            {"channels", {{{"sampler", 0}, {"target", pointer_target("/meshes/0/weights")}},
+                          {{"sampler", 1}, {"target", pointer_target("/nodes/0/translation")}},
+                          {{"sampler", 0}, {"target", pointer_target("/meshes/7/weights")}},
+                          {{"sampler", 0}, {"target", pointer_target("/materials/0/alphaCutoff")}}}}});
+    f.doc["extensionsUsed"] = {"KHR_animation_pointer"};
+    Imported r = import(f.write_gltf(dir, "pointer"));
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    const Animation& a = r.scene->animations.at(0);
+    ASSERT_EQ(a.channels.size(), 3u) << all_warnings(r.diag);
+    EXPECT_EQ(a.channels[0].node, 0);  // mesh weights: nodes 0 and 2, not node 1
+    EXPECT_EQ(a.channels[0].path, AnimationPath::Weights);
+    EXPECT_EQ(a.channels[1].node, 2);
+    EXPECT_EQ(a.channels[1].path, AnimationPath::Weights);
+    EXPECT_EQ(a.channels[2].node, 0);
+    EXPECT_EQ(a.channels[2].path, AnimationPath::Translation);
+    EXPECT_WARNING(r.diag, "pointer.gltf: animations[0].channels[2].target.extensions."
+                           "KHR_animation_pointer.pointer: '/meshes/7/weights' is not a node");
+    EXPECT_WARNING(r.diag, "animations[0].channels[3].target.extensions.KHR_animation_pointer."
+                           "pointer: '/materials/0/alphaCutoff' is not a node", "channel ignored");
+
+    PoseOptions options;
+    options.time_s = 1.0f;
+    Diagnostics pd;
+    const Pose pose = evaluate_pose(*r.scene, options, pd);
+    ASSERT_EQ(pose.morph_weights.size(), 3u);
+    EXPECT_EQ(pose.morph_weights[0], std::vector<float>{0.75f});
+    EXPECT_EQ(pose.morph_weights[1], std::vector<float>{0.25f});  // its own weights
+    EXPECT_EQ(pose.morph_weights[2], std::vector<float>{0.75f});
+    EXPECT_EQ(pose.world_from_node[0][3].x, 2.0f);
 }
 
 TEST(ImportReferences, NormalizedShortRotationOutputIsDequantized) {
