@@ -1458,7 +1458,16 @@ void Importer::read_scenes() {
 
 void Importer::read_animations() {
     const json& animations = array_of(root_, "animations");
+    // For KHR_animation_pointer's "/meshes/N/weights": the nodes instantiating each mesh
+    // without weights of their own, found once (a pointer channel expands into one
+    // channel per such node). glTF 2.0, 3.11: a target is animated at most once per
+    // animation, so each mesh expands at most once per animation, and all expansions
+    // together are capped, so that a small hostile file cannot make millions of channels.
+    std::vector<std::vector<int32_t>> mesh_nodes;
+    size_t expanded = 0;
+    constexpr size_t kMaxExpandedChannels = size_t(1) << 20;
     for (size_t i = 0; i < animations.size(); ++i) {
+        std::set<size_t> pointed_meshes;  // meshes whose weights this animation drives
         const std::string where = index_path("animations", i);
         const json& a = animations[i];
         Animation out;
@@ -1503,18 +1512,36 @@ void Importer::read_animations() {
                 } else if (std::sscanf(pointer.c_str(), "/meshes/%lu/%31s", &nn, prop) == 2 &&
                            std::strcmp(prop, "weights") == 0 && nn < scene_.meshes.size()) {
                     path_name = "weights";
-                    node = kInvalidIndex;
-                    for (size_t n = 0; n < scene_.nodes.size(); ++n) {
-                        const Node& nd = scene_.nodes[n];
-                        if (nd.mesh != static_cast<int32_t>(nn) || !nd.weights.empty()) continue;
-                        if (node < 0) node = static_cast<int32_t>(n);
-                        else also.push_back(static_cast<int32_t>(n));
+                    if (mesh_nodes.empty()) {
+                        mesh_nodes.resize(scene_.meshes.size());
+                        for (size_t n = 0; n < scene_.nodes.size(); ++n) {
+                            const Node& nd = scene_.nodes[n];
+                            if (nd.mesh >= 0 && nd.weights.empty())
+                                mesh_nodes[static_cast<size_t>(nd.mesh)].push_back(
+                                    static_cast<int32_t>(n));
+                        }
                     }
-                    if (node < 0) {
+                    const std::vector<int32_t>& users = mesh_nodes[nn];
+                    if (users.empty()) {
                         warn(pw, fmt::format("no node uses mesh {} without weights of its own", nn),
                              "channel ignored");
                         continue;
                     }
+                    if (!pointed_meshes.insert(nn).second) {
+                        warn(pw, fmt::format("mesh {}'s weights are animated twice", nn),
+                             "channel ignored (glTF 2.0, 3.11)");
+                        continue;
+                    }
+                    if (users.size() > kMaxExpandedChannels - expanded) {
+                        warn(pw, fmt::format("would add {} channels, over the limit of {} "
+                                             "for mesh weights pointers", users.size(),
+                                             kMaxExpandedChannels),
+                             "channel ignored");
+                        continue;
+                    }
+                    expanded += users.size();
+                    node = users.front();
+                    also.assign(users.begin() + 1, users.end());
                 } else {
                     warn(pw,
                          "'" + pointer + "' is not a node translation/rotation/scale/weights "

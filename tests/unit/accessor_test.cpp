@@ -1486,7 +1486,8 @@ TEST(ImportReferences, AnimationPointersToNodesAndMeshWeights) {
             {"channels", {{{"sampler", 0}, {"target", pointer_target("/meshes/0/weights")}},
                           {{"sampler", 1}, {"target", pointer_target("/nodes/0/translation")}},
                           {{"sampler", 0}, {"target", pointer_target("/meshes/7/weights")}},
-                          {{"sampler", 0}, {"target", pointer_target("/materials/0/alphaCutoff")}}}}});
+                          {{"sampler", 0}, {"target", pointer_target("/materials/0/alphaCutoff")}},
+                          {{"sampler", 0}, {"target", pointer_target("/meshes/0/weights")}}}}});
     f.doc["extensionsUsed"] = {"KHR_animation_pointer"};
     Imported r = import(f.write_gltf(dir, "pointer"));
     ASSERT_TRUE(r.scene) << r.scene.error().message;
@@ -1502,6 +1503,8 @@ TEST(ImportReferences, AnimationPointersToNodesAndMeshWeights) {
                            "KHR_animation_pointer.pointer: '/meshes/7/weights' is not a node");
     EXPECT_WARNING(r.diag, "animations[0].channels[3].target.extensions.KHR_animation_pointer."
                            "pointer: '/materials/0/alphaCutoff' is not a node", "channel ignored");
+    EXPECT_WARNING(r.diag, "animations[0].channels[4].target.extensions.KHR_animation_pointer."
+                           "pointer: mesh 0's weights are animated twice", "channel ignored");
 
     PoseOptions options;
     options.time_s = 1.0f;

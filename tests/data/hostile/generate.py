@@ -487,6 +487,27 @@ simple("anim_rotation_zero_quaternion",
 simple("anim_bad_path", lambda a: anim_base(a, path="color"), "render",
        "'color' is not an animatable path")
 
+
+
+def pointer_amplification(a):
+    """KHR_animation_pointer "/meshes/0/weights" drives every node using mesh 0: 3000
+    such nodes and 400 animations would expand into 1.2 million channels."""
+    a.prim()["targets"] = [{"POSITION": a.floats([0.0, 0.0, 1.0] * 3, "VEC3")}]
+    a.doc["nodes"] = [{"mesh": 0} for _ in range(3000)]
+    a.doc["scenes"] = [{"nodes": list(range(3000))}]
+    t = a.floats([0.0, 1.0], "SCALAR", min=[0.0], max=[1.0])
+    w = a.floats([0.0, 1.0], "SCALAR")
+    target = {"path": "pointer",
+              "extensions": {"KHR_animation_pointer": {"pointer": "/meshes/0/weights"}}}
+    a.doc["animations"] = [{"samplers": [{"input": t, "output": w}],
+                            "channels": [{"sampler": 0, "target": target}]}
+                           for _ in range(400)]
+    a.doc["extensionsUsed"] = ["KHR_animation_pointer"]
+
+
+simple("anim_pointer_mesh_weights_amplification", pointer_amplification, "render",
+       "over the limit of 1048576 for mesh weights pointers", only=["inspect", "pose", "render"])
+
 # --- NaN / Inf and degenerate transforms -------------------------------------------------
 
 files, file = with_doc(lambda a: None, setup_asset=None)
