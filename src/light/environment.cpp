@@ -155,7 +155,7 @@ vec3 Environment::texel(int x, int y) const {
 
 vec3 Environment::eval(const vec3& dir) const {
     if (kind_ == Kind::Uniform) return uniform_;
-    if (width_ == 0 || height_ == 0) return vec3(0.0f);
+    if (width_ == 0 || height_ == 0 || !is_finite(dir)) return vec3(0.0f);
     vec2 uv = direction_to_equirect(to_local(dir));
     uv.x -= std::floor(uv.x);  // atan2 gives [-pi, pi]; u = 1 wraps to column 0
     return texel(static_cast<int>(uv.x * static_cast<float>(width_)),
@@ -168,15 +168,17 @@ vec3 Environment::eval(const vec3& dir, float* pdf_out) const {
         return uniform_;
     }
     *pdf_out = 0.0f;
-    if (width_ == 0 || height_ == 0) return vec3(0.0f);
+    // A non-finite direction (from a degenerate path) sees nothing and has no density.
+    if (width_ == 0 || height_ == 0 || !is_finite(dir)) return vec3(0.0f);
     // eval() and pdf() share the direction's texel: pdf() clamps uv below 1 where eval()
     // clamps the texel index, which selects the same texel.
     const vec3 local = to_local(dir);
     vec2 uv = direction_to_equirect(local);
     uv.x -= std::floor(uv.x);
     uv = glm::min(uv, vec2(kOneMinusEpsilon));
-    const int x = std::min(static_cast<int>(uv.x * static_cast<float>(width_)), width_ - 1);
-    const int y = std::min(static_cast<int>(uv.y * static_cast<float>(height_)), height_ - 1);
+    // Clamped on both sides, as texel() does.
+    const int x = std::clamp(static_cast<int>(uv.x * static_cast<float>(width_)), 0, width_ - 1);
+    const int y = std::clamp(static_cast<int>(uv.y * static_cast<float>(height_)), 0, height_ - 1);
     const vec4& record =
         texels_[static_cast<size_t>(y) * static_cast<size_t>(width_) + static_cast<size_t>(x)];
     // sin(theta) from x and z: exact near the poles, where 1 - y^2 cancels.
@@ -209,6 +211,7 @@ EnvironmentSample Environment::sample(const vec2& u) const {
     // tables of a 1k map are 2 MB and 8 MB, read at random). Fetching the cell's texel
     // rows now lets the two misses overlap instead of following one another; for blocks
     // of up to 4 x 4 texels that is two lines per row (the span may straddle a line).
+#if defined(__GNUC__)
     if (f <= 4)
         for (int r = 0; r < f; ++r) {
             const vec4* row = texels_.data() +
@@ -217,6 +220,7 @@ EnvironmentSample Environment::sample(const vec2& u) const {
             __builtin_prefetch(row);
             __builtin_prefetch(row + (f - 1));
         }
+#endif
     // Level 2: the texel inside the cell by its CDF (fy picks it and is rescaled to a
     // fresh uniform number inside the texel; fx is kept as the texel's u offset).
     const auto n = static_cast<size_t>(f) * static_cast<size_t>(f);

@@ -3,7 +3,9 @@
 // normalisation, unbiased integral of the map), uniform and studio environments.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "core/color.h"
@@ -101,20 +103,59 @@ TEST(Environment, SamplePdfMatchesPdfAndEval) {
 }
 
 // Escaped rays ask for radiance and density in one call; it must pick the same texel
-// as eval(dir) everywhere, the seam at u = 1 and the poles included.
-TEST(Environment, EvalWithPdfEqualsEvalAndPdf) {
-    const Environment env = make_test_map(64, 32, 0.7f);
+// as eval(dir) everywhere (the seam at u = 1 and the poles included), and its density
+// must be the piecewise-constant one: texel weight / mean weight / (2 pi^2 sin theta),
+// the weight being luminance x sin(theta at the row centre). Non-finite directions see
+// nothing, with density 0.
+TEST(Environment, EvalWithPdfEqualsEvalAndTheTexelDensity) {
+    const int w = 64, h = 32;
+    const Environment env = make_test_map(w, h, 0.0f);  // unrotated: u = 1 is the seam
+    const Environment rotated = make_test_map(w, h, 0.7f);
+    // The map's weights, recomputed from eval() at texel centres.
+    std::vector<double> weight(static_cast<size_t>(w * h));
+    double mean = 0.0;
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const vec2 uv((static_cast<float>(x) + 0.5f) / w, (static_cast<float>(y) + 0.5f) / h);
+            const double wt = luminance(env.eval(equirect_to_direction(uv))) *
+                              std::sin(kPi * (static_cast<float>(y) + 0.5f) / h);
+            weight[static_cast<size_t>(y * w + x)] = wt;
+            mean += wt / (w * h);
+        }
     Pcg32 rng(5);
     std::vector<vec3> dirs = {vec3(0, 1, 0), vec3(0, -1, 0), vec3(0, 0, -1), vec3(0, 0, 1),
-                              glm::normalize(vec3(-1e-7f, 0.3f, 1.0f)),
-                              glm::normalize(vec3(1e-7f, -0.2f, 1.0f))};
+                              glm::normalize(vec3(-1e-7f, 0.3f, 1.0f)),  // u just above 0
+                              glm::normalize(vec3(1e-7f, -0.2f, 1.0f))};  // u just below 1
     for (int i = 0; i < 20000; ++i)
         dirs.push_back(sample_uniform_sphere(vec2(rng.next_float(), rng.next_float())));
     for (const vec3& d : dirs) {
+        for (const Environment* e : {&env, &rotated}) {
+            float pdf = -1.0f;
+            const vec3 le = e->eval(d, &pdf);
+            ASSERT_EQ(le, e->eval(d)) << d.x << " " << d.y << " " << d.z;
+            ASSERT_EQ(pdf, e->pdf(d));
+        }
         float pdf = -1.0f;
-        const vec3 le = env.eval(d, &pdf);
-        ASSERT_EQ(le, env.eval(d)) << d.x << " " << d.y << " " << d.z;
-        ASSERT_EQ(pdf, env.pdf(d));
+        env.eval(d, &pdf);
+        const vec2 uv = direction_to_equirect(d);
+        const float sin_theta = std::sqrt(d.x * d.x + d.z * d.z);
+        const int x = std::clamp(static_cast<int>((uv.x - std::floor(uv.x)) * w), 0, w - 1);
+        const int y = std::clamp(static_cast<int>(uv.y * h), 0, h - 1);
+        const double expected = sin_theta > 0.0f
+            ? weight[static_cast<size_t>(y * w + x)] / mean / (2.0 * kPi * kPi * sin_theta)
+            : 0.0;
+        // Away from texel borders, where float rounding may pick the neighbour.
+        const float fx = (uv.x - std::floor(uv.x)) * w, fy = uv.y * h;
+        if (std::abs(fx - std::round(fx)) < 1e-3f || std::abs(fy - std::round(fy)) < 1e-3f)
+            continue;
+        ASSERT_NEAR(pdf, expected, 1e-3 * expected + 1e-9) << d.x << " " << d.y << " " << d.z;
+    }
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    for (const vec3& bad : {vec3(nan, 0, 1), vec3(0, nan, 0), vec3(INFINITY, 0, 0)}) {
+        float pdf = -1.0f;
+        EXPECT_EQ(env.eval(bad, &pdf), vec3(0.0f));
+        EXPECT_EQ(pdf, 0.0f);
+        EXPECT_EQ(env.eval(bad), vec3(0.0f));
     }
     const Environment uniform = Environment::make_uniform(vec3(0.5f));
     float pdf = 0.0f;
