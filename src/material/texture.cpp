@@ -146,7 +146,11 @@ vec4 bilinear(const uint8_t* pixels, int w, int xa, int xb, int ya, int yb, floa
 vec4 bilinear(const uint8_t* pixels, int w, int xa, int xb, int ya, int yb, float tx,
               float ty, bool srgb) {
     const float* table = srgb ? kTables.srgb.data() : kTables.unorm.data();
-    return bilinear(pixels, w, xa, xb, ya, yb, tx, ty, color_space == ColorSpace::Srgb);
+    const vec4 top =
+        glm::mix(fetch(pixels, w, xa, ya, table), fetch(pixels, w, xb, ya, table), tx);
+    const vec4 bottom =
+        glm::mix(fetch(pixels, w, xa, yb, table), fetch(pixels, w, xb, yb, table), tx);
+    return glm::mix(top, bottom, ty);
 }
 #endif
 

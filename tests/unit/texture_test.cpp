@@ -103,6 +103,40 @@ TEST(SampleImage, WrapModesAtTheBorder) {
     EXPECT_TRUE(is_finite(nan));
 }
 
+// The bilinear blend (SSE2 on x86-64) must give exactly the scalar formula: texels
+// decoded by table (sRGB) or as i / 255 (linear), then glm::mix along x, then y.
+TEST(SampleImage, BilinearIsBitExactToTheScalarFormula) {
+    Image img;
+    img.width = 7;
+    img.height = 5;
+    img.pixels.resize(7 * 5 * 4);
+    for (size_t i = 0; i < img.pixels.size(); ++i)
+        img.pixels[i] = static_cast<uint8_t>((i * 37u + 11u) % 256u);
+    const auto& srgb = srgb_decode_table();
+    auto texel = [&](int x, int y, bool s) {
+        const uint8_t* p = &img.pixels[static_cast<size_t>((y * 7 + x) * 4)];
+        auto lin = [](uint8_t v) { return static_cast<float>(v) * (1.0f / 255.0f); };
+        return s ? vec4(srgb[p[0]], srgb[p[1]], srgb[p[2]], lin(p[3]))
+                 : vec4(lin(p[0]), lin(p[1]), lin(p[2]), lin(p[3]));
+    };
+    for (int i = 0; i < 400; ++i) {
+        // Inside the image, away from the wrap, so the four texels are plain neighbours.
+        const vec2 uv(0.1f + 0.8f * static_cast<float>((i * 7919) % 1000) / 1000.0f,
+                      0.15f + 0.7f * static_cast<float>((i * 104729) % 1000) / 1000.0f);
+        const float fx = uv.x * 7.0f - 0.5f, fy = uv.y * 5.0f - 0.5f;
+        const int x0 = static_cast<int>(std::floor(fx)), y0 = static_cast<int>(std::floor(fy));
+        const float tx = fx - std::floor(fx), ty = fy - std::floor(fy);
+        for (const bool s : {false, true}) {
+            const vec4 top = glm::mix(texel(x0, y0, s), texel(x0 + 1, y0, s), tx);
+            const vec4 bottom = glm::mix(texel(x0, y0 + 1, s), texel(x0 + 1, y0 + 1, s), tx);
+            const vec4 expected = glm::mix(top, bottom, ty);
+            const vec4 got = sample_image(img, WrapMode::Repeat, WrapMode::Repeat, false, uv,
+                                          s ? ColorSpace::Srgb : ColorSpace::Linear);
+            for (int c = 0; c < 4; ++c) ASSERT_EQ(got[c], expected[c]) << i << " " << c;
+        }
+    }
+}
+
 TEST(SampleImage, SrgbDecodesRgbButNotAlpha) {
     Image img;
     img.width = 1;
