@@ -138,8 +138,7 @@ vec3 eval_bsdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi) {
 }
 
 vec3 eval_bsdf_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi, float* pdf) {
-    const float ps = wo.z > 0.0f ? specular_lobe_probability(b, wo) : 0.0f;
-    return eval_and_pdf(b, wo, wi, ps, pdf);
+    return eval_and_pdf(b, wo, wi, specular_lobe_probability(b, wo), pdf);
 }
 
 float specular_lobe_probability(const MetalRoughBsdf& b, const vec3& wo) {
