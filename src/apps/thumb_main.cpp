@@ -658,14 +658,18 @@ int thumb_main(int argc, char** argv) {
         // Wake at the earliest --timeout deadline, and at least every 100 ms for the ETA.
         // Waking only every 100 ms would let a worker that overruns a short --timeout by
         // less than that finish and count as rendered.
-        int wait_ms = 100;
+        // Killed workers are only waited for (their pipe closes when they exit), and the
+        // wait is clamped in double before the conversion, so that a huge --timeout
+        // cannot overflow it.
+        double wait_ms = 100.0;
         if (cfg.timeout_s > 0)
             for (const Running& r : running) {
+                if (r.timed_out) continue;
                 const double left =
                     cfg.timeout_s - std::chrono::duration<double>(Clock::now() - r.start).count();
-                wait_ms = std::min(wait_ms, std::max(0, static_cast<int>(std::ceil(left * 1e3))));
+                wait_ms = std::min(wait_ms, std::max(0.0, std::ceil(left * 1e3)));
             }
-        poll(pfds.data(), static_cast<nfds_t>(pfds.size()), wait_ms);
+        poll(pfds.data(), static_cast<nfds_t>(pfds.size()), static_cast<int>(wait_ms));
         for (size_t i = 0; i < running.size();) {
             Running& r = running[i];
             bool eof = false;
