@@ -29,8 +29,9 @@ struct ImageDecodeOptions {
     // Decode only the images the renderer samples: those of a material's base colour,
     // metallic-roughness, normal or emissive texture. The others (occlusion maps, which
     // a path tracer does not use, images no material uses, textures of extensions glint
-    // does not implement) are released undecoded, without a warning, and cost neither
-    // decode time nor memory. Off: every image is decoded (inspect reports them all).
+    // does not implement) keep their encoded bytes (so `glint diff` still compares them),
+    // get no pixels and no warning, and cost no decode time. Off: every image is decoded
+    // (inspect reports them all).
     bool only_rendered_images = false;
 };
 
@@ -46,9 +47,9 @@ inline ImageDecodeOptions make_decode_options(const ImportLimits& limits) {
 // signature bytes, the declared mime type only naming the format in messages) into
 // Image::pixels: 8-bit RGBA, straight (unassociated) alpha, row 0 at the top. Gray,
 // gray+alpha and RGB are expanded (alpha 255 when absent); 16-bit channels are scaled to
-// 8 bits. Fills width, height, source_channels and always releases `encoded`.
+// 8 bits. Fills width, height, source_channels and releases `encoded`.
 // Images with no bytes are left untouched; with `options.only_rendered_images` so are
-// the images no rendered texture slot uses, apart from releasing their bytes. Images that cannot be used (unsupported
+// the images no rendered texture slot uses. Images that cannot be used (unsupported
 // format such as KTX2/Basis Universal, truncated or corrupt data, dimensions over
 // `options.max_texture_pixels`, or the total budget exhausted, counted in image index
 // order) get `decode_failed = true`, no pixels, and one warning in `diagnostics`:

@@ -141,6 +141,7 @@ void decode_images(Scene& scene, const ImageDecodeOptions& options,
     // Phase 3, in image order: release bytes, mark failures, report.
     for (size_t i = 0; i < count; ++i) {
         Image& image = scene.images[i];
+        if (!rendered[i]) continue;  // not sampled: stays encoded (diff compares the bytes)
         if (image.encoded.empty() && !to_decode[i] && problems[i].empty()) continue;
         std::vector<uint8_t>().swap(image.encoded);
         if (problems[i].empty()) continue;

@@ -443,7 +443,7 @@ TEST(DecodeImages, OversizeDeclaredDimensionsRejectedFromTheHeader) {
 }
 
 // Renders decode only what they sample: an occlusion-only image and an image no
-// material uses stay undecoded, with no warning; an image shared by the occlusion and
+// material uses stay encoded and undecoded, with no warning; an image shared by the occlusion and
 // metallic-roughness slots (a packed ORM map) is decoded. Without the option, all are.
 TEST(DecodeImages, OnlyRenderedImagesSkipsOcclusionAndUnusedImages) {
     const std::vector<uint8_t> png = make_png(2, 2, 2, 8, std::vector<int>(12, 50));
@@ -478,7 +478,8 @@ TEST(DecodeImages, OnlyRenderedImagesSkipsOcclusionAndUnusedImages) {
     for (size_t i = 0; i < 6; ++i) {
         EXPECT_EQ(scene.images[i].decoded(), expected[i]) << i;
         EXPECT_FALSE(scene.images[i].decode_failed) << i;
-        EXPECT_TRUE(scene.images[i].encoded.empty()) << i;
+        // Decoded images release their bytes; skipped ones keep them (glint diff).
+        EXPECT_EQ(scene.images[i].encoded.empty(), expected[i]) << i;
     }
     Scene all = make_scene();
     decode_images(all, ImageDecodeOptions{}, diagnostics);
