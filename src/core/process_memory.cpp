@@ -13,13 +13,16 @@
 #include <sys/mman.h>
 #endif
 
+// GLINT_SANITIZED: CMake defines it for every sanitizer build; the compilers' own
+// macros cover builds made without glint's CMake options.
 #if defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define GLINT_ASAN 1
+#if __has_feature(address_sanitizer) || __has_feature(memory_sanitizer) || \
+    __has_feature(thread_sanitizer)
+#define GLINT_NO_HEAP_RESERVE 1
 #endif
 #endif
-#if defined(__SANITIZE_ADDRESS__)
-#define GLINT_ASAN 1
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__) || defined(GLINT_SANITIZED)
+#define GLINT_NO_HEAP_RESERVE 1
 #endif
 
 namespace glint {
@@ -31,10 +34,10 @@ namespace {
 // and leaves it free (the trim threshold keeps it), so that large blocks allocated later
 // by code glint does not control fault in 2 MiB pages instead of 4 KiB ones. Only
 // address space is reserved; memory becomes resident when used. Best effort. Not under
-// AddressSanitizer: its allocator ignores the heap layout, and it would poison the
-// shadow of the whole block on free, at every start of a sanitized glint.
+// sanitizers: their allocators ignore the heap layout, and would poison or shadow the
+// whole block at every start of a sanitized glint.
 void reserve_huge_page_heap(size_t bytes) {
-#if defined(__linux__) && defined(MADV_HUGEPAGE) && !defined(GLINT_ASAN)
+#if defined(__linux__) && defined(MADV_HUGEPAGE) && !defined(GLINT_NO_HEAP_RESERVE)
     void* block = std::malloc(bytes);
     if (!block) return;
     constexpr uintptr_t kHugePage = uintptr_t(2) << 20;
@@ -60,7 +63,7 @@ void configure_process_memory() {
     // ~6,000 page faults instead of 14 ns (bench/scaling_bench). Keeping freed memory
     // for reuse raises resident memory only to the largest frame's, which is the peak
     // anyway.
-    mallopt(M_MMAP_THRESHOLD, 256 << 20);
+    const bool kept = mallopt(M_MMAP_THRESHOLD, 256 << 20) == 1;
     mallopt(M_TRIM_THRESHOLD, 1 << 30);
     // Page faults on fresh 4 KiB pages are expensive on this kind of (virtualised)
     // machine: libjpeg's zeroed coefficient buffers made one progressive 2048^2 JPEG of
@@ -72,8 +75,10 @@ void configure_process_memory() {
     // texture decode 0.19-0.27 s -> 0.09-0.11 s; MetalRoughSpheresNoTextures' flatten
     // 0.12 -> 0.02 s and BVH 0.33 -> 0.19 s.
     mallopt(M_ARENA_MAX, 1);
-    // 240 MiB: below the mmap threshold, so the block comes from (and returns to) the heap.
-    reserve_huge_page_heap(size_t(240) << 20);
+    // 240 MiB: below the mmap threshold, so the block comes from (and returns to) the
+    // heap. Without that threshold (a glibc that refuses it) the block would be mapped
+    // and unmapped for nothing.
+    if (kept) reserve_huge_page_heap(size_t(240) << 20);
 #endif
 }
 
