@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <limits>
@@ -1459,8 +1460,8 @@ void Importer::read_scenes() {
 void Importer::read_animations() {
     const json& animations = array_of(root_, "animations");
     // For KHR_animation_pointer's "/meshes/N/weights": the nodes instantiating each mesh
-    // without weights of their own, found once (a pointer channel expands into one
-    // channel per such node). glTF 2.0, 3.11: a target is animated at most once per
+    // without static weights of their own, found once (a pointer channel expands into
+    // one channel per such node). glTF 2.0, 3.11: a target is animated at most once per
     // animation, so each mesh expands at most once per animation, and all expansions
     // together are capped, so that a small hostile file cannot make millions of channels.
     std::vector<std::vector<int32_t>> mesh_nodes;
@@ -1478,6 +1479,23 @@ void Importer::read_animations() {
         // target), so keep a map from glTF sampler index to our sampler.
         std::map<std::pair<int, int>, int32_t> decoded;  // (sampler, components) -> index
         float tmin = std::numeric_limits<float>::infinity(), tmax = 0.0f;
+        // Nodes whose own weights this animation drives (core "weights" channels and
+        // "/nodes/N/weights" pointers): a mesh weights pointer leaves them alone, since
+        // node weights take the place of the mesh's.
+        std::set<int64_t> own_weights;
+        for (const json& ch : channels) {
+            const json* target = member(ch, "target");
+            if (!target) continue;
+            const std::string p = string(*target, "path");
+            const json* n = member(*target, "node");
+            if (p == "weights" && n && n->is_number_integer()) own_weights.insert(n->get<int64_t>());
+            const json* ptr = p == "pointer" ? extension(*target, "KHR_animation_pointer") : nullptr;
+            unsigned long nn = 0;
+            char prop[32] = {0};
+            if (ptr && std::sscanf(string(*ptr, "pointer").c_str(), "/nodes/%lu/%31s", &nn, prop) == 2 &&
+                std::strcmp(prop, "weights") == 0)
+                own_weights.insert(static_cast<int64_t>(nn));
+        }
         for (size_t c = 0; c < channels.size(); ++c) {
             const std::string cw = where + index_path(".channels", c);
             const json& ch = channels[c];
@@ -1494,6 +1512,7 @@ void Importer::read_animations() {
             // Nodes the channel drives: `node`, and for a mesh weights pointer every node
             // that instantiates the mesh.
             std::vector<int32_t> also;
+            size_t pointed_mesh = SIZE_MAX;  // a mesh weights pointer's mesh, once valid
             // KHR_animation_pointer: node TRS and weights pointers map onto core paths.
             // "/meshes/N/weights" animates mesh.weights, which every node instantiating
             // mesh N uses unless it sets node.weights (glTF 2.0, 5.25 "node.weights":
@@ -1521,27 +1540,28 @@ void Importer::read_animations() {
                                     static_cast<int32_t>(n));
                         }
                     }
-                    const std::vector<int32_t>& users = mesh_nodes[nn];
-                    if (users.empty()) {
+                    for (const int32_t n : mesh_nodes[nn])
+                        if (!own_weights.count(n)) also.push_back(n);
+                    if (also.empty()) {
                         warn(pw, fmt::format("no node uses mesh {} without weights of its own", nn),
                              "channel ignored");
                         continue;
                     }
-                    if (!pointed_meshes.insert(nn).second) {
+                    if (pointed_meshes.count(nn)) {
                         warn(pw, fmt::format("mesh {}'s weights are animated twice", nn),
                              "channel ignored (glTF 2.0, 3.11)");
                         continue;
                     }
-                    if (users.size() > kMaxExpandedChannels - expanded) {
+                    if (also.size() > kMaxExpandedChannels - expanded) {
                         warn(pw, fmt::format("would add {} channels, over the limit of {} "
-                                             "for mesh weights pointers", users.size(),
+                                             "for mesh weights pointers", also.size(),
                                              kMaxExpandedChannels),
                              "channel ignored");
                         continue;
                     }
-                    expanded += users.size();
-                    node = users.front();
-                    also.assign(users.begin() + 1, users.end());
+                    pointed_mesh = nn;
+                    node = also.front();
+                    also.erase(also.begin());
                 } else {
                     warn(pw,
                          "'" + pointer + "' is not a node translation/rotation/scale/weights "
@@ -1656,6 +1676,10 @@ void Importer::read_animations() {
             tmax = std::max(tmax, as.times.back());
             out.channels.push_back(AnimationChannel{found->second, node, path});
             for (const int32_t n : also) out.channels.push_back(AnimationChannel{found->second, n, path});
+            if (pointed_mesh != SIZE_MAX) {  // counted only once the channel is valid
+                pointed_meshes.insert(pointed_mesh);
+                expanded += 1 + also.size();
+            }
         }
         out.start_s = out.channels.empty() ? 0.0f : tmin;
         out.duration_s = out.channels.empty() ? 0.0f : tmax;

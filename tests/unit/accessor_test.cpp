@@ -1488,6 +1488,14 @@ TEST(ImportReferences, AnimationPointersToNodesAndMeshWeights) {
                           {{"sampler", 0}, {"target", pointer_target("/meshes/7/weights")}},
                           {{"sampler", 0}, {"target", pointer_target("/materials/0/alphaCutoff")}},
                           {{"sampler", 0}, {"target", pointer_target("/meshes/0/weights")}}}}});
+    // Animation 1: a node's own weights channel beats the mesh pointer for that node,
+    // and a mesh pointer dropped for its bad sampler does not count as the mesh's one.
+    const int bad_in = f.add_accessor(f.add_view_of(std::vector<float>{1, 0}), kGlFloat, 2, "SCALAR");
+    f.push("animations",
+           {{"samplers", {{{"input", bad_in}, {"output", w}}, {{"input", in}, {"output", w}}}},
+            {"channels", {{{"sampler", 0}, {"target", pointer_target("/meshes/0/weights")}},
+                          {{"sampler", 1}, {"target", pointer_target("/meshes/0/weights")}},
+                          {{"sampler", 1}, {"target", pointer_target("/nodes/2/weights")}}}}});
     f.doc["extensionsUsed"] = {"KHR_animation_pointer"};
     Imported r = import(f.write_gltf(dir, "pointer"));
     ASSERT_TRUE(r.scene) << r.scene.error().message;
@@ -1505,6 +1513,13 @@ TEST(ImportReferences, AnimationPointersToNodesAndMeshWeights) {
                            "pointer: '/materials/0/alphaCutoff' is not a node", "channel ignored");
     EXPECT_WARNING(r.diag, "animations[0].channels[4].target.extensions.KHR_animation_pointer."
                            "pointer: mesh 0's weights are animated twice", "channel ignored");
+
+    const Animation& b = r.scene->animations.at(1);
+    ASSERT_EQ(b.channels.size(), 2u) << all_warnings(r.diag);
+    EXPECT_EQ(b.channels[0].node, 0);  // the mesh pointer: node 2 drives its own
+    EXPECT_EQ(b.channels[1].node, 2);
+    EXPECT_EQ(b.channels[1].path, AnimationPath::Weights);
+    EXPECT_WARNING(r.diag, "animations[1].samplers[0]: keyframe times do not strictly increase");
 
     PoseOptions options;
     options.time_s = 1.0f;
