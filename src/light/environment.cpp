@@ -146,20 +146,9 @@ vec3 Environment::to_world(const vec3& d) const {
     return vec3(cos_rot_ * d.x + sin_rot_ * d.z, d.y, -sin_rot_ * d.x + cos_rot_ * d.z);
 }
 
-vec3 Environment::texel(int x, int y) const {
-    x = std::clamp(x, 0, width_ - 1);
-    y = std::clamp(y, 0, height_ - 1);
-    return vec3(texels_[static_cast<size_t>(y) * static_cast<size_t>(width_) +
-                        static_cast<size_t>(x)]);
-}
-
 vec3 Environment::eval(const vec3& dir) const {
-    if (kind_ == Kind::Uniform) return uniform_;
-    if (width_ == 0 || height_ == 0 || !is_finite(dir)) return vec3(0.0f);
-    vec2 uv = direction_to_equirect(to_local(dir));
-    uv.x -= std::floor(uv.x);  // atan2 gives [-pi, pi]; u = 1 wraps to column 0
-    return texel(static_cast<int>(uv.x * static_cast<float>(width_)),
-                 static_cast<int>(uv.y * static_cast<float>(height_)));
+    float pdf = 0.0f;
+    return eval(dir, &pdf);
 }
 
 vec3 Environment::eval(const vec3& dir, float* pdf_out) const {
@@ -170,13 +159,10 @@ vec3 Environment::eval(const vec3& dir, float* pdf_out) const {
     *pdf_out = 0.0f;
     // A non-finite direction (from a degenerate path) sees nothing and has no density.
     if (width_ == 0 || height_ == 0 || !is_finite(dir)) return vec3(0.0f);
-    // eval() and pdf() share the direction's texel: pdf() clamps uv below 1 where eval()
-    // clamps the texel index, which selects the same texel.
     const vec3 local = to_local(dir);
     vec2 uv = direction_to_equirect(local);
-    uv.x -= std::floor(uv.x);
+    uv.x -= std::floor(uv.x);  // atan2 gives [-pi, pi]; u = 1 wraps to column 0
     uv = glm::min(uv, vec2(kOneMinusEpsilon));
-    // Clamped on both sides, as texel() does.
     const int x = std::clamp(static_cast<int>(uv.x * static_cast<float>(width_)), 0, width_ - 1);
     const int y = std::clamp(static_cast<int>(uv.y * static_cast<float>(height_)), 0, height_ - 1);
     const vec4& record =

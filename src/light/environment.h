@@ -65,7 +65,6 @@ public:
 
 private:
     void build_distribution();
-    vec3 texel(int x, int y) const;
     vec3 to_local(const vec3& d) const;
     vec3 to_world(const vec3& d) const;
 

@@ -62,8 +62,8 @@ TEST(Environment, EvalFollowsTheMappingAndRotation) {
     EXPECT_EQ(bright.eval(vec3(0.3f, 0.4f, 0.866f)), vec3(2, 4, 6));
 }
 
-// A smooth but strongly varying map with one bright "sun" texel.
-Environment make_test_map(int w, int h, float rotation) {
+// A smooth but strongly varying map with one bright "sun" texel, as RGB triples.
+std::vector<float> make_test_rgb(int w, int h) {
     std::vector<float> rgb(static_cast<size_t>(w * h * 3));
     Pcg32 rng(5);
     for (int y = 0; y < h; ++y)
@@ -76,7 +76,11 @@ Environment make_test_map(int w, int h, float rotation) {
         }
     float* sun = &rgb[static_cast<size_t>(((h / 4) * w + w / 3) * 3)];
     sun[0] = sun[1] = sun[2] = 500.0f;
-    return Environment::make_from_rgb(w, h, rgb, rotation, 1.0f);
+    return rgb;
+}
+
+Environment make_test_map(int w, int h, float rotation) {
+    return Environment::make_from_rgb(w, h, make_test_rgb(w, h), rotation, 1.0f);
 }
 
 TEST(Environment, SamplePdfMatchesPdfAndEval) {
@@ -102,22 +106,27 @@ TEST(Environment, SamplePdfMatchesPdfAndEval) {
     EXPECT_GT(checked, 19000);
 }
 
-// Escaped rays ask for radiance and density in one call; it must pick the same texel
-// as eval(dir) everywhere (the seam at u = 1 and the poles included), and its density
+// Escaped rays ask for radiance and density in one call; it must return the radiance
+// of the direction's texel, read from the map's own data (the seam at u = 1 and the
+// poles included; rotated maps agree with eval(dir) and pdf(dir)), and its density
 // must be the piecewise-constant one: texel weight / mean weight / (2 pi^2 sin theta),
 // the weight being luminance x sin(theta at the row centre). Non-finite directions see
 // nothing, with density 0.
 TEST(Environment, EvalWithPdfEqualsEvalAndTheTexelDensity) {
     const int w = 64, h = 32;
+    const std::vector<float> rgb = make_test_rgb(w, h);
     const Environment env = make_test_map(w, h, 0.0f);  // unrotated: u = 1 is the seam
     const Environment rotated = make_test_map(w, h, 0.7f);
-    // The map's weights, recomputed from eval() at texel centres.
+    auto texel_rgb = [&](int x, int y) {
+        const float* p = &rgb[static_cast<size_t>((y * w + x) * 3)];
+        return vec3(p[0], p[1], p[2]);
+    };
+    // The map's weights from its own data: luminance x sin(theta at the row centre).
     std::vector<double> weight(static_cast<size_t>(w * h));
     double mean = 0.0;
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
-            const vec2 uv((static_cast<float>(x) + 0.5f) / w, (static_cast<float>(y) + 0.5f) / h);
-            const double wt = luminance(env.eval(equirect_to_direction(uv))) *
+            const double wt = luminance(texel_rgb(x, y)) *
                               std::sin(kPi * (static_cast<float>(y) + 0.5f) / h);
             weight[static_cast<size_t>(y * w + x)] = wt;
             mean += wt / (w * h);
@@ -136,7 +145,7 @@ TEST(Environment, EvalWithPdfEqualsEvalAndTheTexelDensity) {
             ASSERT_EQ(pdf, e->pdf(d));
         }
         float pdf = -1.0f;
-        env.eval(d, &pdf);
+        const vec3 le = env.eval(d, &pdf);
         const vec2 uv = direction_to_equirect(d);
         const float sin_theta = std::sqrt(d.x * d.x + d.z * d.z);
         const int x = std::clamp(static_cast<int>((uv.x - std::floor(uv.x)) * w), 0, w - 1);
@@ -148,6 +157,7 @@ TEST(Environment, EvalWithPdfEqualsEvalAndTheTexelDensity) {
         const float fx = (uv.x - std::floor(uv.x)) * w, fy = uv.y * h;
         if (std::abs(fx - std::round(fx)) < 1e-3f || std::abs(fy - std::round(fy)) < 1e-3f)
             continue;
+        ASSERT_EQ(le, texel_rgb(x, y)) << d.x << " " << d.y << " " << d.z;
         ASSERT_NEAR(pdf, expected, 1e-3 * expected + 1e-9) << d.x << " " << d.y << " " << d.z;
     }
     const float nan = std::numeric_limits<float>::quiet_NaN();
