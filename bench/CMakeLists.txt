@@ -9,4 +9,6 @@ foreach(_src ${_benches})
   target_compile_definitions(glint_${_name} PRIVATE GLINT_SHARED_ASSETS="${_assets}")
   target_link_libraries(glint_${_name} PRIVATE glint_lib glint_warnings benchmark::benchmark
                         TBB::tbb embree)
+  # Benchmarks measure the code glint ships, so they link like glint (see GLINT_LTO).
+  set_property(TARGET glint_${_name} PROPERTY INTERPROCEDURAL_OPTIMIZATION ${GLINT_LTO_ACTIVE})
 endforeach()
