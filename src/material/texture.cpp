@@ -10,6 +10,14 @@
 #include <emmintrin.h>
 #endif
 
+// The texel path is a few instructions per call and runs several times per shading
+// point; GCC keeps some of these helpers out of line even under LTO unless told.
+#if defined(__GNUC__)
+#define GLINT_TEXEL_INLINE inline __attribute__((always_inline))
+#else
+#define GLINT_TEXEL_INLINE inline
+#endif
+
 namespace glint {
 
 float srgb_to_linear(float c) {
@@ -69,16 +77,16 @@ namespace {
 // Brings a coordinate into a small range with the same wrapped result, so that the
 // integer texel index cannot overflow for huge UVs (a repeat period of 1, a mirrored
 // period of 2; clamping beyond [-1, 2] changes nothing).
-float reduce_coordinate(float x, WrapMode mode) {
+GLINT_TEXEL_INLINE float reduce_coordinate(float x, WrapMode mode) {
     if (!is_finite(x)) return 0.0f;
     switch (mode) {
         case WrapMode::ClampToEdge:
             return std::clamp(x, -1.0f, 2.0f);
         case WrapMode::MirroredRepeat:
-            return x - 2.0f * std::floor(0.5f * x);
+            return x - 2.0f * floor_exact(0.5f * x);
         case WrapMode::Repeat:
         default:
-            return x - std::floor(x);
+            return x - floor_exact(x);
     }
 }
 
@@ -86,7 +94,7 @@ float reduce_coordinate(float x, WrapMode mode) {
 // one period of the valid range on either side ([-n, 2n) for repeat, [-2n, 4n) for
 // mirrored repeat), where a compare and an add give the same result as the integer
 // modulo, which costs a division per texel.
-int wrap_reduced(int i, int n, WrapMode mode) {
+GLINT_TEXEL_INLINE int wrap_reduced(int i, int n, WrapMode mode) {
     switch (mode) {
         case WrapMode::ClampToEdge:
             return std::clamp(i, 0, n - 1);
@@ -102,7 +110,7 @@ int wrap_reduced(int i, int n, WrapMode mode) {
 }
 
 // One texel as linear RGBA: RGB through `rgb_table` (sRGB or unorm), alpha unorm.
-inline vec4 fetch(const uint8_t* pixels, int width, int x, int y, const float* rgb_table) {
+GLINT_TEXEL_INLINE vec4 fetch(const uint8_t* pixels, int width, int x, int y, const float* rgb_table) {
     const uint8_t* p = pixels + (static_cast<size_t>(y) * static_cast<size_t>(width) +
                                  static_cast<size_t>(x)) * 4u;
     return vec4(rgb_table[p[0]], rgb_table[p[1]], rgb_table[p[2]], kTables.unorm[p[3]]);
@@ -113,7 +121,7 @@ inline vec4 fetch(const uint8_t* pixels, int width, int x, int y, const float* r
 // texture operation: four lanes per texel instead of four scalar lookups and blends.
 // Each operation is the one the scalar code does (the unorm table holds exactly
 // float(i) * (1 / 255); glm::mix is x (1 - a) + y a), so the results are bit-identical.
-inline __m128 texel_sse(const uint8_t* p, bool srgb) {
+GLINT_TEXEL_INLINE __m128 texel_sse(const uint8_t* p, bool srgb) {
     if (srgb) {
         const float* t = kTables.srgb.data();
         return _mm_setr_ps(t[p[0]], t[p[1]], t[p[2]], kTables.unorm[p[3]]);
@@ -126,11 +134,11 @@ inline __m128 texel_sse(const uint8_t* p, bool srgb) {
     return _mm_mul_ps(_mm_cvtepi32_ps(d), _mm_set1_ps(1.0f / 255.0f));
 }
 
-inline __m128 mix_sse(__m128 x, __m128 y, float a) {
+GLINT_TEXEL_INLINE __m128 mix_sse(__m128 x, __m128 y, float a) {
     return _mm_add_ps(_mm_mul_ps(x, _mm_set1_ps(1.0f - a)), _mm_mul_ps(y, _mm_set1_ps(a)));
 }
 
-vec4 bilinear(const uint8_t* pixels, int w, int xa, int xb, int ya, int yb, float tx,
+GLINT_TEXEL_INLINE vec4 bilinear(const uint8_t* pixels, int w, int xa, int xb, int ya, int yb, float tx,
               float ty, bool srgb) {
     const uint8_t* row_a = pixels + static_cast<size_t>(ya) * static_cast<size_t>(w) * 4u;
     const uint8_t* row_b = pixels + static_cast<size_t>(yb) * static_cast<size_t>(w) * 4u;
@@ -143,7 +151,7 @@ vec4 bilinear(const uint8_t* pixels, int w, int xa, int xb, int ya, int yb, floa
     return vec4(out[0], out[1], out[2], out[3]);
 }
 #else
-vec4 bilinear(const uint8_t* pixels, int w, int xa, int xb, int ya, int yb, float tx,
+GLINT_TEXEL_INLINE vec4 bilinear(const uint8_t* pixels, int w, int xa, int xb, int ya, int yb, float tx,
               float ty, bool srgb) {
     const float* table = srgb ? kTables.srgb.data() : kTables.unorm.data();
     const vec4 top =
@@ -169,15 +177,15 @@ vec4 sample_image(const Image& image, WrapMode wrap_s, WrapMode wrap_t, bool nea
     const float x = reduce_coordinate(uv.x, wrap_s) * static_cast<float>(w);
     const float y = reduce_coordinate(uv.y, wrap_t) * static_cast<float>(h);
     if (nearest) {
-        const int ix = wrap_reduced(static_cast<int>(std::floor(x)), w, wrap_s);
-        const int iy = wrap_reduced(static_cast<int>(std::floor(y)), h, wrap_t);
+        const int ix = wrap_reduced(static_cast<int>(floor_exact(x)), w, wrap_s);
+        const int iy = wrap_reduced(static_cast<int>(floor_exact(y)), h, wrap_t);
         return fetch(pixels, w, ix, iy, table);
     }
     // Bilinear between the four texel centres around (x, y).
     const float fx = x - 0.5f;
     const float fy = y - 0.5f;
-    const float x0f = std::floor(fx);
-    const float y0f = std::floor(fy);
+    const float x0f = floor_exact(fx);
+    const float y0f = floor_exact(fy);
     const float tx = fx - x0f;
     const float ty = fy - y0f;
     const int x0 = static_cast<int>(x0f);

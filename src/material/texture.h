@@ -5,6 +5,8 @@
 #pragma once
 
 #include <array>
+#include <cmath>
+#include <cstdint>
 
 #include "glint/math.h"
 #include "glint/scene.h"
@@ -22,6 +24,17 @@ float srgb_to_linear(float encoded);
 // This is the extension's matrix read row by row, the reading its own example confirms
 // (offset [0, 1], rotation pi/2, scale 0.5 selects the lower-left quadrant).
 vec2 apply_texture_transform(const TextureTransform& t, const vec2& uv);
+
+// std::floor, exactly (signed zeros, NaN and infinities included), without the libm
+// call that the portable x86-64 build makes for it (SSE4.1's roundss is not baseline);
+// texture lookups floor two or four coordinates each. Floats of magnitude 2^23 and
+// above are already integers.
+inline float floor_exact(float x) {
+    if (!(std::fabs(x) < 8388608.0f)) return x;
+    float t = static_cast<float>(static_cast<int32_t>(x));  // truncated toward zero
+    if (t > x) t -= 1.0f;
+    return t == x ? x : t;  // x itself when integral, keeping the sign of a zero
+}
 
 // Wraps an integer texel coordinate into [0, n) (glTF 2.0, 5.26 "sampler.wrapS").
 int wrap_texel(int i, int n, WrapMode mode);

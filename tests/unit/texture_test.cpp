@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <limits>
+#include <random>
 
 #include "material/texture.h"
 
@@ -39,6 +42,43 @@ TEST(Srgb, DecodeTableKnownValues) {
     EXPECT_NEAR(t[188], 0.5029f, 2e-4f);
     EXPECT_NEAR(t[128], 0.2159f, 2e-4f);
     for (int i = 1; i < 256; ++i) EXPECT_GT(t[i], t[i - 1]);
+}
+
+// floor_exact replaces std::floor in texture lookups, so it must give the same bits for
+// every float: signed zeros, NaN, infinities, huge and tiny values, halves and
+// neighbours of integers, and a random sample of all bit patterns.
+TEST(FloorExact, SameBitsAsStdFloor) {
+    const auto bits = [](float v) {
+        uint32_t b;
+        std::memcpy(&b, &v, sizeof b);
+        return b;
+    };
+    std::vector<float> values = {0.0f, -0.0f, 0.5f, -0.5f, 1.0f, -1.0f, 1.5f, -1.5f,
+                                 2.0f, -2.0f, 1e-30f, -1e-30f, 8388607.5f, -8388607.5f,
+                                 8388608.0f, -8388608.0f, 16777217.0f, 3e38f, -3e38f,
+                                 std::numeric_limits<float>::denorm_min(),
+                                 -std::numeric_limits<float>::denorm_min(),
+                                 std::numeric_limits<float>::infinity(),
+                                 -std::numeric_limits<float>::infinity()};
+    for (int i = -2050; i <= 2050; ++i) {
+        const float f = static_cast<float>(i);
+        values.insert(values.end(), {f, std::nextafter(f, 1e9f), std::nextafter(f, -1e9f),
+                                     f + 0.5f, f * 0.001f});
+    }
+    std::mt19937 rng(7);
+    for (int i = 0; i < 200000; ++i) {
+        const uint32_t b = static_cast<uint32_t>(rng());
+        float v;
+        std::memcpy(&v, &b, sizeof v);
+        values.push_back(v);
+    }
+    for (const float v : values) {
+        if (std::isnan(v)) {
+            EXPECT_TRUE(std::isnan(floor_exact(v)));
+            continue;
+        }
+        ASSERT_EQ(bits(floor_exact(v)), bits(std::floor(v))) << "x = " << v;
+    }
 }
 
 TEST(Wrap, ModesMatchTheSpec) {
