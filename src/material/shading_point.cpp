@@ -35,13 +35,21 @@ float eval_coverage(const Scene& scene, const Material& m, const SurfaceAttribut
     }
 }
 
-vec3 eval_emission(const Scene& scene, const Material& m, const vec2* uv_sets,
-                   int uv_count) {
+namespace {
+
+vec3 emission_at(const Material& m, TextureLookup& textures) {
     vec3 e = m.emissive_factor * m.emissive_strength;
     if (m.emissive_texture.valid() && (e.x > 0.0f || e.y > 0.0f || e.z > 0.0f))
-        e *= vec3(eval_texture(scene, m.emissive_texture, uv_sets, uv_count,
-                               ColorSpace::Srgb));
+        e *= vec3(textures.eval(m.emissive_texture, ColorSpace::Srgb));
     return is_finite(e) ? glm::max(e, vec3(0.0f)) : vec3(0.0f);
+}
+
+}  // namespace
+
+vec3 eval_emission(const Scene& scene, const Material& m, const vec2* uv_sets,
+                   int uv_count) {
+    TextureLookup textures(scene, uv_sets, uv_count);
+    return emission_at(m, textures);
 }
 
 vec3 bend_shading_normal(const vec3& ns, const vec3& ng, const vec3& wo) {
@@ -77,11 +85,12 @@ ShadingPoint compute_shading_point(const Scene& scene, int32_t material_index,
     ShadingPoint sp;
     const vec2* uvs = a.uv.data();
     const int uv_count = std::min(a.uv_count, kMaxUvSets);
+    TextureLookup textures(scene, uvs, uv_count);
 
     // Base colour and alpha (glTF 2.0, 3.9.2): factor x sRGB texture x COLOR_0.
     vec4 base = m.base_color_factor * a.color;
     if (m.base_color_texture.valid())
-        base *= eval_texture(scene, m.base_color_texture, uvs, uv_count, ColorSpace::Srgb);
+        base *= textures.eval(m.base_color_texture, ColorSpace::Srgb);
     sp.base_color = glm::clamp(vec3(base), vec3(0.0f), vec3(1.0f));
     sp.alpha = std::clamp(base.w, 0.0f, 1.0f);
 
@@ -95,12 +104,11 @@ ShadingPoint compute_shading_point(const Scene& scene, int32_t material_index,
     float metallic = m.metallic_factor;
     float roughness = m.roughness_factor;
     if (m.metallic_roughness_texture.valid()) {
-        const vec4 mr = eval_texture(scene, m.metallic_roughness_texture, uvs, uv_count,
-                                     ColorSpace::Linear);
+        const vec4 mr = textures.eval(m.metallic_roughness_texture, ColorSpace::Linear);
         metallic *= mr.z;
         roughness *= mr.y;
     }
-    if (!m.unlit) sp.emission = eval_emission(scene, m, uvs, uv_count);
+    if (!m.unlit) sp.emission = emission_at(m, textures);
 
     // Geometric normal facing wo (glTF 2.0, 3.9.5: back faces see reversed normals).
     vec3 ng = a.geometric_normal;
@@ -122,8 +130,7 @@ ShadingPoint compute_shading_point(const Scene& scene, int32_t material_index,
                                            a.tangent.w);
     const bool has_tangent = is_finite(tangent) && glm::dot(tangent, tangent) > 1e-20f;
     if (m.normal_texture.valid() && has_tangent) {
-        const vec4 tex = eval_texture(scene, m.normal_texture, uvs, uv_count,
-                                      ColorSpace::Linear);
+        const vec4 tex = textures.eval(m.normal_texture, ColorSpace::Linear);
         vec3 t = vec3(tex) * 2.0f - vec3(1.0f);
         t.x *= m.normal_texture.scale;
         t.y *= m.normal_texture.scale;

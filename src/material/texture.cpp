@@ -164,58 +164,115 @@ GLINT_TEXEL_INLINE vec4 bilinear(const uint8_t* pixels, int w, int xa, int xb, i
 
 }  // namespace
 
-vec4 sample_image(const Image& image, WrapMode wrap_s, WrapMode wrap_t, bool nearest,
-                  const vec2& uv, ColorSpace color_space) {
-    const int w = image.width;
-    const int h = image.height;
-    if (w <= 0 || h <= 0 ||
-        image.pixels.size() < static_cast<size_t>(w) * static_cast<size_t>(h) * 4u)
-        return vec4(1.0f);
-    const float* table =
-        color_space == ColorSpace::Srgb ? kTables.srgb.data() : kTables.unorm.data();
-    const uint8_t* pixels = image.pixels.data();
+TexelFootprint locate_texels(int w, int h, WrapMode wrap_s, WrapMode wrap_t, bool nearest,
+                             const vec2& uv) {
+    TexelFootprint f;
+    f.nearest = nearest;
     const float x = reduce_coordinate(uv.x, wrap_s) * static_cast<float>(w);
     const float y = reduce_coordinate(uv.y, wrap_t) * static_cast<float>(h);
     if (nearest) {
-        const int ix = wrap_reduced(static_cast<int>(floor_exact(x)), w, wrap_s);
-        const int iy = wrap_reduced(static_cast<int>(floor_exact(y)), h, wrap_t);
-        return fetch(pixels, w, ix, iy, table);
+        f.xa = wrap_reduced(static_cast<int>(floor_exact(x)), w, wrap_s);
+        f.ya = wrap_reduced(static_cast<int>(floor_exact(y)), h, wrap_t);
+        return f;
     }
     // Bilinear between the four texel centres around (x, y).
     const float fx = x - 0.5f;
     const float fy = y - 0.5f;
     const float x0f = floor_exact(fx);
     const float y0f = floor_exact(fy);
-    const float tx = fx - x0f;
-    const float ty = fy - y0f;
+    f.tx = fx - x0f;
+    f.ty = fy - y0f;
     const int x0 = static_cast<int>(x0f);
     const int y0 = static_cast<int>(y0f);
-    const int xa = wrap_reduced(x0, w, wrap_s);
-    const int xb = wrap_reduced(x0 + 1, w, wrap_s);
-    const int ya = wrap_reduced(y0, h, wrap_t);
-    const int yb = wrap_reduced(y0 + 1, h, wrap_t);
-    return bilinear(pixels, w, xa, xb, ya, yb, tx, ty, color_space == ColorSpace::Srgb);
+    f.xa = wrap_reduced(x0, w, wrap_s);
+    f.xb = wrap_reduced(x0 + 1, w, wrap_s);
+    f.ya = wrap_reduced(y0, h, wrap_t);
+    f.yb = wrap_reduced(y0 + 1, h, wrap_t);
+    return f;
+}
+
+namespace {
+
+bool has_pixels(const Image& image) {
+    return image.width > 0 && image.height > 0 &&
+           image.pixels.size() >= static_cast<size_t>(image.width) *
+                                      static_cast<size_t>(image.height) * 4u;
+}
+
+// The footprint's texels of an image with pixels, filtered.
+GLINT_TEXEL_INLINE vec4 read_texels(const Image& image, const TexelFootprint& f,
+                                    ColorSpace color_space) {
+    const uint8_t* pixels = image.pixels.data();
+    if (f.nearest)
+        return fetch(pixels, image.width, f.xa, f.ya,
+                     color_space == ColorSpace::Srgb ? kTables.srgb.data()
+                                                     : kTables.unorm.data());
+    return bilinear(pixels, image.width, f.xa, f.xb, f.ya, f.yb, f.tx, f.ty,
+                    color_space == ColorSpace::Srgb);
 }
 
 // glTF 2.0, 5.26: a texture without a sampler uses repeat wrapping and auto filtering.
-static const Sampler kDefaultSampler{};
+const Sampler kDefaultSampler{};
+
+// The decoded image and the sampler of texture `ref`, or nullptr when the reference,
+// its image or its pixels are missing (the material factor then applies alone).
+const Image* resolve_texture(const Scene& scene, const TextureRef& ref, const Sampler** sampler) {
+    if (ref.texture < 0 || ref.texture >= static_cast<int32_t>(scene.textures.size()))
+        return nullptr;
+    const Texture& tex = scene.textures[static_cast<size_t>(ref.texture)];
+    if (tex.image < 0 || tex.image >= static_cast<int32_t>(scene.images.size())) return nullptr;
+    const Image& image = scene.images[static_cast<size_t>(tex.image)];
+    if (!image.decoded()) return nullptr;
+    *sampler = (tex.sampler >= 0 && tex.sampler < static_cast<int32_t>(scene.samplers.size()))
+                   ? &scene.samplers[static_cast<size_t>(tex.sampler)]
+                   : &kDefaultSampler;
+    return &image;
+}
+
+}  // namespace
+
+vec4 sample_image(const Image& image, WrapMode wrap_s, WrapMode wrap_t, bool nearest,
+                  const vec2& uv, ColorSpace color_space) {
+    if (!has_pixels(image)) return vec4(1.0f);
+    return read_texels(image,
+                       locate_texels(image.width, image.height, wrap_s, wrap_t, nearest, uv),
+                       color_space);
+}
 
 vec4 eval_texture_at(const Scene& scene, const TextureRef& ref, const vec2& uv,
                      ColorSpace color_space) {
-    if (ref.texture < 0 || ref.texture >= static_cast<int32_t>(scene.textures.size()))
-        return vec4(1.0f);
-    const Texture& tex = scene.textures[static_cast<size_t>(ref.texture)];
-    if (tex.image < 0 || tex.image >= static_cast<int32_t>(scene.images.size()))
-        return vec4(1.0f);
-    const Image& image = scene.images[static_cast<size_t>(tex.image)];
-    if (!image.decoded()) return vec4(1.0f);
-    const Sampler& sampler =
-        (tex.sampler >= 0 && tex.sampler < static_cast<int32_t>(scene.samplers.size()))
-            ? scene.samplers[static_cast<size_t>(tex.sampler)]
-            : kDefaultSampler;
-    const bool nearest = sampler.mag_filter == FilterMode::Nearest;
-    return sample_image(image, sampler.wrap_s, sampler.wrap_t, nearest,
+    const Sampler* sampler = nullptr;
+    const Image* image = resolve_texture(scene, ref, &sampler);
+    if (!image) return vec4(1.0f);
+    return sample_image(*image, sampler->wrap_s, sampler->wrap_t,
+                        sampler->mag_filter == FilterMode::Nearest,
                         apply_texture_transform(ref.transform, uv), color_space);
+}
+
+vec4 TextureLookup::eval(const TextureRef& ref, ColorSpace color_space) {
+    if (!ref.valid() || ref.tex_coord < 0 || ref.tex_coord >= uv_count_) return vec4(1.0f);
+    const Sampler* sampler = nullptr;
+    const Image* image = resolve_texture(scene_, ref, &sampler);
+    if (!image || !has_pixels(*image)) return vec4(1.0f);
+    const vec2 uv = apply_texture_transform(ref.transform, uv_sets_[ref.tex_coord]);
+    const bool nearest = sampler->mag_filter == FilterMode::Nearest;
+    // The footprint depends only on these; compared bit for bit (-0 and +0 give the
+    // same footprint anyway, and a NaN never matches, so it is simply recomputed).
+    Key key{};
+    key.width = image->width;
+    key.height = image->height;
+    key.wrap_s = sampler->wrap_s;
+    key.wrap_t = sampler->wrap_t;
+    key.nearest = nearest;
+    std::memcpy(&key.u, &uv.x, sizeof key.u);
+    std::memcpy(&key.v, &uv.y, sizeof key.v);
+    if (!(has_last_ && key == last_key_)) {
+        last_ = locate_texels(image->width, image->height, sampler->wrap_s, sampler->wrap_t,
+                              nearest, uv);
+        last_key_ = key;
+        has_last_ = true;
+    }
+    return read_texels(*image, last_, color_space);
 }
 
 vec4 eval_texture(const Scene& scene, const TextureRef& ref, const vec2* uv_sets,

@@ -46,6 +46,47 @@ int wrap_texel(int i, int n, WrapMode mode);
 vec4 sample_image(const Image& image, WrapMode wrap_s, WrapMode wrap_t, bool nearest,
                   const vec2& uv, ColorSpace color_space);
 
+// Where a lookup reads: the texel columns and rows around uv and the bilinear weights
+// of the second ones (nearest: xa and ya only), for an image of size w x h sampled with
+// the given wrap modes. sample_image() is locate_texels() followed by the filter.
+struct TexelFootprint {
+    int xa = 0, xb = 0, ya = 0, yb = 0;
+    float tx = 0.0f, ty = 0.0f;
+    bool nearest = false;
+};
+TexelFootprint locate_texels(int w, int h, WrapMode wrap_s, WrapMode wrap_t, bool nearest,
+                             const vec2& uv);
+
+// Evaluates the textures of one surface point, as eval_texture() does, computing each
+// distinct footprint once: a lookup at the same transformed UV, with the same wrap and
+// filter modes, in an image of the same size as the previous lookup reuses its texel
+// indices and weights. glTF materials usually share all of these across their base
+// colour, metallic-roughness, normal and emissive maps. Borrows scene and uv_sets.
+class TextureLookup {
+public:
+    TextureLookup(const Scene& scene, const vec2* uv_sets, int uv_count)
+        : scene_(scene), uv_sets_(uv_sets), uv_count_(uv_count) {}
+    vec4 eval(const TextureRef& ref, ColorSpace color_space);
+
+private:
+    struct Key {
+        int width, height;
+        WrapMode wrap_s, wrap_t;
+        bool nearest;
+        uint32_t u, v;  // the transformed UV's bits
+        bool operator==(const Key& o) const {
+            return width == o.width && height == o.height && wrap_s == o.wrap_s &&
+                   wrap_t == o.wrap_t && nearest == o.nearest && u == o.u && v == o.v;
+        }
+    };
+    const Scene& scene_;
+    const vec2* uv_sets_;
+    int uv_count_;
+    bool has_last_ = false;
+    Key last_key_{};
+    TexelFootprint last_;
+};
+
 // Samples texture `ref` of `scene` at the UV set ref.tex_coord (given in uv_sets),
 // applying the texture transform and the texture's sampler (the default sampler when it
 // has none: REPEAT, linear). Nearest filtering is used when the sampler's mag filter is

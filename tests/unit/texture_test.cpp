@@ -3,10 +3,12 @@
 // example), texCoord set selection and the fallbacks for missing data.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <limits>
 #include <random>
+#include <vector>
 
 #include "material/texture.h"
 
@@ -280,6 +282,65 @@ TEST(EvalTexture, SamplerUvSetAndFallbacks) {
     Scene undecoded = scene;
     undecoded.images[0].pixels.clear();
     EXPECT_EQ(eval_texture(undecoded, r0, uvs, 2, ColorSpace::Srgb), vec4(1.0f));
+}
+
+// TextureLookup reuses the previous lookup's footprint when the image size, sampler
+// modes and transformed UV agree. A shading point's sequence of lookups must give
+// exactly what separate eval_texture calls give, whether the footprint is shared
+// (same-size images, same sampler) or not (another size, another sampler, another UV
+// set, a transform, a missing image in between).
+TEST(TextureLookup, SameBitsAsSeparateLookups) {
+    Scene scene;
+    scene.images = {make_image(4, 4), make_image(4, 4), make_image(3, 5), make_image(4, 4)};
+    for (size_t i = 0; i < scene.images[1].pixels.size(); ++i)  // same size, other texels
+        scene.images[1].pixels[i] = static_cast<uint8_t>(255 - scene.images[1].pixels[i]);
+    scene.images[3].pixels.clear();  // undecoded
+    Sampler nearest_clamp;
+    nearest_clamp.mag_filter = FilterMode::Nearest;
+    nearest_clamp.wrap_s = WrapMode::ClampToEdge;
+    Sampler mirrored;
+    mirrored.wrap_t = WrapMode::MirroredRepeat;
+    scene.samplers = {nearest_clamp, mirrored};
+    const int texture_image[] = {0, 1, 2, 0, 1, 3, -1};
+    const int texture_sampler[] = {-1, -1, -1, 0, 1, -1, -1};
+    for (int i = 0; i < 7; ++i) {
+        Texture t;
+        t.image = texture_image[i];
+        t.sampler = texture_sampler[i];
+        scene.textures.push_back(t);
+    }
+    std::vector<TextureRef> refs;
+    for (int t = -1; t < 8; ++t)
+        for (int set = 0; set < 3; ++set) {
+            TextureRef r;
+            r.texture = t;
+            r.tex_coord = set;
+            refs.push_back(r);
+            r.transform.present = true;
+            r.transform.offset = vec2(0.3f, -0.2f);
+            r.transform.rotation = 0.5f;
+            refs.push_back(r);
+        }
+    const auto bits = [](const vec4& v) {
+        std::array<uint32_t, 4> b;
+        std::memcpy(b.data(), &v, sizeof v);
+        return b;
+    };
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> coord(-1.5f, 2.5f);
+    std::uniform_int_distribution<size_t> pick(0, refs.size() - 1);
+    for (int point = 0; point < 2000; ++point) {
+        // Two UV sets, equal at a quarter of the points (so different sets can share).
+        vec2 uvs[2] = {vec2(coord(rng), coord(rng)), vec2(coord(rng), coord(rng))};
+        if (point % 4 == 0) uvs[1] = uvs[0];
+        TextureLookup lookup(scene, uvs, 2);
+        for (int k = 0; k < 6; ++k) {
+            const TextureRef& ref = refs[pick(rng)];
+            const ColorSpace cs = (k % 2) ? ColorSpace::Srgb : ColorSpace::Linear;
+            ASSERT_EQ(bits(lookup.eval(ref, cs)), bits(eval_texture(scene, ref, uvs, 2, cs)))
+                << "point " << point << " lookup " << k << " texture " << ref.texture;
+        }
+    }
 }
 
 }  // namespace
