@@ -91,7 +91,7 @@ Ray camera_ray(const IntegratorContext& ctx, uint32_t px, uint32_t py, uint32_t 
     const vec2 jitter = sampler.next_2d();
     Ray ray = generate_ray(*ctx.camera, static_cast<float>(px) + jitter.x,
                            static_cast<float>(py) + jitter.y);
-    ray.seed = hash_u32(px, py, sample_index, ctx.seed);
+    if (ctx.ray_seeds) ray.seed = hash_u32(px, py, sample_index, ctx.seed);
     return ray;
 }
 
@@ -215,8 +215,9 @@ FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
                 // triangle does not occlude it (relative: distances vary with scale).
                 shadow.t_max = std::isfinite(ls.distance) ? ls.distance * (1.0f - 1e-4f)
                                                           : std::numeric_limits<float>::infinity();
-                shadow.seed = hash_u32(px, py, sample_index,
-                                        ctx.seed ^ (0x9e3779b9u + static_cast<uint32_t>(bounce)));
+                if (ctx.ray_seeds)
+                    shadow.seed = hash_u32(px, py, sample_index,
+                                           ctx.seed ^ (0x9e3779b9u + static_cast<uint32_t>(bounce)));
                 ++counters.shadow_rays;
                 if (!occluded(accel, shadow)) {
                     const float w =
@@ -247,7 +248,9 @@ FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
         ray = Ray{};
         ray.origin = offset_origin(p, ng, wi);
         ray.direction = wi;
-        ray.seed = hash_u32(px, py, sample_index, ctx.seed + 0x632be5abu * static_cast<uint32_t>(bounce));
+        if (ctx.ray_seeds)
+            ray.seed = hash_u32(px, py, sample_index,
+                                ctx.seed + 0x632be5abu * static_cast<uint32_t>(bounce));
         camera_ray = false;
         passes = 0;
     }

@@ -50,6 +50,9 @@ struct IntegratorContext {
     int32_t max_bounces = 8;
     uint32_t seed = 0;
     bool next_event_estimation = true;
+    // Rays carry a seed only for the stochastic alpha test in traversal; without
+    // alpha-tested geometry nothing reads it, and the hashes are skipped.
+    bool ray_seeds = true;
 };
 
 struct PathCounters {

@@ -332,6 +332,7 @@ Result<RenderResult> render_frame(const Scene& scene, const Pose& pose,
     ctx.max_bounces = std::max(0, settings.max_bounces);
     ctx.seed = settings.seed;
     ctx.next_event_estimation = settings.next_event_estimation;
+    ctx.ray_seeds = accel->stats().alpha_tested_geometries > 0;
 
     const int w = settings.width, h = settings.height;
     Film film(w, h);
