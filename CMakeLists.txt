@@ -105,8 +105,9 @@ target_link_libraries(glint_lib
 # DamagedHelmet's 512 x 512 x 64 spp render about 9% faster with bit-identical images
 # (no fast-math, no FMA in the portable build, so inlining changes no float operation).
 # The library's objects are "fat" (IR and machine code): glint and the benchmarks link
-# with LTO, the test executables link the ordinary machine code without paying for an
-# LTO link each. Off for sanitizer and fuzz builds and for other compilers.
+# with LTO, the test executables link the ordinary machine code with -fno-lto
+# (tests/CMakeLists.txt) without paying for an LTO link each; the CLI tests run the
+# LTO-linked glint itself. Off for sanitizer and fuzz builds and for other compilers.
 set(GLINT_LTO_ACTIVE OFF)
 if(GLINT_LTO AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_BUILD_TYPE STREQUAL "Release"
    AND NOT GLINT_SANITIZE AND NOT GLINT_BUILD_FUZZ)

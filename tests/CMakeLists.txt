@@ -22,6 +22,11 @@ function(glint_gtest_dir dir label)
     target_link_libraries(${_target} PRIVATE glint_lib glint_warnings GTest::gtest
                           GTest::gtest_main nlohmann_json::nlohmann_json TBB::tbb)
     add_dependencies(${_target} glint)
+    # The library's objects carry LTO IR too (GLINT_LTO); without -fno-lto GCC's linker
+    # plugin would run a whole-program LTO link for every test executable.
+    if(GLINT_LTO_ACTIVE)
+      target_link_options(${_target} PRIVATE -fno-lto)
+    endif()
     gtest_discover_tests(${_target} PROPERTIES LABELS ${label}
                          DISCOVERY_TIMEOUT 60)
   endforeach()
