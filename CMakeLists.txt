@@ -9,7 +9,7 @@ option(GLINT_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
 set(GLINT_SANITIZE "" CACHE STRING
     "Semicolon-separated sanitizers for the whole build, e.g. address;undefined")
 option(GLINT_BUILD_FUZZ "Build the libFuzzer importer target in tests/fuzz (clang++ only)" OFF)
-option(GLINT_LTO "Release builds with GCC: link glint and the benchmarks with link-time optimization" ON)
+option(GLINT_LTO "GCC Release builds: link glint and the benchmarks with LTO" ON)
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -102,14 +102,18 @@ target_link_libraries(glint_lib
 
 # Link-time optimization (issue 7): the renderer's hot path crosses translation units
 # (integrator -> shading point -> texture -> BSDF), and inlining across them makes
-# DamagedHelmet's 512 x 512 x 64 spp render about 9% faster with bit-identical images
-# (no fast-math, no FMA in the portable build, so inlining changes no float operation).
-# The library's objects are "fat" (IR and machine code): glint and the benchmarks link
-# with LTO, the test executables link the ordinary machine code with -fno-lto
-# (tests/CMakeLists.txt) without paying for an LTO link each; the CLI tests run the
-# LTO-linked glint itself. Off for sanitizer and fuzz builds and for other compilers.
+# DamagedHelmet's 512 x 512 x 64 spp render about 10% faster. In the portable x86-64
+# build the images stay bit-identical (no fast-math and no FMA, so inlining changes no
+# float operation); in a build for FMA CPUs (-march=x86-64-v3, aarch64) GCC's default
+# -ffp-contract=fast may fuse differently across the new inlining, so the last bits of
+# such builds depend on GLINT_LTO. The library's objects are "fat" (IR and machine
+# code): glint and the benchmarks link with LTO, the test executables link the ordinary
+# machine code with -fno-lto (tests/CMakeLists.txt) without paying for an LTO link
+# each; the CLI tests run the LTO-linked glint itself. Off for sanitizer and fuzz
+# builds, other build types and other compilers.
 set(GLINT_LTO_ACTIVE OFF)
-if(GLINT_LTO AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_BUILD_TYPE STREQUAL "Release"
+string(TOUPPER "${CMAKE_BUILD_TYPE}" _glint_build_type)
+if(GLINT_LTO AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND _glint_build_type STREQUAL "RELEASE"
    AND NOT GLINT_SANITIZE AND NOT GLINT_BUILD_FUZZ)
   include(CheckIPOSupported)
   check_ipo_supported(RESULT _glint_ipo_ok OUTPUT _glint_ipo_msg LANGUAGES CXX)
@@ -121,6 +125,7 @@ if(GLINT_LTO AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_BUILD_TYPE STREQ
     message(STATUS "glint: no link-time optimization (${_glint_ipo_msg})")
   endif()
 endif()
+message(STATUS "glint: link-time optimization ${GLINT_LTO_ACTIVE}")
 
 # --- The OpenImageIO module --------------------------------------------------------------
 # OpenImageIO pulls in ~250 shared libraries (0.5 s of dynamic linking per process), so
@@ -147,7 +152,9 @@ target_compile_definitions(glint PRIVATE GLINT_VERSION="${PROJECT_VERSION}")
 target_link_libraries(glint PRIVATE glint_lib glint_warnings CLI11::CLI11 fmt::fmt
                       nlohmann_json::nlohmann_json TBB::tbb)
 add_dependencies(glint glint_oiio)
-set_property(TARGET glint PROPERTY INTERPROCEDURAL_OPTIMIZATION ${GLINT_LTO_ACTIVE})
+if(GLINT_LTO_ACTIVE)
+  set_property(TARGET glint PROPERTY INTERPROCEDURAL_OPTIMIZATION ON)
+endif()
 install(TARGETS glint RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS glint_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/glint)
 

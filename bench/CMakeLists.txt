@@ -10,5 +10,7 @@ foreach(_src ${_benches})
   target_link_libraries(glint_${_name} PRIVATE glint_lib glint_warnings benchmark::benchmark
                         TBB::tbb embree)
   # Benchmarks measure the code glint ships, so they link like glint (see GLINT_LTO).
-  set_property(TARGET glint_${_name} PROPERTY INTERPROCEDURAL_OPTIMIZATION ${GLINT_LTO_ACTIVE})
+  if(GLINT_LTO_ACTIVE)
+    set_property(TARGET glint_${_name} PROPERTY INTERPROCEDURAL_OPTIMIZATION ON)
+  endif()
 endforeach()

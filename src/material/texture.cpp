@@ -110,7 +110,8 @@ GLINT_TEXEL_INLINE int wrap_reduced(int i, int n, WrapMode mode) {
 }
 
 // One texel as linear RGBA: RGB through `rgb_table` (sRGB or unorm), alpha unorm.
-GLINT_TEXEL_INLINE vec4 fetch(const uint8_t* pixels, int width, int x, int y, const float* rgb_table) {
+GLINT_TEXEL_INLINE vec4 fetch(const uint8_t* pixels, int width, int x, int y,
+                              const float* rgb_table) {
     const uint8_t* p = pixels + (static_cast<size_t>(y) * static_cast<size_t>(width) +
                                  static_cast<size_t>(x)) * 4u;
     return vec4(rgb_table[p[0]], rgb_table[p[1]], rgb_table[p[2]], kTables.unorm[p[3]]);
@@ -138,8 +139,8 @@ GLINT_TEXEL_INLINE __m128 mix_sse(__m128 x, __m128 y, float a) {
     return _mm_add_ps(_mm_mul_ps(x, _mm_set1_ps(1.0f - a)), _mm_mul_ps(y, _mm_set1_ps(a)));
 }
 
-GLINT_TEXEL_INLINE vec4 bilinear(const uint8_t* pixels, int w, int xa, int xb, int ya, int yb, float tx,
-              float ty, bool srgb) {
+GLINT_TEXEL_INLINE vec4 bilinear(const uint8_t* pixels, int w, int xa, int xb, int ya, int yb,
+                                 float tx, float ty, bool srgb) {
     const uint8_t* row_a = pixels + static_cast<size_t>(ya) * static_cast<size_t>(w) * 4u;
     const uint8_t* row_b = pixels + static_cast<size_t>(yb) * static_cast<size_t>(w) * 4u;
     const size_t oa = static_cast<size_t>(xa) * 4u, ob = static_cast<size_t>(xb) * 4u;
@@ -151,8 +152,8 @@ GLINT_TEXEL_INLINE vec4 bilinear(const uint8_t* pixels, int w, int xa, int xb, i
     return vec4(out[0], out[1], out[2], out[3]);
 }
 #else
-GLINT_TEXEL_INLINE vec4 bilinear(const uint8_t* pixels, int w, int xa, int xb, int ya, int yb, float tx,
-              float ty, bool srgb) {
+GLINT_TEXEL_INLINE vec4 bilinear(const uint8_t* pixels, int w, int xa, int xb, int ya, int yb,
+                                 float tx, float ty, bool srgb) {
     const float* table = srgb ? kTables.srgb.data() : kTables.unorm.data();
     const vec4 top =
         glm::mix(fetch(pixels, w, xa, ya, table), fetch(pixels, w, xb, ya, table), tx);
@@ -216,16 +217,19 @@ const Sampler kDefaultSampler{};
 
 // The decoded image and the sampler of texture `ref`, or nullptr when the reference,
 // its image or its pixels are missing (the material factor then applies alone).
-const Image* resolve_texture(const Scene& scene, const TextureRef& ref, const Sampler** sampler) {
+const Image* resolve_texture(const Scene& scene, const TextureRef& ref,
+                             const Sampler** sampler) {
     if (ref.texture < 0 || ref.texture >= static_cast<int32_t>(scene.textures.size()))
         return nullptr;
     const Texture& tex = scene.textures[static_cast<size_t>(ref.texture)];
-    if (tex.image < 0 || tex.image >= static_cast<int32_t>(scene.images.size())) return nullptr;
+    if (tex.image < 0 || tex.image >= static_cast<int32_t>(scene.images.size()))
+        return nullptr;
     const Image& image = scene.images[static_cast<size_t>(tex.image)];
     if (!image.decoded()) return nullptr;
-    *sampler = (tex.sampler >= 0 && tex.sampler < static_cast<int32_t>(scene.samplers.size()))
-                   ? &scene.samplers[static_cast<size_t>(tex.sampler)]
-                   : &kDefaultSampler;
+    const bool has_sampler =
+        tex.sampler >= 0 && tex.sampler < static_cast<int32_t>(scene.samplers.size());
+    *sampler = has_sampler ? &scene.samplers[static_cast<size_t>(tex.sampler)]
+                           : &kDefaultSampler;
     return &image;
 }
 
@@ -256,8 +260,8 @@ vec4 TextureLookup::eval(const TextureRef& ref, ColorSpace color_space) {
     if (!image || !has_pixels(*image)) return vec4(1.0f);
     const vec2 uv = apply_texture_transform(ref.transform, uv_sets_[ref.tex_coord]);
     const bool nearest = sampler->mag_filter == FilterMode::Nearest;
-    // The footprint depends only on these; compared bit for bit (-0 and +0 give the
-    // same footprint anyway, and a NaN never matches, so it is simply recomputed).
+    // The footprint depends only on these. Equal bits give the same footprint; the
+    // UV is compared bit for bit, so +0 / -0 or two NaN encodings merely recompute it.
     Key key{};
     key.width = image->width;
     key.height = image->height;

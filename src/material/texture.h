@@ -25,15 +25,16 @@ float srgb_to_linear(float encoded);
 // (offset [0, 1], rotation pi/2, scale 0.5 selects the lower-left quadrant).
 vec2 apply_texture_transform(const TextureTransform& t, const vec2& uv);
 
-// std::floor, exactly (signed zeros, NaN and infinities included), without the libm
-// call that the portable x86-64 build makes for it (SSE4.1's roundss is not baseline);
-// texture lookups floor two or four coordinates each. Floats of magnitude 2^23 and
-// above are already integers.
+// std::floor with the same result for every finite float and infinity (signed zeros
+// included; a NaN stays a NaN, a signalling one is not quieted), branch-free and always
+// inline: GCC inlines std::floor in an ordinary build, but the LTO-linked glint called
+// libm's floorf up to four times per texture lookup (seen in perf), and clang always
+// does. Floats of magnitude 2^23 and above are already integers.
 inline float floor_exact(float x) {
     if (!(std::fabs(x) < 8388608.0f)) return x;
-    float t = static_cast<float>(static_cast<int32_t>(x));  // truncated toward zero
-    if (t > x) t -= 1.0f;
-    return t == x ? x : t;  // x itself when integral, keeping the sign of a zero
+    const float t = static_cast<float>(static_cast<int32_t>(x));  // truncated toward zero
+    // t - 1 below a negative non-integer; copysign keeps the sign of a zero (-0 -> -0).
+    return std::copysign(t - (t > x ? 1.0f : 0.0f), x);
 }
 
 // Wraps an integer texel coordinate into [0, n) (glTF 2.0, 5.26 "sampler.wrapS").

@@ -216,8 +216,9 @@ FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
                 shadow.t_max = std::isfinite(ls.distance) ? ls.distance * (1.0f - 1e-4f)
                                                           : std::numeric_limits<float>::infinity();
                 if (ctx.ray_seeds)
-                    shadow.seed = hash_u32(px, py, sample_index,
-                                           ctx.seed ^ (0x9e3779b9u + static_cast<uint32_t>(bounce)));
+                    shadow.seed =
+                        hash_u32(px, py, sample_index,
+                                 ctx.seed ^ (0x9e3779b9u + static_cast<uint32_t>(bounce)));
                 ++counters.shadow_rays;
                 if (!occluded(accel, shadow)) {
                     const float w =

@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <iterator>
 #include <limits>
 #include <random>
 #include <vector>
@@ -291,26 +292,31 @@ TEST(EvalTexture, SamplerUvSetAndFallbacks) {
 // set, a transform, a missing image in between).
 TEST(TextureLookup, SameBitsAsSeparateLookups) {
     Scene scene;
-    scene.images = {make_image(4, 4), make_image(4, 4), make_image(3, 5), make_image(4, 4)};
-    for (size_t i = 0; i < scene.images[1].pixels.size(); ++i)  // same size, other texels
+    // Images that differ from image 0 in exactly one footprint input: their texels
+    // (image 1), width only (2), height only (3); image 4 is undecoded.
+    scene.images = {make_image(4, 4), make_image(4, 4), make_image(5, 4), make_image(4, 5),
+                    make_image(4, 4)};
+    for (size_t i = 0; i < scene.images[1].pixels.size(); ++i)
         scene.images[1].pixels[i] = static_cast<uint8_t>(255 - scene.images[1].pixels[i]);
-    scene.images[3].pixels.clear();  // undecoded
-    Sampler nearest_clamp;
-    nearest_clamp.mag_filter = FilterMode::Nearest;
-    nearest_clamp.wrap_s = WrapMode::ClampToEdge;
-    Sampler mirrored;
-    mirrored.wrap_t = WrapMode::MirroredRepeat;
-    scene.samplers = {nearest_clamp, mirrored};
-    const int texture_image[] = {0, 1, 2, 0, 1, 3, -1};
-    const int texture_sampler[] = {-1, -1, -1, 0, 1, -1, -1};
-    for (int i = 0; i < 7; ++i) {
+    scene.images[4].pixels.clear();
+    // Samplers that differ from the default in exactly one field each.
+    Sampler nearest;
+    nearest.mag_filter = FilterMode::Nearest;
+    Sampler clamp_s;
+    clamp_s.wrap_s = WrapMode::ClampToEdge;
+    Sampler mirror_t;
+    mirror_t.wrap_t = WrapMode::MirroredRepeat;
+    scene.samplers = {nearest, clamp_s, mirror_t};
+    const int texture_image[] = {0, 1, 2, 3, 0, 0, 0, 4, -1};
+    const int texture_sampler[] = {-1, -1, -1, -1, 0, 1, 2, -1, -1};
+    for (size_t i = 0; i < std::size(texture_image); ++i) {
         Texture t;
         t.image = texture_image[i];
         t.sampler = texture_sampler[i];
         scene.textures.push_back(t);
     }
     std::vector<TextureRef> refs;
-    for (int t = -1; t < 8; ++t)
+    for (int t = -1; t <= static_cast<int>(std::size(texture_image)); ++t)
         for (int set = 0; set < 3; ++set) {
             TextureRef r;
             r.texture = t;
@@ -329,12 +335,14 @@ TEST(TextureLookup, SameBitsAsSeparateLookups) {
     std::mt19937 rng(11);
     std::uniform_real_distribution<float> coord(-1.5f, 2.5f);
     std::uniform_int_distribution<size_t> pick(0, refs.size() - 1);
-    for (int point = 0; point < 2000; ++point) {
-        // Two UV sets, equal at a quarter of the points (so different sets can share).
+    for (int point = 0; point < 4000; ++point) {
+        // Two UV sets: equal, sharing only u, sharing only v, or independent.
         vec2 uvs[2] = {vec2(coord(rng), coord(rng)), vec2(coord(rng), coord(rng))};
         if (point % 4 == 0) uvs[1] = uvs[0];
+        if (point % 4 == 1) uvs[1].x = uvs[0].x;
+        if (point % 4 == 2) uvs[1].y = uvs[0].y;
         TextureLookup lookup(scene, uvs, 2);
-        for (int k = 0; k < 6; ++k) {
+        for (int k = 0; k < 8; ++k) {
             const TextureRef& ref = refs[pick(rng)];
             const ColorSpace cs = (k % 2) ? ColorSpace::Srgb : ColorSpace::Linear;
             ASSERT_EQ(bits(lookup.eval(ref, cs)), bits(eval_texture(scene, ref, uvs, 2, cs)))
