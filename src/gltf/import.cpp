@@ -10,6 +10,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <limits>
@@ -41,6 +42,19 @@ namespace {
 using json = nlohmann::json;
 using gltf::AccessorInfo;
 using gltf::BufferViewData;
+
+// KHR_animation_pointer: parses "/<collection>/N/<property>" (e.g. "/nodes/3/rotation"),
+// the only pointer shapes glint animates; false for any other pointer.
+bool parse_animation_pointer(const std::string& pointer, const char* collection,
+                             unsigned long* index, std::string* property) {
+    char name[16] = {0};
+    char prop[32] = {0};
+    if (std::sscanf(pointer.c_str(), "/%15[a-z]/%lu/%31s", name, index, prop) != 3 ||
+        std::strcmp(name, collection) != 0)
+        return false;
+    *property = prop;
+    return true;
+}
 
 // Deepest nesting of arrays/objects in JSON text, found without parsing (so that a
 // hostile depth cannot exhaust the parser's stack or memory first).
@@ -1489,11 +1503,12 @@ void Importer::read_animations() {
             const std::string p = string(*target, "path");
             const json* n = member(*target, "node");
             if (p == "weights" && n && n->is_number_integer()) own_weights.insert(n->get<int64_t>());
-            const json* ptr = p == "pointer" ? extension(*target, "KHR_animation_pointer") : nullptr;
+            const json* ptr =
+                p == "pointer" ? extension(*target, "KHR_animation_pointer") : nullptr;
             unsigned long nn = 0;
-            char prop[32] = {0};
-            if (ptr && std::sscanf(string(*ptr, "pointer").c_str(), "/nodes/%lu/%31s", &nn, prop) == 2 &&
-                std::strcmp(prop, "weights") == 0)
+            std::string prop;
+            if (ptr && parse_animation_pointer(string(*ptr, "pointer"), "nodes", &nn, &prop) &&
+                prop == "weights")
                 own_weights.insert(static_cast<int64_t>(nn));
         }
         for (size_t c = 0; c < channels.size(); ++c) {
@@ -1523,13 +1538,13 @@ void Importer::read_animations() {
                 const json* ptr = extension(*target, "KHR_animation_pointer");
                 const std::string pointer = ptr ? string(*ptr, "pointer") : "";
                 unsigned long nn = 0;
-                char prop[32] = {0};
-                if (std::sscanf(pointer.c_str(), "/nodes/%lu/%31s", &nn, prop) == 2 &&
+                std::string prop;
+                if (parse_animation_pointer(pointer, "nodes", &nn, &prop) &&
                     nn < scene_.nodes.size()) {
                     node = static_cast<int32_t>(nn);
                     path_name = prop;
-                } else if (std::sscanf(pointer.c_str(), "/meshes/%lu/%31s", &nn, prop) == 2 &&
-                           std::strcmp(prop, "weights") == 0 && nn < scene_.meshes.size()) {
+                } else if (parse_animation_pointer(pointer, "meshes", &nn, &prop) &&
+                           prop == "weights" && nn < scene_.meshes.size()) {
                     path_name = "weights";
                     if (mesh_nodes.empty()) {
                         mesh_nodes.resize(scene_.meshes.size());
