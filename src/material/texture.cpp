@@ -243,16 +243,6 @@ vec4 sample_image(const Image& image, WrapMode wrap_s, WrapMode wrap_t, bool nea
                        color_space);
 }
 
-vec4 eval_texture_at(const Scene& scene, const TextureRef& ref, const vec2& uv,
-                     ColorSpace color_space) {
-    const Sampler* sampler = nullptr;
-    const Image* image = resolve_texture(scene, ref, &sampler);
-    if (!image) return vec4(1.0f);
-    return sample_image(*image, sampler->wrap_s, sampler->wrap_t,
-                        sampler->mag_filter == FilterMode::Nearest,
-                        apply_texture_transform(ref.transform, uv), color_space);
-}
-
 vec4 TextureLookup::eval(const TextureRef& ref, ColorSpace color_space) {
     if (!ref.valid() || ref.tex_coord < 0 || ref.tex_coord >= uv_count_) return vec4(1.0f);
     const Sampler* sampler = nullptr;
@@ -281,8 +271,7 @@ vec4 TextureLookup::eval(const TextureRef& ref, ColorSpace color_space) {
 
 vec4 eval_texture(const Scene& scene, const TextureRef& ref, const vec2* uv_sets,
                   int uv_count, ColorSpace color_space) {
-    if (!ref.valid() || ref.tex_coord < 0 || ref.tex_coord >= uv_count) return vec4(1.0f);
-    return eval_texture_at(scene, ref, uv_sets[ref.tex_coord], color_space);
+    return TextureLookup(scene, uv_sets, uv_count).eval(ref, color_space);
 }
 
 }  // namespace glint

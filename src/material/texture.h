@@ -58,8 +58,8 @@ struct TexelFootprint {
 TexelFootprint locate_texels(int w, int h, WrapMode wrap_s, WrapMode wrap_t, bool nearest,
                              const vec2& uv);
 
-// Evaluates the textures of one surface point, as eval_texture() does, computing each
-// distinct footprint once: a lookup at the same transformed UV, with the same wrap and
+// Evaluates the textures of one surface point (eval_texture() is one such lookup),
+// computing each distinct footprint once: a lookup at the same transformed UV, with the same wrap and
 // filter modes, in an image of the same size as the previous lookup reuses its texel
 // indices and weights. glTF materials usually share all of these across their base
 // colour, metallic-roughness, normal and emissive maps. Borrows scene and uv_sets.
@@ -96,8 +96,5 @@ private:
 // mesh lacks that UV set: the material factor then applies alone (the importer warns).
 vec4 eval_texture(const Scene& scene, const TextureRef& ref, const vec2* uv_sets,
                   int uv_count, ColorSpace color_space);
-// Same for a single, already chosen UV coordinate (before the texture transform).
-vec4 eval_texture_at(const Scene& scene, const TextureRef& ref, const vec2& uv,
-                     ColorSpace color_space);
 
 }  // namespace glint

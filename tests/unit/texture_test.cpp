@@ -287,7 +287,7 @@ TEST(EvalTexture, SamplerUvSetAndFallbacks) {
 
 // TextureLookup reuses the previous lookup's footprint when the image size, sampler
 // modes and transformed UV agree. A shading point's sequence of lookups must give
-// exactly what separate eval_texture calls give, whether the footprint is shared
+// exactly what separate eval_texture calls (each a fresh lookup, nothing reused) give, whether the footprint is shared
 // (same-size images, same sampler) or not (another size, another sampler, another UV
 // set, a transform, a missing image in between).
 TEST(TextureLookup, SameBitsAsSeparateLookups) {
