@@ -72,12 +72,37 @@ RTCBuildQuality to_embree(BuildQuality quality) {
 struct GeometryRecord {
     const RenderMesh* mesh = nullptr;
     const AlphaTest* alpha = nullptr;
-    uint32_t geom_id = 0;  // Embree id within its own (prototype or top-level) scene
+    const AccelData* data = nullptr;
+    // The geometry's identity in the coverage hash, independent of how it is built:
+    // (instance slot, primitive) for a primitive of a placed instance, whether Embree
+    // instances it (hash_instance then comes from the hit) or it was copied to world
+    // space; (none, instance count + b) for baked mesh b.
+    uint32_t hash_instance = RTC_INVALID_GEOMETRY_ID;
+    uint32_t hash_geom = 0;
 };
 
 struct PrototypeData {
-    SceneHandle scene;                    // empty when the prototype has no triangles
-    std::vector<GeometryRecord> records;  // indexed by primitive (= Embree geomID)
+    SceneHandle scene;  // empty when the prototype has no triangles or is copied to world
+    // Indexed by primitive (= Embree geomID); record.mesh is set for the primitives that
+    // draw (triangles and valid indices).
+    std::vector<GeometryRecord> records;
+    bool drawable = false;   // some primitive draws
+    bool flattened = false;  // its one instance is copied to world space, no scene built
+};
+
+// One geometry of the top-level scene, indexed by its Embree geomID: an Embree instance
+// of a prototype scene, or triangles in world space (a baked mesh, or a primitive of an
+// instance copied to world space, see AccelOptions::flatten_single_instances).
+struct TopGeometry {
+    int32_t slot = kInvalidIndex;  // Embree instance: its AccelData::instances slot
+    // World-space triangles: the record Embree hands the alpha filter (record.mesh is the
+    // RenderMesh that shades the hit), and the Hit's instance / primitive ids.
+    GeometryRecord record;
+    int32_t flat_instance = kInvalidIndex;
+    int32_t primitive = kInvalidIndex;
+    // -1 when the copied instance mirrors: Embree's Ng of the world-space triangle then
+    // points to the back of the glTF winding (see fill_hit).
+    float ng_sign = 1.0f;
 };
 
 struct AccelData {
@@ -85,9 +110,9 @@ struct AccelData {
     DeviceHandle device;
     AlphaTest alpha;
     std::vector<PrototypeData> prototypes;  // FlatScene::prototypes order
-    std::vector<AccelInstance> instances;   // top-level geomID 0 .. instances.size()-1
+    std::vector<AccelInstance> instances;   // placed instances, by slot
     std::vector<int32_t> slot_of_flat;      // FlatScene instance -> slot, -1 if skipped
-    std::vector<GeometryRecord> baked;      // top-level geomID instances.size() + i
+    std::vector<TopGeometry> top_geometry;  // by top-level geomID
     SceneHandle top;
     AccelStats stats;
     Bounds3 bounds;
@@ -151,9 +176,12 @@ void alpha_filter(const RTCFilterFunctionNArguments* args) {
         const float v = RTCHitN_v(args->hit, n, i);
         const float coverage = alpha.coverage(alpha.user, *record->mesh, prim, u, v);
         if (coverage >= 1.0f) continue;  // fully covered: keep without hashing
-        const uint32_t instance = RTCHitN_instID(args->hit, n, i, 0);
+        uint32_t instance = RTCHitN_instID(args->hit, n, i, 0);
+        instance = instance == RTC_INVALID_GEOMETRY_ID
+                       ? record->hash_instance
+                       : static_cast<uint32_t>(record->data->top_geometry[instance].slot);
         const uint32_t seed = RTCRayN_id(args->ray, n, i);
-        if (!(coverage_xi(seed, instance, record->geom_id, prim) < coverage))
+        if (!(coverage_xi(seed, instance, record->hash_geom, prim) < coverage))
             args->valid[i] = 0;
     }
 }
@@ -206,13 +234,23 @@ struct Builder {
 
     // One triangle geometry sharing the mesh's index buffer, and its vertex buffer when
     // the vector's spare capacity provides the padding Embree needs (it reads 16 bytes
-    // per float3 vertex, so the last one must be followed by 4 readable bytes).
-    GeometryHandle make_triangles(const RenderMesh& mesh, GeometryRecord& record) {
+    // per float3 vertex, so the last one must be followed by 4 readable bytes). With
+    // `world_from_object`, the vertices are copied transformed into Embree's buffer.
+    GeometryHandle make_triangles(const RenderMesh& mesh, GeometryRecord& record,
+                                  const mat4* world_from_object = nullptr) {
         GeometryHandle geometry(
             rtcNewGeometry(data.device.get(), RTC_GEOMETRY_TYPE_TRIANGLE));
         if (!geometry) return geometry;
         const size_t vertex_count = mesh.positions.size();
-        if (mesh.positions.capacity() > vertex_count) {
+        if (world_from_object) {
+            auto* vertices = static_cast<vec3*>(
+                rtcSetNewGeometryBuffer(geometry.get(), RTC_BUFFER_TYPE_VERTEX, 0,
+                                        RTC_FORMAT_FLOAT3, sizeof(vec3), vertex_count));
+            if (vertices)
+                for (size_t i = 0; i < vertex_count; ++i)
+                    vertices[i] = transform_point(*world_from_object, mesh.positions[i]);
+            ++data.stats.copied_vertex_buffers;
+        } else if (mesh.positions.capacity() > vertex_count) {
             rtcSetSharedGeometryBuffer(geometry.get(), RTC_BUFFER_TYPE_VERTEX, 0,
                                        RTC_FORMAT_FLOAT3, mesh.positions.data(), 0,
                                        sizeof(vec3), vertex_count);
@@ -233,6 +271,7 @@ struct Builder {
 
         record.mesh = &mesh;
         record.alpha = &data.alpha;
+        record.data = &data;
         if (data.alpha.enabled() && data.alpha.needs_test(data.alpha.user, mesh)) {
             rtcSetGeometryUserData(geometry.get(), &record);
             rtcSetGeometryIntersectFilterFunction(geometry.get(), alpha_filter);
@@ -295,116 +334,168 @@ Result<AccelScene> build_accel(const FlatScene& flat, const AccelOptions& option
     data.stats.quality = quality;
     Builder builder{flat, options, diagnostics, data, to_embree(quality)};
 
-    // Prototypes: one Embree scene each, committed before any instance refers to it.
+    // Which instances draw (a finite, invertible transform of an existing prototype),
+    // and how often each prototype is placed.
+    std::vector<uint8_t> placeable(flat.instances.size(), 0);
+    std::vector<uint32_t> placements(flat.prototypes.size(), 0);
+    for (size_t i = 0; i < flat.instances.size(); ++i) {
+        const RenderInstance& instance = flat.instances[i];
+        mat3 nm;
+        if (instance.prototype < 0 ||
+            instance.prototype >= static_cast<int32_t>(flat.prototypes.size()) ||
+            !is_finite(instance.world_from_object) ||
+            !normal_matrix(instance.world_from_object, nm))
+            continue;
+        placeable[i] = 1;
+        ++placements[static_cast<size_t>(instance.prototype)];
+    }
+
+    // Prototypes: one Embree scene each, committed before any instance refers to it;
+    // none for a prototype that is copied to world space instead.
     data.prototypes.resize(flat.prototypes.size());
     for (size_t p = 0; p < flat.prototypes.size(); ++p) {
         const RenderPrototype& prototype = flat.prototypes[p];
         PrototypeData& proto = data.prototypes[p];
+        proto.flattened = options.flatten_single_instances && placements[p] == 1;
         proto.records.resize(prototype.primitives.size());
-        bool any = false;
         for (size_t k = 0; k < prototype.primitives.size(); ++k) {
             const RenderMesh& mesh = prototype.primitives[k];
             if (mesh.triangle_count() == 0) continue;
             const std::string where = builder.mesh_path(mesh);
             if (!builder.mesh_is_valid(mesh, where)) continue;
+            GeometryRecord& record = proto.records[k];
+            record.mesh = &mesh;
+            proto.drawable = true;
+            if (proto.flattened) continue;  // built with its instance
             if (!proto.scene) proto.scene = builder.make_scene();
             if (!proto.scene) break;
-            GeometryRecord& record = proto.records[k];
-            record.geom_id = static_cast<uint32_t>(k);
+            record.hash_geom = static_cast<uint32_t>(k);
             GeometryHandle geometry = builder.make_triangles(mesh, record);
             if (!geometry) break;
-            rtcAttachGeometryByID(proto.scene.get(), geometry.get(), record.geom_id);
+            rtcAttachGeometryByID(proto.scene.get(), geometry.get(), record.hash_geom);
             data.stats.built_triangles += mesh.triangle_count();
             ++data.stats.prototype_geometries;
-            any = true;
         }
         if (std::string error = builder.pending_error(); !error.empty())
             return Error{error};
-        if (any)
-            rtcCommitScene(proto.scene.get());
-        else
-            proto.scene.reset();
+        if (proto.scene) rtcCommitScene(proto.scene.get());
         if (std::string error = builder.pending_error(); !error.empty())
             return Error{error};
     }
 
-    // Top level: instances first (geomID = slot), then baked meshes.
+    // Top level, in FlatScene order: instances (an Embree instance, or the primitives of
+    // a flattened one), then baked meshes. Embree keeps pointers to the TopGeometry
+    // records, so the vector is sized for all of them first and never reallocates.
     data.top = builder.make_scene();
     if (!data.top) {
         std::string error = builder.pending_error();
         return Error{error.empty() ? "embree: cannot create scene" : error};
     }
+    size_t top_count = flat.baked.size();
+    for (size_t i = 0; i < flat.instances.size(); ++i) {
+        if (!placeable[i]) continue;
+        const auto p = static_cast<size_t>(flat.instances[i].prototype);
+        top_count += data.prototypes[p].flattened ? flat.prototypes[p].primitives.size() : 1;
+    }
+    data.top_geometry.reserve(top_count);
+    // Adds a world-space triangle geometry for `mesh` (transformed by world_from_object
+    // when given) to the top level.
+    auto add_world_triangles = [&](const RenderMesh& mesh, int32_t flat_instance,
+                                   int32_t primitive, const mat4* world_from_object,
+                                   uint32_t hash_instance, uint32_t hash_geom) {
+        GLINT_CHECK_LT(data.top_geometry.size(), data.top_geometry.capacity());
+        const auto geom_id = static_cast<uint32_t>(data.top_geometry.size());
+        TopGeometry& top = data.top_geometry.emplace_back();
+        top.record.hash_instance = hash_instance;
+        top.record.hash_geom = hash_geom;
+        top.flat_instance = flat_instance;
+        top.primitive = primitive;
+        // (M a) x (M b) = det(M) M^-T (a x b): a mirroring copy reverses Embree's Ng.
+        if (world_from_object && glm::determinant(mat3(*world_from_object)) < 0.0f)
+            top.ng_sign = -1.0f;
+        // An identity placement needs no copy: the object-space buffer may be shared.
+        const bool identity = world_from_object && *world_from_object == mat4(1.0f);
+        GeometryHandle geometry =
+            builder.make_triangles(mesh, top.record, identity ? nullptr : world_from_object);
+        if (!geometry) return false;
+        rtcAttachGeometryByID(data.top.get(), geometry.get(), geom_id);
+        data.stats.built_triangles += mesh.triangle_count();
+        return true;
+    };
+
     data.instances.reserve(flat.instances.size());
     data.slot_of_flat.assign(flat.instances.size(), kInvalidIndex);
     for (size_t i = 0; i < flat.instances.size(); ++i) {
         const RenderInstance& instance = flat.instances[i];
-        const bool in_range =
-            instance.prototype >= 0 &&
-            instance.prototype < static_cast<int32_t>(flat.prototypes.size());
-        if (!in_range) {
-            diagnostics.warn(options.asset + (options.asset.empty() ? "" : ": ") +
-                             "instances[" + std::to_string(i) + "]: prototype " +
+        const std::string prefix = options.asset + (options.asset.empty() ? "" : ": ");
+        if (instance.prototype < 0 ||
+            instance.prototype >= static_cast<int32_t>(flat.prototypes.size())) {
+            diagnostics.warn(prefix + "instances[" + std::to_string(i) + "]: prototype " +
                              std::to_string(instance.prototype) +
                              " is out of range; instance skipped");
             ++data.stats.skipped_instances;
             continue;
         }
-        const PrototypeData& proto =
-            data.prototypes[static_cast<size_t>(instance.prototype)];
-        if (!proto.scene) {  // nothing to draw
+        const auto p = static_cast<size_t>(instance.prototype);
+        const PrototypeData& proto = data.prototypes[p];
+        if (!proto.drawable) {  // nothing to draw
             ++data.stats.skipped_instances;
             continue;
         }
-        AccelInstance placed;
-        placed.meshes =
-            flat.prototypes[static_cast<size_t>(instance.prototype)].primitives.data();
-        placed.flat_instance = static_cast<int32_t>(i);
-        placed.world_from_object = instance.world_from_object;
         if (!is_finite(instance.world_from_object)) {
-            diagnostics.warn(options.asset + (options.asset.empty() ? "" : ": ") +
-                             "nodes[" + std::to_string(instance.node) +
+            diagnostics.warn(prefix + "nodes[" + std::to_string(instance.node) +
                              "]: non-finite world transform; instance skipped");
             ++data.stats.skipped_instances;
             continue;
         }
-        if (!normal_matrix(instance.world_from_object, placed.normal_world_from_object)) {
-            ++data.stats.skipped_instances;  // singular: draws nothing
+        if (!placeable[i]) {  // singular: draws nothing
+            ++data.stats.skipped_instances;
             continue;
         }
-        GeometryHandle geometry(
-            rtcNewGeometry(data.device.get(), RTC_GEOMETRY_TYPE_INSTANCE));
-        if (!geometry) break;
-        rtcSetGeometryInstancedScene(geometry.get(), proto.scene.get());
-        rtcSetGeometryTransform(geometry.get(), 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR,
-                                &instance.world_from_object[0][0]);
-        rtcCommitGeometry(geometry.get());
-        const auto slot = static_cast<uint32_t>(data.instances.size());
-        rtcAttachGeometryByID(data.top.get(), geometry.get(), slot);
-        data.slot_of_flat[i] = static_cast<int32_t>(slot);
-        data.instances.push_back(placed);
-        for (size_t k = 0;
-             k <
-             flat.prototypes[static_cast<size_t>(instance.prototype)].primitives.size();
-             ++k) {
-            if (proto.records[k].mesh)
-                data.stats.instanced_triangles += proto.records[k].mesh->triangle_count();
+        AccelInstance placed;
+        placed.meshes = flat.prototypes[p].primitives.data();
+        placed.flat_instance = static_cast<int32_t>(i);
+        placed.world_from_object = instance.world_from_object;
+        normal_matrix(instance.world_from_object, placed.normal_world_from_object);
+        const auto slot = static_cast<int32_t>(data.instances.size());
+        if (proto.flattened) {
+            for (size_t k = 0; k < proto.records.size(); ++k)
+                if (proto.records[k].mesh &&
+                    !add_world_triangles(*proto.records[k].mesh, static_cast<int32_t>(i),
+                                         static_cast<int32_t>(k), &instance.world_from_object,
+                                         static_cast<uint32_t>(slot),
+                                         static_cast<uint32_t>(k)))
+                    break;
+            ++data.stats.flattened_instances;
+        } else {
+            GeometryHandle geometry(
+                rtcNewGeometry(data.device.get(), RTC_GEOMETRY_TYPE_INSTANCE));
+            if (!geometry) break;
+            rtcSetGeometryInstancedScene(geometry.get(), proto.scene.get());
+            rtcSetGeometryTransform(geometry.get(), 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR,
+                                    &instance.world_from_object[0][0]);
+            rtcCommitGeometry(geometry.get());
+            GLINT_CHECK_LT(data.top_geometry.size(), data.top_geometry.capacity());
+            data.top_geometry.emplace_back().slot = slot;
+            rtcAttachGeometryByID(data.top.get(), geometry.get(),
+                                  static_cast<uint32_t>(data.top_geometry.size() - 1));
         }
+        data.slot_of_flat[i] = slot;
+        data.instances.push_back(placed);
+        for (const GeometryRecord& record : proto.records)
+            if (record.mesh) data.stats.instanced_triangles += record.mesh->triangle_count();
     }
     data.stats.instances = static_cast<uint32_t>(data.instances.size());
 
-    data.baked.resize(flat.baked.size());
-    const auto first_baked = static_cast<uint32_t>(data.instances.size());
     for (size_t b = 0; b < flat.baked.size(); ++b) {
         const RenderMesh& mesh = flat.baked[b];
         if (mesh.triangle_count() == 0) continue;
         const std::string where = builder.mesh_path(mesh);
         if (!builder.mesh_is_valid(mesh, where)) continue;
-        GeometryRecord& record = data.baked[b];
-        record.geom_id = first_baked + static_cast<uint32_t>(b);
-        GeometryHandle geometry = builder.make_triangles(mesh, record);
-        if (!geometry) break;
-        rtcAttachGeometryByID(data.top.get(), geometry.get(), record.geom_id);
-        data.stats.built_triangles += mesh.triangle_count();
+        if (!add_world_triangles(mesh, kInvalidIndex, static_cast<int32_t>(b), nullptr,
+                                 RTC_INVALID_GEOMETRY_ID,
+                                 static_cast<uint32_t>(data.instances.size() + b)))
+            break;
         ++data.stats.baked_geometries;
     }
     if (std::string error = builder.pending_error(); !error.empty()) return Error{error};
@@ -430,25 +521,28 @@ namespace {
 
 
 // Fills glint's hit from Embree's ids. Embree reports Ng in the object space of the
-// instanced geometry, as cross(p1 - p0, p2 - p0) for glTF's counter-clockwise front.
+// instanced geometry, as cross(p1 - p0, p2 - p0) for glTF's counter-clockwise front;
+// for world-space triangles it is already in world space (turned to the front of the
+// winding for a mirrored copy).
 inline void fill_hit(const AccelData& data, float t, float u, float v, vec3 ng,
                      uint32_t prim, uint32_t geom, uint32_t inst, Hit& hit) {
     hit.t = t;
     hit.u = u;
     hit.v = v;
     hit.triangle = prim;
-    hit.primitive = static_cast<int32_t>(geom);
     if (inst != RTC_INVALID_GEOMETRY_ID) {
-        const AccelInstance& instance = data.instances[inst];
+        const AccelInstance& instance =
+            data.instances[static_cast<size_t>(data.top_geometry[inst].slot)];
         hit.mesh = instance.meshes + geom;
         hit.instance = instance.flat_instance;
+        hit.primitive = static_cast<int32_t>(geom);
         hit.ng = instance.normal_world_from_object * ng;
     } else {
-        const uint32_t baked = geom - static_cast<uint32_t>(data.instances.size());
-        hit.mesh = data.baked[baked].mesh;
-        hit.instance = kInvalidIndex;
-        hit.primitive = static_cast<int32_t>(baked);
-        hit.ng = ng;
+        const TopGeometry& top = data.top_geometry[geom];
+        hit.mesh = top.record.mesh;
+        hit.instance = top.flat_instance;
+        hit.primitive = top.primitive;
+        hit.ng = top.ng_sign * ng;
     }
 }
 

@@ -1,7 +1,8 @@
 // Builds the Embree 3 acceleration structure of a posed, flattened scene (pipeline step
 // "Embree build", after flatten and before lights/integration): one triangle geometry per
-// RenderMesh, rigid prototypes committed once and instanced, deformed meshes baked in
-// the top-level scene. The trace calls are in hit.h.
+// RenderMesh, rigid prototypes committed once and instanced (or, when placed only once,
+// copied to world space), deformed meshes baked in the top-level scene. The trace calls
+// are in hit.h.
 #pragma once
 
 #include <cstdint>
@@ -54,6 +55,13 @@ struct AccelOptions {
     // of occlusion throughput on DamagedHelmet; on by default because correct silhouettes
     // matter more to glint than that.
     bool robust = true;
+    // A prototype placed by exactly one instance (most rigid meshes: one node each) has
+    // its triangles copied to world space into the top-level scene instead of being
+    // instanced: rays then skip the instance level (its transform and second BVH). On
+    // DamagedHelmet that is 17% of Embree's instructions (callgrind). Hits still name
+    // the instance and shade through its transforms; only the intersection test sees
+    // world-space vertices, so t, u and v differ from the instanced test in the last bits.
+    bool flatten_single_instances = true;
     AlphaTest alpha;
     // Asset name that prefixes warnings ("<asset>: meshes[m].primitives[p]: ...").
     std::string asset;
@@ -67,7 +75,8 @@ struct AccelStats {
     uint64_t instanced_triangles = 0;           // triangles drawn through instances
     uint32_t prototype_geometries = 0;
     uint32_t baked_geometries = 0;
-    uint32_t instances = 0;
+    uint32_t instances = 0;            // placed instances (flattened ones included)
+    uint32_t flattened_instances = 0;  // of which copied to world space
     uint32_t skipped_instances = 0;  // singular / non-finite transforms, empty prototypes
     uint32_t alpha_tested_geometries = 0;
     uint32_t shared_vertex_buffers = 0;  // glint's buffer handed to Embree as is

@@ -17,9 +17,11 @@ struct Hit {
     // triangle's vertices p0, p1, p2 = positions[indices[3*triangle + 0, 1, 2]].
     float u = 0.0f;
     float v = 0.0f;
-    // Geometric normal in world space, unnormalized, on the front side of the glTF
-    // winding: proportional to cross(p1 - p0, p2 - p0) carried to world space by the
-    // inverse transpose (glTF 2.0, 3.7.2.1: counter-clockwise triangles face forward).
+    // Geometric normal in world space, on the front side of the glTF winding (glTF 2.0,
+    // 3.7.2.1: counter-clockwise triangles face forward): the direction of
+    // cross(p1 - p0, p2 - p0) carried to world space by the inverse transpose. Not
+    // normalized, and its length is not meaningful (it depends on how the triangle was
+    // built: instanced or copied to world space).
     vec3 ng{0.0f};
     const RenderMesh* mesh = nullptr;  // FlatScene-owned mesh that was hit
     uint32_t triangle = 0;             // triangle index within `mesh`

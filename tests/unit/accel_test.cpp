@@ -449,6 +449,71 @@ TEST(Accel, HitsIdenticalForOneAndTwoBuildThreads) {
     EXPECT_GT(hits, 4000u);
 }
 
+// A prototype placed once is copied to world space (AccelOptions::
+// flatten_single_instances); the hits it gives must be the instanced ones: same mesh,
+// instance, primitive and triangle, the same t, u, v up to rounding, and the geometric
+// normal on the same (front) side, also under a mirroring transform, which reverses the
+// world-space winding.
+TEST(Accel, FlattenedSingleInstancesHitLikeInstances) {
+    FlatScene flat;
+    RenderPrototype quad;
+    quad.primitives.push_back(make_quad(0, false));
+    flat.prototypes = {quad, quad};  // two prototypes, one instance each
+    RenderInstance mirrored;
+    mirrored.prototype = 0;
+    mirrored.world_from_object = glm::translate(mat4(1.0f), vec3(0.5f, 0, -3)) *
+                                 glm::scale(mat4(1.0f), vec3(-2.0f, 1.5f, 1.0f));
+    RenderInstance turned;
+    turned.prototype = 1;
+    turned.world_from_object = glm::translate(mat4(1.0f), vec3(-1.5f, 0.25f, -6)) *
+                               glm::rotate(mat4(1.0f), 0.4f, vec3(1, 1, 0)) *
+                               glm::scale(mat4(1.0f), vec3(3.0f));
+    flat.instances = {mirrored, turned};
+
+    AccelOptions instanced_options;
+    instanced_options.flatten_single_instances = false;
+    const AccelScene flattened = build(flat);
+    const AccelScene instanced = build(flat, instanced_options);
+    EXPECT_EQ(flattened.stats().flattened_instances, 2u);
+    EXPECT_EQ(flattened.stats().instances, 2u);
+    EXPECT_EQ(flattened.stats().built_triangles, 4u);
+    EXPECT_EQ(instanced.stats().flattened_instances, 0u);
+    EXPECT_EQ(instanced.stats().instances, 2u);
+
+    size_t hits = 0, mirrored_hits = 0;
+    for (int y = 0; y < 64; ++y)
+        for (int x = 0; x < 64; ++x) {
+            // From z = 5 and from z = -12: both faces of both quads.
+            for (float z : {5.0f, -12.0f}) {
+                const vec3 target(-4.0f + 8.0f * (static_cast<float>(x) + 0.5f) / 64.0f,
+                                  -3.0f + 6.0f * (static_cast<float>(y) + 0.5f) / 64.0f,
+                                  -4.5f);
+                const Ray ray = make_ray({0.1f, 0.2f, z}, target - vec3(0.1f, 0.2f, z));
+                Hit a, b;
+                const bool hit_a = intersect(flattened, ray, a);
+                const bool hit_b = intersect(instanced, ray, b);
+                // A ray within rounding of an edge may hit on one side only.
+                if (hit_a != hit_b) continue;
+                if (!hit_a) continue;
+                ++hits;
+                mirrored_hits += a.instance == 0;
+                EXPECT_EQ(a.mesh, b.mesh);
+                EXPECT_EQ(a.instance, b.instance);
+                EXPECT_EQ(a.primitive, b.primitive);
+                EXPECT_EQ(a.triangle, b.triangle);
+                EXPECT_NEAR(a.t, b.t, 1e-4f * b.t);
+                EXPECT_NEAR(a.u, b.u, 1e-4f);
+                EXPECT_NEAR(a.v, b.v, 1e-4f);
+                EXPECT_GT(glm::dot(glm::normalize(a.ng), glm::normalize(b.ng)), 0.9999f)
+                    << "instance " << a.instance;
+                EXPECT_LT(glm::length(hit_position(flattened, a) - hit_position(instanced, b)),
+                          1e-4f);
+            }
+        }
+    EXPECT_GT(mirrored_hits, 300u);
+    EXPECT_GT(hits - mirrored_hits, 300u);
+}
+
 // Embree errors travel through the device error callback into glint's diagnostics.
 // Attaching a null geometry is an Embree RTC_ERROR_INVALID_ARGUMENT reported through
 // that callback (Debian's Embree asserts on most other misuse, so this one is chosen).
