@@ -86,6 +86,7 @@ struct RenderSettings {
 struct RenderStats {
     double flatten_s = 0.0;
     double build_bvh_s = 0.0;
+    double coverage_s = 0.0;         // the camera-ray coverage mask
     double light_setup_s = 0.0;
     double render_s = 0.0;
     double render_cpu_s = 0.0;       // CPU time of all threads during render_s
@@ -94,6 +95,9 @@ struct RenderStats {
     uint64_t geometry_bytes = 0;     // vertex + index data of the flattened scene
     uint64_t camera_samples = 0;
     uint64_t path_segments = 0;      // closest-hit rays traced (camera + indirect)
+    // Camera rays not traced: their pixel lies outside the projection of every triangle
+    // (render/camera_coverage.h), so they are known to miss.
+    uint64_t culled_camera_rays = 0;
     uint64_t shadow_rays = 0;
     uint64_t dropped_samples = 0;    // non-finite samples discarded (NaN/Inf guard)
     uint32_t spp_used = 0;           // passes actually run (time budget / adaptive)

@@ -130,17 +130,20 @@ int render_main(int argc, char** argv) {
             std::chrono::duration<double>(std::chrono::steady_clock::now() - process_start).count();
         const LoadTimings& lt = asset->timings;
         std::printf("phases: load %.3f s (import %.3f, decode textures %.3f, pose %.3f, "
-                    "hash %.3f), flatten %.3f s, bvh (%s) %.3f s, lights %.3f s, render %.3f s "
-                    "(%.3f CPU-s), write %.3f s, total %.3f s (%.3f s since process start)\n",
+                    "hash %.3f), flatten %.3f s, bvh (%s) %.3f s, coverage %.3f s, lights %.3f s, "
+                    "render %.3f s (%.3f CPU-s), write %.3f s, total %.3f s (%.3f s since "
+                    "process start)\n",
                     load_s, lt.import_s, lt.decode_s, lt.pose_s, lt.hash_s, st.flatten_s,
-                    st.bvh_quality.c_str(), st.build_bvh_s, st.light_setup_s, st.render_s,
+                    st.bvh_quality.c_str(), st.build_bvh_s, st.coverage_s, st.light_setup_s,
+                    st.render_s,
                     st.render_cpu_s, write_s, total, seconds_since_process_start());
         std::printf("triangles %llu, camera samples %llu, path segments %llu (%.2f M/s), "
-                    "shadow rays %llu, dropped samples %llu\n",
+                    "camera rays culled %llu, shadow rays %llu, dropped samples %llu\n",
                     static_cast<unsigned long long>(st.triangles),
                     static_cast<unsigned long long>(st.camera_samples),
                     static_cast<unsigned long long>(st.path_segments),
                     st.render_s > 0 ? static_cast<double>(st.path_segments) / st.render_s * 1e-6 : 0.0,
+                    static_cast<unsigned long long>(st.culled_camera_rays),
                     static_cast<unsigned long long>(st.shadow_rays),
                     static_cast<unsigned long long>(st.dropped_samples));
         uint64_t texture_bytes = 0;

@@ -118,13 +118,13 @@ FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
 
     for (int bounce = 0;;) {
         Hit hit;
-        ++counters.segments;
         bool found = false;
-        if (first) {
+        if (first) {  // traced (and counted) by the caller
             found = first_hit;
             if (found) hit = *first;
             first = nullptr;
         } else {
+            ++counters.segments;
             found = intersect(accel, ray, hit);
         }
         if (!found) {
@@ -266,6 +266,14 @@ void trace_camera_samples(const IntegratorContext& ctx, uint32_t px, uint32_t py
                           FilmSample* out, vec3* background) {
     GLINT_CHECK_LE(count, kCameraBatch);
     static_assert(kCameraBatch == kPacketSize, "one camera batch is one Embree packet");
+    const bool may_hit = !ctx.coverage || ctx.coverage->may_hit(static_cast<int>(px),
+                                                                static_cast<int>(py));
+    if (!may_hit && !background) {
+        // The empty samples the misses below would give, without the camera rays.
+        for (uint32_t i = 0; i < count; ++i) out[i] = FilmSample{};
+        counters.culled_camera_rays += count;
+        return;
+    }
     PixelSampler samplers[kCameraBatch];
     Ray rays[kCameraBatch];
     Hit hits[kCameraBatch];
@@ -273,13 +281,19 @@ void trace_camera_samples(const IntegratorContext& ctx, uint32_t px, uint32_t py
         samplers[i] = PixelSampler(px, py, first_sample + i, ctx.seed);
         rays[i] = camera_ray(ctx, px, py, first_sample + i, samplers[i]);
     }
-    const uint32_t mask = intersect_packet16(*ctx.accel, rays, count, hits);
+    // A culled pixel's rays only give the background (trace_path traces nothing more).
+    uint32_t mask = 0;
+    if (may_hit) {
+        mask = intersect_packet16(*ctx.accel, rays, count, hits);
+        counters.segments += count;
+    } else {
+        counters.culled_camera_rays += count;
+    }
     for (uint32_t i = 0; i < count; ++i) {
         // A camera ray that escapes adds nothing to the beauty (transparent background);
         // unless the background is recorded, its sample is the empty one trace_path
         // would return, without the call (most samples of a thumbnail miss).
         if (!((mask >> i) & 1u) && !background) {
-            ++counters.segments;
             out[i] = FilmSample{};
             continue;
         }

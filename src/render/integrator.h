@@ -15,6 +15,7 @@
 #include "light/environment.h"
 #include "light/light_sampler.h"
 #include "material/shading_point.h"
+#include "render/camera_coverage.h"
 
 namespace glint {
 
@@ -47,6 +48,7 @@ struct IntegratorContext {
     const Environment* environment = nullptr;  // null: black
     const EmitterIndex* emitters = nullptr;
     const RenderCamera* camera = nullptr;
+    const CameraCoverage* coverage = nullptr;  // null: every pixel may hit
     int32_t max_bounces = 8;
     uint32_t seed = 0;
     bool next_event_estimation = true;
@@ -58,6 +60,7 @@ struct IntegratorContext {
 struct PathCounters {
     uint64_t segments = 0;
     uint64_t shadow_rays = 0;
+    uint64_t culled_camera_rays = 0;
 };
 
 // Interpolated vertex data at a hit, in world space (normals unit, front side by winding).
@@ -66,7 +69,8 @@ SurfaceAttributes interpolate_hit(const AccelScene& accel, const Hit& hit);
 // Traces camera samples [first_sample, first_sample + count) of pixel (px, py), count
 // at most kCameraBatch: their camera rays are traced together as one coherent 16-wide
 // Embree packet (primary rays of one pixel are nearly parallel, which packets trace
-// about four times faster than single rays), then each path continues alone. Results
+// about four times faster than single rays), then each path continues alone. Pixels
+// outside ctx.coverage skip the packet: their camera rays are known misses. Results
 // depend only on the pixel and sample indices, never on the thread. `out` and
 // `background` (optional: the environment radiance each camera ray sees when it misses,
 // 0 when it hits) hold `count` entries.

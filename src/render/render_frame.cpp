@@ -307,6 +307,9 @@ Result<RenderResult> render_frame(const Scene& scene, const Pose& pose,
     // Camera.
     Result<RenderCamera> camera = make_camera(scene, flat, settings, diagnostics, &stats.camera);
     if (!camera) return camera.error();
+    t0 = Clock::now();
+    const CameraCoverage coverage(flat, *camera);
+    stats.coverage_s = seconds_since(t0);
 
     // Lights: environment, punctual lights, emissive triangles.
     t0 = Clock::now();
@@ -329,6 +332,7 @@ Result<RenderResult> render_frame(const Scene& scene, const Pose& pose,
     ctx.environment = environment ? &*environment : nullptr;
     ctx.emitters = &frame_lights.index;
     ctx.camera = &*camera;
+    ctx.coverage = &coverage;
     ctx.max_bounces = std::max(0, settings.max_bounces);
     ctx.seed = settings.seed;
     ctx.next_event_estimation = settings.next_event_estimation;
@@ -340,7 +344,7 @@ Result<RenderResult> render_frame(const Scene& scene, const Pose& pose,
     if (settings.record_background) background = FloatImage(w, h, {"R", "G", "B"});
     const int tiles_x = (w + kTileSize - 1) / kTileSize;
     const int tiles_y = (h + kTileSize - 1) / kTileSize;
-    std::atomic<uint64_t> segments{0}, shadow_rays{0}, dropped{0}, samples{0};
+    std::atomic<uint64_t> segments{0}, shadow_rays{0}, culled{0}, dropped{0}, samples{0};
     std::atomic<bool> first_tile_done{false};
 
     t0 = Clock::now();
@@ -394,6 +398,7 @@ Result<RenderResult> render_frame(const Scene& scene, const Pose& pose,
             }
         segments += counters.segments;
         shadow_rays += counters.shadow_rays;
+        culled += counters.culled_camera_rays;
         dropped += tile_dropped;
         samples += tile_samples;
         if (!first_tile_done.exchange(true)) stats.first_tile_s = seconds_since(frame_start);
@@ -454,6 +459,7 @@ Result<RenderResult> render_frame(const Scene& scene, const Pose& pose,
     stats.render_cpu_s = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
     stats.path_segments = segments;
     stats.shadow_rays = shadow_rays;
+    stats.culled_camera_rays = culled;
     stats.dropped_samples = dropped;
     stats.camera_samples = samples;
     stats.spp_used = spp_used;
