@@ -238,7 +238,7 @@ inline uint32_t sobol_dimension1_reversed(uint32_t index) {
 // in each 2D pair (stratified for any power-of-two spp, good for other counts), while
 // different pairs and pixels are decorrelated by the independent hashes. 1D requests use
 // dimension 0 the same way. Cost: a handful of integer multiplies per number, no tables,
-// no state beyond 12 bytes, so the integrator may create one per camera sample.
+// no state beyond a few words, so the integrator may create one per camera sample.
 //
 // The code below computes exactly
 //   index = nested_uniform_scramble(sample_index, s)
@@ -247,29 +247,78 @@ inline uint32_t sobol_dimension1_reversed(uint32_t index) {
 // with the bit reversals that cancel removed: the reversed sample index is kept,
 // sobol_dimension0 is itself a reversal, and dimension 1 is tabulated reversed. That is
 // three reversals per 2D number instead of seven (sampling_test checks the identity).
+// The seeds s = hash(pixel, d), s1 = mix32(s ^ 1) and s2 = mix32(s ^ 2) depend only on
+// the pixel and the dimension; PixelSeeds computes them once for all the samples of a
+// pixel that share it.
+
+// The scramble seeds of one pixel, per dimension: computed on first use and kept for
+// the first kCached dimensions (8 bounces of the integrator), recomputed above. Shared
+// by the PixelSamplers of one pixel on one thread; not thread-safe.
+class PixelSeeds {
+public:
+    struct Dimension {
+        uint32_t shuffle;  // s: the index shuffle
+        uint32_t x;        // s1: scramble of the first coordinate
+        uint32_t y;        // s2: scramble of the second coordinate
+    };
+    static constexpr uint32_t kCached = 64;
+
+    PixelSeeds(uint32_t px, uint32_t py, uint32_t seed)
+        : pixel_seed_(hash_u32(px, py, seed, 0x5ca1ab1eu)) {}
+
+    uint32_t pixel_seed() const { return pixel_seed_; }
+
+    static Dimension compute(uint32_t pixel_seed, uint32_t d) {
+        const uint32_t s = hash_u32(pixel_seed, d);
+        return {s, mix32(s ^ 0x1u), mix32(s ^ 0x2u)};
+    }
+
+    const Dimension& at(uint32_t d) {
+        if (d >= kCached) {
+            scratch_ = compute(pixel_seed_, d);
+            return scratch_;
+        }
+        if (!((filled_ >> d) & 1u)) {
+            cache_[d] = compute(pixel_seed_, d);
+            filled_ |= uint64_t{1} << d;
+        }
+        return cache_[d];
+    }
+
+private:
+    uint32_t pixel_seed_;
+    uint64_t filled_ = 0;  // bit d: cache_[d] holds dimension d
+    Dimension cache_[kCached];
+    Dimension scratch_{};
+};
+
 class PixelSampler {
 public:
     PixelSampler() = default;  // a placeholder to assign a real sampler to
     PixelSampler(uint32_t px, uint32_t py, uint32_t sample_index, uint32_t seed)
         : pixel_seed_(hash_u32(px, py, seed, 0x5ca1ab1eu)),
           reversed_index_(sampling_detail::reverse_bits(sample_index)) {}
+    // The same numbers, with the pixel's seeds taken from `seeds` (which must outlive
+    // the sampler) instead of hashed for every number.
+    PixelSampler(PixelSeeds& seeds, uint32_t sample_index)
+        : seeds_(&seeds),
+          pixel_seed_(seeds.pixel_seed()),
+          reversed_index_(sampling_detail::reverse_bits(sample_index)) {}
 
     float next_1d() {
         using namespace sampling_detail;
-        const uint32_t d = dimension_++;
-        const uint32_t s = hash_u32(pixel_seed_, d);
-        const uint32_t index = reverse_bits(laine_karras_permutation(reversed_index_, s));
-        const uint32_t x = reverse_bits(laine_karras_permutation(index, mix32(s ^ 0x1u)));
+        const PixelSeeds::Dimension s = seeds(dimension_++);
+        const uint32_t index = reverse_bits(laine_karras_permutation(reversed_index_, s.shuffle));
+        const uint32_t x = reverse_bits(laine_karras_permutation(index, s.x));
         return bits_to_unit_float(x);
     }
     vec2 next_2d() {
         using namespace sampling_detail;
-        const uint32_t d = dimension_++;
-        const uint32_t s = hash_u32(pixel_seed_, d);
-        const uint32_t index = reverse_bits(laine_karras_permutation(reversed_index_, s));
-        const uint32_t x = reverse_bits(laine_karras_permutation(index, mix32(s ^ 0x1u)));
-        const uint32_t y = reverse_bits(
-            laine_karras_permutation(sobol_dimension1_reversed(index), mix32(s ^ 0x2u)));
+        const PixelSeeds::Dimension s = seeds(dimension_++);
+        const uint32_t index = reverse_bits(laine_karras_permutation(reversed_index_, s.shuffle));
+        const uint32_t x = reverse_bits(laine_karras_permutation(index, s.x));
+        const uint32_t y =
+            reverse_bits(laine_karras_permutation(sobol_dimension1_reversed(index), s.y));
         return vec2(bits_to_unit_float(x), bits_to_unit_float(y));
     }
 
@@ -279,6 +328,11 @@ public:
     uint32_t dimension() const { return dimension_; }
 
 private:
+    PixelSeeds::Dimension seeds(uint32_t d) const {
+        return seeds_ ? seeds_->at(d) : PixelSeeds::compute(pixel_seed_, d);
+    }
+
+    PixelSeeds* seeds_ = nullptr;  // null: hash the seeds for every number
     uint32_t pixel_seed_ = 0;
     uint32_t reversed_index_ = 0;  // reverse_bits(sample index)
     uint32_t dimension_ = 0;

@@ -274,11 +274,12 @@ void trace_camera_samples(const IntegratorContext& ctx, uint32_t px, uint32_t py
         counters.culled_camera_rays += count;
         return;
     }
+    PixelSeeds seeds(px, py, ctx.seed);
     PixelSampler samplers[kCameraBatch];
     Ray rays[kCameraBatch];
     Hit hits[kCameraBatch];
     for (uint32_t i = 0; i < count; ++i) {
-        samplers[i] = PixelSampler(px, py, first_sample + i, ctx.seed);
+        samplers[i] = PixelSampler(seeds, first_sample + i);
         rays[i] = camera_ray(ctx, px, py, first_sample + i, samplers[i]);
     }
     // A culled pixel's rays only give the background (trace_path traces nothing more).

@@ -251,6 +251,36 @@ TEST(PixelSampler, EqualsTheComposedScrambles) {
     }
 }
 
+// Samplers sharing one pixel's PixelSeeds (as the integrator's camera batches do) give
+// exactly the numbers of standalone samplers, whatever order they draw in, with
+// set_dimension jumps and dimensions past the cached ones.
+TEST(PixelSampler, SharedPixelSeedsGiveTheSameNumbers) {
+    for (uint32_t seed : {0u, 42u}) {
+        PixelSeeds seeds(17, 230, seed);
+        std::vector<PixelSampler> shared, alone;
+        for (uint32_t sample = 0; sample < 16; ++sample) {
+            shared.emplace_back(seeds, sample * 3 + 5);
+            alone.emplace_back(17, 230, sample * 3 + 5, seed);
+        }
+        for (uint32_t step = 0; step < 200; ++step) {
+            const size_t i = (step * 7) % shared.size();
+            if (step % 17 == 0) {
+                const uint32_t d = (step * 13) % (PixelSeeds::kCached + 20);
+                shared[i].set_dimension(d);
+                alone[i].set_dimension(d);
+            }
+            if (step % 2 == 0) {
+                ASSERT_EQ(shared[i].next_1d(), alone[i].next_1d()) << step;
+            } else {
+                const vec2 a = shared[i].next_2d(), b = alone[i].next_2d();
+                ASSERT_EQ(a.x, b.x) << step;
+                ASSERT_EQ(a.y, b.y) << step;
+            }
+            ASSERT_EQ(shared[i].dimension(), alone[i].dimension());
+        }
+    }
+}
+
 // Counts, for every elementary interval shape 2^-a x 2^-(m-a), how many of the n = 2^m
 // points fall into each interval; a (0,m,2)-net has exactly one in each.
 bool is_net(const std::vector<vec2>& pts, int m) {
