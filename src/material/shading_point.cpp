@@ -37,10 +37,12 @@ float eval_coverage(const Scene& scene, const Material& m, const SurfaceAttribut
 
 namespace {
 
-vec3 emission_at(const Material& m, TextureLookup& textures) {
+// `emissive` is m.emissive_texture or its binding.
+template <typename Texture>
+vec3 emission_at(const Material& m, TextureLookup& textures, const Texture& emissive) {
     vec3 e = m.emissive_factor * m.emissive_strength;
     if (m.emissive_texture.valid() && (e.x > 0.0f || e.y > 0.0f || e.z > 0.0f))
-        e *= vec3(textures.eval(m.emissive_texture, ColorSpace::Srgb));
+        e *= vec3(textures.eval(emissive, ColorSpace::Srgb));
     return is_finite(e) ? glm::max(e, vec3(0.0f)) : vec3(0.0f);
 }
 
@@ -49,7 +51,7 @@ vec3 emission_at(const Material& m, TextureLookup& textures) {
 vec3 eval_emission(const Scene& scene, const Material& m, const vec2* uv_sets,
                    int uv_count) {
     TextureLookup textures(scene, uv_sets, uv_count);
-    return emission_at(m, textures);
+    return emission_at(m, textures, m.emissive_texture);
 }
 
 vec3 bend_shading_normal(const vec3& ns, const vec3& ng, const vec3& wo) {
@@ -79,9 +81,38 @@ vec3 bend_shading_normal(const vec3& ns, const vec3& ng, const vec3& wo) {
     return h / std::sqrt(len2);
 }
 
+MaterialTextures bind_material_textures(const Scene& scene, const Material& m) {
+    const TextureRef* refs[4] = {&m.base_color_texture, &m.metallic_roughness_texture,
+                                 &m.emissive_texture, &m.normal_texture};
+    MaterialTextures out;
+    bind_textures(scene, refs, out.bound.data(), 4);
+    return out;
+}
+
+std::vector<MaterialTextures> bind_scene_materials(const Scene& scene) {
+    std::vector<MaterialTextures> out;
+    out.reserve(scene.materials.size() + 1);
+    for (const Material& m : scene.materials) out.push_back(bind_material_textures(scene, m));
+    out.push_back(bind_material_textures(scene, default_material()));
+    return out;
+}
+
+const MaterialTextures& textures_of(const std::vector<MaterialTextures>& bound,
+                                    int32_t material_index) {
+    if (material_index >= 0 && static_cast<size_t>(material_index) + 1 < bound.size())
+        return bound[static_cast<size_t>(material_index)];
+    return bound.back();
+}
+
 ShadingPoint compute_shading_point(const Scene& scene, int32_t material_index,
                                    const SurfaceAttributes& a, const vec3& wo) {
     const Material& m = material_or_default(scene, material_index);
+    return compute_shading_point(scene, m, bind_material_textures(scene, m), a, wo);
+}
+
+ShadingPoint compute_shading_point(const Scene& scene, const Material& m,
+                                   const MaterialTextures& bound, const SurfaceAttributes& a,
+                                   const vec3& wo) {
     ShadingPoint sp;
     const vec2* uvs = a.uv.data();
     const int uv_count = std::min(a.uv_count, kMaxUvSets);
@@ -90,7 +121,7 @@ ShadingPoint compute_shading_point(const Scene& scene, int32_t material_index,
     // Base colour and alpha (glTF 2.0, 3.9.2): factor x sRGB texture x COLOR_0.
     vec4 base = m.base_color_factor * a.color;
     if (m.base_color_texture.valid())
-        base *= textures.eval(m.base_color_texture, ColorSpace::Srgb);
+        base *= textures.eval(bound.base_color(), ColorSpace::Srgb);
     sp.base_color = glm::clamp(vec3(base), vec3(0.0f), vec3(1.0f));
     sp.alpha = std::clamp(base.w, 0.0f, 1.0f);
 
@@ -104,11 +135,11 @@ ShadingPoint compute_shading_point(const Scene& scene, int32_t material_index,
     float metallic = m.metallic_factor;
     float roughness = m.roughness_factor;
     if (m.metallic_roughness_texture.valid()) {
-        const vec4 mr = textures.eval(m.metallic_roughness_texture, ColorSpace::Linear);
+        const vec4 mr = textures.eval(bound.metallic_roughness(), ColorSpace::Linear);
         metallic *= mr.z;
         roughness *= mr.y;
     }
-    if (!m.unlit) sp.emission = emission_at(m, textures);
+    if (!m.unlit) sp.emission = emission_at(m, textures, bound.emissive());
 
     // Geometric normal facing wo (glTF 2.0, 3.9.5: back faces see reversed normals).
     vec3 ng = a.geometric_normal;
@@ -130,7 +161,7 @@ ShadingPoint compute_shading_point(const Scene& scene, int32_t material_index,
                                            a.tangent.w);
     const bool has_tangent = is_finite(tangent) && glm::dot(tangent, tangent) > 1e-20f;
     if (m.normal_texture.valid() && has_tangent) {
-        const vec4 tex = textures.eval(m.normal_texture, ColorSpace::Linear);
+        const vec4 tex = textures.eval(bound.normal(), ColorSpace::Linear);
         vec3 t = vec3(tex) * 2.0f - vec3(1.0f);
         t.x *= m.normal_texture.scale;
         t.y *= m.normal_texture.scale;

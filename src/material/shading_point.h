@@ -5,11 +5,13 @@
 
 #include <array>
 #include <cstdint>
+#include <vector>
 
 #include "core/frame.h"
 #include "glint/math.h"
 #include "glint/scene.h"
 #include "material/bsdf.h"
+#include "material/texture.h"
 
 namespace glint {
 
@@ -65,6 +67,29 @@ struct ShadingPoint {
 //     Light Transport Simulation and Rendering System", appendix A.3). This prevents the
 //     black pixels of shading normals behind the viewer; it never makes dot(n, wo) <= 0.
 ShadingPoint compute_shading_point(const Scene& scene, int32_t material_index,
+                                   const SurfaceAttributes& attributes,
+                                   const vec3& wo_world);
+
+// The textures compute_shading_point reads, bound once per frame (bind_textures)
+// instead of resolved at every hit.
+struct MaterialTextures {
+    std::array<BoundTexture, 4> bound;  // base colour, metallic-roughness, emissive, normal
+    const BoundTexture& base_color() const { return bound[0]; }
+    const BoundTexture& metallic_roughness() const { return bound[1]; }
+    const BoundTexture& emissive() const { return bound[2]; }
+    const BoundTexture& normal() const { return bound[3]; }
+};
+MaterialTextures bind_material_textures(const Scene& scene, const Material& material);
+// One entry per scene material, then one for the default material (index
+// scene.materials.size()); textures_of() picks the entry material_or_default() would.
+std::vector<MaterialTextures> bind_scene_materials(const Scene& scene);
+const MaterialTextures& textures_of(const std::vector<MaterialTextures>& bound,
+                                    int32_t material_index);
+
+// The same shading point, for `material` with its textures bound (the renderer's path:
+// the same result, without resolving the textures at every hit).
+ShadingPoint compute_shading_point(const Scene& scene, const Material& material,
+                                   const MaterialTextures& textures,
                                    const SurfaceAttributes& attributes,
                                    const vec3& wo_world);
 

@@ -45,13 +45,21 @@ const DecodeTables kTables;
 
 const std::array<float, 256>& srgb_decode_table() { return kTables.srgb; }
 
+namespace {
+
+// KHR_texture_transform's matrix applied with its rotation's cosine c and sine s.
+GLINT_TEXEL_INLINE vec2 transform_uv(float c, float s, const vec2& scale, const vec2& offset,
+                                     const vec2& uv) {
+    const float su = scale.x * uv.x;
+    const float sv = scale.y * uv.y;
+    return vec2(c * su + s * sv + offset.x, -s * su + c * sv + offset.y);
+}
+
+}  // namespace
+
 vec2 apply_texture_transform(const TextureTransform& t, const vec2& uv) {
     if (!t.present) return uv;
-    const float c = std::cos(t.rotation);
-    const float s = std::sin(t.rotation);
-    const float su = t.scale.x * uv.x;
-    const float sv = t.scale.y * uv.y;
-    return vec2(c * su + s * sv + t.offset.x, -s * su + c * sv + t.offset.y);
+    return transform_uv(std::cos(t.rotation), std::sin(t.rotation), t.scale, t.offset, uv);
 }
 
 int wrap_texel(int i, int n, WrapMode mode) {
@@ -243,30 +251,93 @@ vec4 sample_image(const Image& image, WrapMode wrap_s, WrapMode wrap_t, bool nea
                        color_space);
 }
 
+BoundTexture bind_texture(const Scene& scene, const TextureRef& ref) {
+    BoundTexture t;
+    if (!ref.valid()) return t;
+    const Sampler* sampler = nullptr;
+    const Image* image = resolve_texture(scene, ref, &sampler);
+    if (!image || !has_pixels(*image)) return t;
+    t.image = image;
+    t.tex_coord = ref.tex_coord;
+    t.wrap_s = sampler->wrap_s;
+    t.wrap_t = sampler->wrap_t;
+    t.nearest = sampler->mag_filter == FilterMode::Nearest;
+    // apply_texture_transform, with its cosine and sine computed once here.
+    t.transformed = ref.transform.present;
+    if (t.transformed) {
+        t.cos_rotation = std::cos(ref.transform.rotation);
+        t.sin_rotation = std::sin(ref.transform.rotation);
+        t.scale = ref.transform.scale;
+        t.offset = ref.transform.offset;
+    }
+    return t;
+}
+
+namespace {
+
+bool same_footprint(const BoundTexture& a, const BoundTexture& b) {
+    auto bits = [](float x) {
+        uint32_t u;
+        std::memcpy(&u, &x, sizeof u);
+        return u;
+    };
+    return a.image && b.image && a.image->width == b.image->width &&
+           a.image->height == b.image->height && a.tex_coord == b.tex_coord &&
+           a.wrap_s == b.wrap_s && a.wrap_t == b.wrap_t && a.nearest == b.nearest &&
+           a.transformed == b.transformed &&
+           (!a.transformed ||
+            (bits(a.cos_rotation) == bits(b.cos_rotation) &&
+             bits(a.sin_rotation) == bits(b.sin_rotation) &&
+             bits(a.scale.x) == bits(b.scale.x) && bits(a.scale.y) == bits(b.scale.y) &&
+             bits(a.offset.x) == bits(b.offset.x) && bits(a.offset.y) == bits(b.offset.y)));
+}
+
+}  // namespace
+
+void bind_textures(const Scene& scene, const TextureRef* const* refs, BoundTexture* out,
+                   int count) {
+    for (int i = 0; i < count; ++i) {
+        out[i] = bind_texture(scene, *refs[i]);
+        if (!out[i].image) continue;
+        out[i].footprint = i;
+        for (int j = 0; j < i; ++j)
+            if (same_footprint(out[i], out[j])) {
+                out[i].footprint = out[j].footprint;
+                break;
+            }
+    }
+}
+
 vec4 TextureLookup::eval(const TextureRef& ref, ColorSpace color_space) {
     if (!ref.valid() || ref.tex_coord < 0 || ref.tex_coord >= uv_count_) return vec4(1.0f);
-    const Sampler* sampler = nullptr;
-    const Image* image = resolve_texture(scene_, ref, &sampler);
-    if (!image || !has_pixels(*image)) return vec4(1.0f);
-    const vec2 uv = apply_texture_transform(ref.transform, uv_sets_[ref.tex_coord]);
-    const bool nearest = sampler->mag_filter == FilterMode::Nearest;
+    return eval(bind_texture(scene_, ref), color_space);
+}
+
+vec4 TextureLookup::eval(const BoundTexture& t, ColorSpace color_space) {
+    if (!t.image || t.tex_coord < 0 || t.tex_coord >= uv_count_) return vec4(1.0f);
+    const Image& image = *t.image;
+    if (t.footprint >= 0 && t.footprint == last_footprint_)
+        return read_texels(image, last_, color_space);
+    const vec2 uv = t.transformed ? transform_uv(t.cos_rotation, t.sin_rotation, t.scale,
+                                                 t.offset, uv_sets_[t.tex_coord])
+                                  : uv_sets_[t.tex_coord];
     // The footprint depends only on these. Equal bits give the same footprint; the
     // UV is compared bit for bit, so +0 / -0 or two NaN encodings merely recompute it.
     Key key{};
-    key.width = image->width;
-    key.height = image->height;
-    key.wrap_s = sampler->wrap_s;
-    key.wrap_t = sampler->wrap_t;
-    key.nearest = nearest;
+    key.width = image.width;
+    key.height = image.height;
+    key.wrap_s = t.wrap_s;
+    key.wrap_t = t.wrap_t;
+    key.nearest = t.nearest;
     std::memcpy(&key.u, &uv.x, sizeof key.u);
     std::memcpy(&key.v, &uv.y, sizeof key.v);
     if (!(has_last_ && key == last_key_)) {
-        last_ = locate_texels(image->width, image->height, sampler->wrap_s, sampler->wrap_t,
-                              nearest, uv);
+        last_ = locate_texels(image.width, image.height, t.wrap_s, t.wrap_t, t.nearest, uv);
         last_key_ = key;
         has_last_ = true;
     }
-    return read_texels(*image, last_, color_space);
+    last_footprint_ = t.footprint;
+    return read_texels(image, last_, color_space);
 }
 
 vec4 eval_texture(const Scene& scene, const TextureRef& ref, const vec2* uv_sets,

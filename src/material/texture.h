@@ -58,6 +58,29 @@ struct TexelFootprint {
 TexelFootprint locate_texels(int w, int h, WrapMode wrap_s, WrapMode wrap_t, bool nearest,
                              const vec2& uv);
 
+// A texture reference resolved once (per frame) instead of per lookup: its decoded
+// image (null when the reference, the image or its pixels are missing: the factor then
+// applies alone), the sampler's modes, and KHR_texture_transform with its cosine and
+// sine computed. `footprint` numbers the distinct (image size, wrap, filter, UV set,
+// transform) combinations among the textures bound together (bind_textures): two of
+// them with the same number read the same texel positions at any surface point. One
+// TextureLookup must only see bound textures of one bind_textures() call.
+struct BoundTexture {
+    const Image* image = nullptr;
+    int32_t tex_coord = 0;
+    WrapMode wrap_s = WrapMode::Repeat;
+    WrapMode wrap_t = WrapMode::Repeat;
+    bool nearest = false;
+    bool transformed = false;
+    float cos_rotation = 1.0f, sin_rotation = 0.0f;
+    vec2 scale{1.0f}, offset{0.0f};
+    int32_t footprint = -1;  // -1: unknown (compare the UV instead)
+};
+BoundTexture bind_texture(const Scene& scene, const TextureRef& ref);
+// Binds `count` references together, numbering their footprints.
+void bind_textures(const Scene& scene, const TextureRef* const* refs, BoundTexture* out,
+                   int count);
+
 // Evaluates the textures of one surface point (eval_texture() is one such lookup),
 // computing each distinct footprint once: a lookup at the same transformed UV, with the same wrap and
 // filter modes, in an image of the same size as the previous lookup reuses its texel
@@ -68,6 +91,9 @@ public:
     TextureLookup(const Scene& scene, const vec2* uv_sets, int uv_count)
         : scene_(scene), uv_sets_(uv_sets), uv_count_(uv_count) {}
     vec4 eval(const TextureRef& ref, ColorSpace color_space);
+    // The same value for a bound texture (bind_texture of the same scene), reusing the
+    // footprint of the previous lookup by footprint number alone when it has one.
+    vec4 eval(const BoundTexture& texture, ColorSpace color_space);
 
 private:
     struct Key {
@@ -85,6 +111,7 @@ private:
     int uv_count_;
     bool has_last_ = false;
     Key last_key_{};
+    int32_t last_footprint_ = -1;  // the bound footprint number of last_, or -1
     TexelFootprint last_;
 };
 

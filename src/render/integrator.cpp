@@ -166,7 +166,12 @@ FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
         }
 
         sampler.set_dimension(2 + static_cast<uint32_t>(bounce) * kDimensionsPerBounce);
-        const ShadingPoint sp = compute_shading_point(scene, hit.mesh->material, attributes, wo);
+        const ShadingPoint sp =
+            ctx.material_textures
+                ? compute_shading_point(scene, material,
+                                        textures_of(*ctx.material_textures, hit.mesh->material),
+                                        attributes, wo)
+                : compute_shading_point(scene, hit.mesh->material, attributes, wo);
 
         if (camera_ray) {
             out.hit = true;

@@ -49,6 +49,8 @@ struct IntegratorContext {
     const EmitterIndex* emitters = nullptr;
     const RenderCamera* camera = nullptr;
     const CameraCoverage* coverage = nullptr;  // null: every pixel may hit
+    // bind_scene_materials(*scene); null: textures are resolved at every hit.
+    const std::vector<MaterialTextures>* material_textures = nullptr;
     int32_t max_bounces = 8;
     uint32_t seed = 0;
     bool next_event_estimation = true;

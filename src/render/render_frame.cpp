@@ -333,6 +333,8 @@ Result<RenderResult> render_frame(const Scene& scene, const Pose& pose,
     ctx.emitters = &frame_lights.index;
     ctx.camera = &*camera;
     ctx.coverage = &coverage;
+    const std::vector<MaterialTextures> material_textures = bind_scene_materials(scene);
+    ctx.material_textures = &material_textures;
     ctx.max_bounces = std::max(0, settings.max_bounces);
     ctx.seed = settings.seed;
     ctx.next_event_estimation = settings.next_event_estimation;

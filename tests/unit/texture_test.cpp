@@ -290,8 +290,17 @@ TEST(EvalTexture, SamplerUvSetAndFallbacks) {
 // exactly what separate eval_texture calls (each a fresh lookup, nothing reused) give, whether the footprint is shared
 // (same-size images, same sampler) or not (another size, another sampler, another UV
 // set, a transform, a missing image in between).
-TEST(TextureLookup, SameBitsAsSeparateLookups) {
+// Textures that differ from texture 0 in exactly one footprint input each, and
+// references to all of them (and to invalid ones) on three UV sets, with and without a
+// transform.
+struct LookupFixture {
     Scene scene;
+    std::vector<TextureRef> refs;
+};
+LookupFixture make_lookup_fixture() {
+    LookupFixture f;
+    Scene& scene = f.scene;
+    std::vector<TextureRef>& refs = f.refs;
     // Images that differ from image 0 in exactly one footprint input: their texels
     // (image 1), width only (2), height only (3); image 4 is undecoded.
     scene.images = {make_image(4, 4), make_image(4, 4), make_image(5, 4), make_image(4, 5),
@@ -315,7 +324,6 @@ TEST(TextureLookup, SameBitsAsSeparateLookups) {
         t.sampler = texture_sampler[i];
         scene.textures.push_back(t);
     }
-    std::vector<TextureRef> refs;
     for (int t = -1; t <= static_cast<int>(std::size(texture_image)); ++t)
         for (int set = 0; set < 3; ++set) {
             TextureRef r;
@@ -327,11 +335,20 @@ TEST(TextureLookup, SameBitsAsSeparateLookups) {
             r.transform.rotation = 0.5f;
             refs.push_back(r);
         }
-    const auto bits = [](const vec4& v) {
-        std::array<uint32_t, 4> b;
-        std::memcpy(b.data(), &v, sizeof v);
-        return b;
-    };
+    return f;
+}
+
+std::array<uint32_t, 4> vec4_bits(const vec4& v) {
+    std::array<uint32_t, 4> b;
+    std::memcpy(b.data(), &v, sizeof v);
+    return b;
+}
+
+TEST(TextureLookup, SameBitsAsSeparateLookups) {
+    const LookupFixture f = make_lookup_fixture();
+    const Scene& scene = f.scene;
+    const std::vector<TextureRef>& refs = f.refs;
+    const auto bits = vec4_bits;
     std::mt19937 rng(11);
     std::uniform_real_distribution<float> coord(-1.5f, 2.5f);
     std::uniform_int_distribution<size_t> pick(0, refs.size() - 1);
@@ -349,6 +366,37 @@ TEST(TextureLookup, SameBitsAsSeparateLookups) {
                 << "point " << point << " lookup " << k << " texture " << ref.texture;
         }
     }
+}
+
+// Textures bound together (bind_textures, as the renderer binds a material's) give the
+// bits of separate lookups of their references, in any order and with repeats, although
+// the lookup then reuses footprints by number without comparing UVs.
+TEST(TextureLookup, BoundTexturesSameBitsAsReferences) {
+    const LookupFixture f = make_lookup_fixture();
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> coord(-1.5f, 2.5f);
+    std::uniform_int_distribution<size_t> pick(0, f.refs.size() - 1);
+    std::uniform_int_distribution<int> slot(0, 3);
+    size_t shared = 0;
+    for (int point = 0; point < 4000; ++point) {
+        const TextureRef* chosen[4];
+        for (const TextureRef*& r : chosen) r = &f.refs[pick(rng)];
+        if (point % 2 == 0) chosen[2] = chosen[0];  // equal references share a number
+        BoundTexture bound[4];
+        bind_textures(f.scene, chosen, bound, 4);
+        for (int i = 1; i < 4; ++i) shared += bound[i].image && bound[i].footprint < i;
+        vec2 uvs[2] = {vec2(coord(rng), coord(rng)), vec2(coord(rng), coord(rng))};
+        if (point % 3 == 0) uvs[1] = uvs[0];
+        TextureLookup lookup(f.scene, uvs, 2);
+        for (int k = 0; k < 8; ++k) {
+            const int i = slot(rng);
+            const ColorSpace cs = (k % 2) ? ColorSpace::Srgb : ColorSpace::Linear;
+            ASSERT_EQ(vec4_bits(lookup.eval(bound[i], cs)),
+                      vec4_bits(eval_texture(f.scene, *chosen[i], uvs, 2, cs)))
+                << "point " << point << " lookup " << k << " texture " << chosen[i]->texture;
+        }
+    }
+    EXPECT_GT(shared, 1000u);  // footprints really were shared by number
 }
 
 }  // namespace
