@@ -79,6 +79,7 @@ void Distribution1D::build(const float* values, size_t n) {
         integral_ = 0.0f;
         for (size_t i = 1; i <= n; ++i)
             cdf_[i] = static_cast<float>(static_cast<double>(i) / static_cast<double>(n));
+        build_guide();
         return;
     }
     integral_ = static_cast<float>(sum / static_cast<double>(n));
@@ -89,6 +90,29 @@ void Distribution1D::build(const float* values, size_t n) {
         cdf_[i + 1] = static_cast<float>(run * inv_sum);
     }
     cdf_[n] = 1.0f;
+    build_guide();
+}
+
+void Distribution1D::build_guide() {
+    guide_.clear();
+    const size_t n = func_.size();
+    if (n < kMinGuided) return;
+    const size_t cells = std::min<size_t>(n, size_t{1} << 20);
+    guide_.resize(cells + 1);
+    for (size_t k = 0; k <= cells; ++k) {
+        // The smallest float u that guide_cell() puts in cell k or later (1 past the
+        // last cell: every u < 1 lies below it). guide_cell is monotone in u, so every
+        // u of cell k has its bin between guide_[k] and guide_[k + 1].
+        float u = 1.0f;
+        if (k < cells) {
+            u = static_cast<float>(k) / static_cast<float>(cells);
+            while (u > 0.0f && guide_cell(std::nextafter(u, 0.0f)) >= k)
+                u = std::nextafter(u, 0.0f);
+            while (guide_cell(u) < k) u = std::nextafter(u, 1.0f);
+        }
+        guide_[k] = static_cast<uint32_t>(std::upper_bound(cdf_.begin(), cdf_.end(), u) -
+                                          cdf_.begin());
+    }
 }
 
 uint32_t Distribution1D::find_bin(float u) const {
@@ -97,8 +121,15 @@ uint32_t Distribution1D::find_bin(float u) const {
     // std::upper_bound, not the branch-free upper_bound_index: light selection searches
     // CDFs of thousands of emitters in which one entry (the environment) usually holds
     // most of the mass, so the bisection's branches predict well, while the branch-free
-    // loop always pays log2(n) dependent loads (5.7% of a DamagedHelmet render).
-    const auto it = std::upper_bound(cdf_.begin(), cdf_.end(), u);
+    // loop always pays log2(n) dependent loads (5.7% of a DamagedHelmet render). The
+    // guide table narrows the search to the entries of u's cell: the same index.
+    auto first = cdf_.begin(), last = cdf_.end();
+    if (!guide_.empty() && u >= 0.0f && u < 1.0f) {
+        const size_t k = guide_cell(u);
+        last = first + guide_[k + 1];
+        first += guide_[k];
+    }
+    const auto it = std::upper_bound(first, last, u);
     const auto i = static_cast<size_t>(std::max<std::ptrdiff_t>(0, (it - cdf_.begin()) - 1));
     return static_cast<uint32_t>(std::min(i, func_.size() - 1));
 }

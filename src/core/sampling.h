@@ -4,6 +4,7 @@
 // per-pixel low-discrepancy sampler (Owen-scrambled Sobol, Burley 2020).
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -93,11 +94,26 @@ public:
     // Density at x in [0,1) (0 outside).
     float pdf(float x) const;
 
-private:
+    // The bin u falls in: the largest i with cdf[i] <= u (clamped to [0, n - 1]), as
+    // std::upper_bound over cdf() finds it. Sampling's search, exposed for tests.
     uint32_t find_bin(float u) const;
+    const std::vector<float>& cdf() const { return cdf_; }
+    // Distributions with at least this many bins get a guide table.
+    static constexpr size_t kMinGuided = 16;
+
+private:
+    void build_guide();
+    size_t guide_cell(float u) const {
+        const size_t cells = guide_.size() - 1;
+        return std::min(cells - 1, static_cast<size_t>(u * static_cast<float>(cells)));
+    }
 
     std::vector<float> func_;
     std::vector<float> cdf_;  // size n + 1, cdf_[0] = 0, cdf_[n] = 1
+    // Guide table (Chen and Ruan's 'guide table' method for discrete inversion): for u
+    // in guide_cell k, the bin search only needs cdf_ entries guide_[k] .. guide_[k + 1].
+    // g + 1 entries for g = min(n, 2^20) cells; empty below kMinGuided bins.
+    std::vector<uint32_t> guide_;
     float integral_ = 0.0f;
 };
 

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <set>
 #include <vector>
 
@@ -247,6 +248,50 @@ TEST(PixelSampler, EqualsTheComposedScrambles) {
                 ASSERT_EQ(u.x, bits_to_unit_float(x)) << sample << " " << d;
                 ASSERT_EQ(u.y, bits_to_unit_float(y)) << sample << " " << d;
             }
+        }
+    }
+}
+
+// The guide table only narrows the search: find_bin must return what std::upper_bound
+// over the whole CDF gives, for u on and next to every CDF entry and guide-cell edge,
+// for spiky, sparse (zero bins), uniform and all-zero functions of many sizes.
+TEST(Distribution1D, GuidedSearchEqualsFullSearch) {
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> value(0.0f, 1.0f);
+    for (size_t n : {size_t{1}, size_t{15}, size_t{16}, size_t{17}, size_t{100}, size_t{1000},
+                     size_t{15452}}) {
+        for (int kind = 0; kind < 4; ++kind) {
+            std::vector<float> f(n);
+            for (size_t i = 0; i < n; ++i) {
+                const float r = value(rng);
+                f[i] = kind == 0 ? r * r * r * r                     // spiky
+                       : kind == 1 ? (r < 0.7f ? 0.0f : r)           // sparse
+                       : kind == 2 ? 1.0f                            // uniform
+                                   : 0.0f;                           // all zero
+            }
+            if (kind == 0 && n > 2) f[n / 2] = 1e6f;  // one emitter holding most power
+            const Distribution1D d(f);
+            const std::vector<float>& cdf = d.cdf();
+            auto reference = [&](float u) {
+                const auto it = std::upper_bound(cdf.begin(), cdf.end(), u);
+                const auto i = static_cast<size_t>(
+                    std::max<std::ptrdiff_t>(0, (it - cdf.begin()) - 1));
+                return static_cast<uint32_t>(std::min(i, n - 1));
+            };
+            std::vector<float> us;
+            for (float c : cdf)
+                for (float u : {c, std::nextafter(c, 0.0f), std::nextafter(c, 1.0f)})
+                    if (u >= 0.0f && u < 1.0f) us.push_back(u);
+            const size_t cells = std::min<size_t>(n, size_t{1} << 20);
+            for (size_t k = 0; k <= cells; ++k) {
+                const float edge = static_cast<float>(k) / static_cast<float>(cells);
+                for (float u : {edge, std::nextafter(edge, 0.0f), std::nextafter(edge, 1.0f)})
+                    if (u >= 0.0f && u < 1.0f) us.push_back(u);
+            }
+            for (int i = 0; i < 2000; ++i) us.push_back(value(rng) * 0x1.fffffep-1f);
+            for (float u : us)
+                ASSERT_EQ(d.find_bin(u), reference(u)) << "n " << n << " kind " << kind
+                                                       << " u " << u;
         }
     }
 }
