@@ -56,7 +56,7 @@ void render(benchmark::State& state, uint32_t spp, int size) {
     settings.threads = kThreads;
     settings.environment.mode = EnvironmentMode::Uniform;
     settings.environment.color = vec3(1.0f);
-    uint64_t segments = 0, shadow = 0, samples = 0;
+    uint64_t segments = 0, culled = 0, shadow = 0, samples = 0;
     double render_s = 0.0;
     for (auto _ : state) {
         Diagnostics d;
@@ -66,11 +66,15 @@ void render(benchmark::State& state, uint32_t spp, int size) {
             return;
         }
         segments += r->stats.path_segments;
+        culled += r->stats.culled_camera_rays;
         shadow += r->stats.shadow_rays;
         samples += r->stats.camera_samples;
         render_s += r->stats.render_s;
     }
+    // Traced segments only; camera rays of pixels outside every triangle's projection
+    // are resolved without tracing (render/camera_coverage.h) and counted apart.
     state.counters["segments/s"] = static_cast<double>(segments) / render_s;
+    state.counters["culled/s"] = static_cast<double>(culled) / render_s;
     state.counters["rays/s"] = static_cast<double>(segments + shadow) / render_s;
     state.counters["samples/s"] = static_cast<double>(samples) / render_s;
     state.counters["render_s"] = render_s / static_cast<double>(state.iterations());

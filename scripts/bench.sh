@@ -28,9 +28,12 @@ print(f"raw Embree, DamagedHelmet, 2 threads: rtcIntersect1 {ri/1e6:.2f} M/s, "
       f"in 16-wide packets {pk/1e6:.2f} M/s")
 for name, b in ren.items():
     seg = b["segments/s"]
-    print(f"{name}: {b['render_s']:.2f} s render, {seg/1e6:.2f} M path segments/s "
-          f"(ratio to raw rtcIntersect1 {seg/ri:.2f}), {b['rays/s']/1e6:.2f} M rays/s incl. "
-          f"shadow rays, {b['samples/s']/1e6:.2f} M samples/s")
+    culled = b.get("culled/s", 0.0)
+    print(f"{name}: {b['render_s']:.2f} s render, {seg/1e6:.2f} M traced path segments/s "
+          f"(ratio to raw rtcIntersect1 {seg/ri:.2f}; {(seg + culled)/1e6:.2f} M/s and "
+          f"ratio {(seg + culled)/ri:.2f} counting the culled camera rays as resolved "
+          f"segments), {b['rays/s']/1e6:.2f} M traced rays/s incl. shadow rays, "
+          f"{b['samples/s']/1e6:.2f} M samples/s")
 PY
 if [ -x "$b/bench/glint_scaling_bench" ]; then
     # Medians of GLINT_SCALING_REPS runs per row (default 3); about a minute on 2 cores.

@@ -69,6 +69,10 @@ public:
     // non-finite or the weight is not > 0: the caller counts these as dropped samples.
     // (x, y) outside the film is a programmer bug (checked).
     bool add_sample(int x, int y, const FilmSample& sample);
+    // Adds n samples equal to FilmSample{} (a camera ray that escaped: no radiance,
+    // coverage 0, weight 1): the same result, bit for bit, as n add_sample() calls, and
+    // without the n updates while the pixel has had no other kind of sample.
+    void add_empty_samples(int x, int y, uint32_t n);
 
     // Statistics of one pixel, for adaptive sampling and noise estimates.
     uint32_t sample_count(int x, int y) const;

@@ -3,6 +3,8 @@
 // Welford's update) for adaptive sampling and noise-aware image comparison.
 #include "glint/film.h"
 
+#include <cmath>
+
 #include "core/check.h"
 
 namespace glint {
@@ -55,6 +57,27 @@ bool Film::add_sample(int x, int y, const FilmSample& s) {
         p.hit_weight += w;
     }
     return true;
+}
+
+namespace {
+
+bool is_plus_zero(double v) { return v == 0.0 && !std::signbit(v); }
+
+}  // namespace
+
+void Film::add_empty_samples(int x, int y, uint32_t n) {
+    GLINT_CHECK(x >= 0 && x < width_ && y >= 0 && y < height_);
+    Pixel& p = pixels_[size_t(y) * size_t(width_) + size_t(x)];
+    // An empty sample adds +0 to every sum, leaves a +0 mean and M2 at +0 and adds 1 to
+    // the weight: exact, also n at once, while the weight is the integer sample count.
+    if (is_plus_zero(p.rgb[0]) && is_plus_zero(p.rgb[1]) && is_plus_zero(p.rgb[2]) &&
+        is_plus_zero(p.alpha) && is_plus_zero(p.mean_y) && is_plus_zero(p.m2_y) &&
+        p.weight == double(p.count)) {
+        p.weight += double(n);
+        p.count += n;
+        return;
+    }
+    for (uint32_t i = 0; i < n; ++i) add_sample(x, y, FilmSample{});
 }
 
 uint32_t Film::sample_count(int x, int y) const { return pixel(x, y).count; }

@@ -354,6 +354,17 @@ Result<RenderResult> render_frame(const Scene& scene, const Pose& pose,
     // Per-pixel state that lives across sample passes: samples traced, adaptive stop.
     std::vector<uint32_t> traced(static_cast<size_t>(w) * static_cast<size_t>(h), 0);
     std::vector<uint8_t> converged(traced.size(), 0);
+    // Adaptive sampling: at power-of-two counts n from 16 on, a pixel stops when the
+    // relative standard error of its luminance is below the threshold. Only the pixel's
+    // own samples decide, so the result does not depend on scheduling.
+    auto check_converged = [&](int x, int y, size_t pixel, uint32_t n) {
+        if (settings.noise_threshold > 0.0f && n >= 16 && (n & (n - 1)) == 0) {
+            const float mean = film.mean_luminance(x, y);
+            const float err = std::sqrt(film.variance_of_mean(x, y));
+            // 1e-3: below this luminance a pixel is black for any display.
+            if (err <= settings.noise_threshold * std::max(mean, 1e-3f)) converged[pixel] = 1;
+        }
+    };
     auto render_tile = [&](int tile, uint32_t s_begin, uint32_t s_end) {
         PathCounters counters;
         uint64_t tile_dropped = 0, tile_samples = 0;
@@ -363,6 +374,10 @@ Result<RenderResult> render_frame(const Scene& scene, const Pose& pose,
             for (int x = x0; x < x1; ++x) {
                 const size_t pixel = static_cast<size_t>(y) * static_cast<size_t>(w) +
                                      static_cast<size_t>(x);
+                // A pixel outside every triangle's projection gets the empty samples of
+                // escaped camera rays (when the background is recorded, the rays are
+                // still made, for the environment they see).
+                const bool outside = !settings.record_background && !coverage.may_hit(x, y);
                 // Samples go in aligned batches of kCameraBatch (one Embree packet of
                 // camera rays). Adaptive stops happen at power-of-two counts >= 16,
                 // which always end a batch, so batching never changes which samples a
@@ -371,6 +386,15 @@ Result<RenderResult> render_frame(const Scene& scene, const Pose& pose,
                     const uint32_t batch_end =
                         std::min(s_end, (s / kCameraBatch + 1) * kCameraBatch);
                     const uint32_t count = batch_end - s;
+                    if (outside) {
+                        film.add_empty_samples(x, y, count);
+                        counters.culled_camera_rays += count;
+                        tile_samples += count;
+                        traced[pixel] += count;
+                        s = batch_end;
+                        check_converged(x, y, pixel, s);
+                        continue;
+                    }
                     FilmSample batch[kCameraBatch];
                     vec3 bg[kCameraBatch];
                     trace_camera_samples(ctx, static_cast<uint32_t>(x),
@@ -383,18 +407,7 @@ Result<RenderResult> render_frame(const Scene& scene, const Pose& pose,
                         ++tile_samples;
                         ++traced[pixel];
                         if (!film.add_sample(x, y, sample)) ++tile_dropped;
-                        // Adaptive sampling: at power-of-two counts from 16 on, stop when
-                        // the relative standard error of the pixel's luminance is below
-                        // the threshold. Only this pixel's own samples decide, so the
-                        // result does not depend on scheduling.
-                        const uint32_t n = s + 1;
-                        if (settings.noise_threshold > 0.0f && n >= 16 && (n & (n - 1)) == 0) {
-                            const float mean = film.mean_luminance(x, y);
-                            const float err = std::sqrt(film.variance_of_mean(x, y));
-                            // 1e-3: below this luminance a pixel is black for any display.
-                            if (err <= settings.noise_threshold * std::max(mean, 1e-3f))
-                                converged[pixel] = 1;
-                        }
+                        check_converged(x, y, pixel, s + 1);
                     }
                 }
             }

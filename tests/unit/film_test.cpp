@@ -142,6 +142,46 @@ FilmSample synthetic(int x, int y, int s) {
     return sample;
 }
 
+// add_empty_samples(n) must leave every channel and statistic exactly as n
+// add_sample(FilmSample{}) calls do: on a fresh pixel, after other empty samples, and
+// after a sample with radiance (where it cannot take the shortcut), in any mix.
+TEST(Film, EmptySamplesAtOnceEqualOneByOne) {
+    Film a(4, 1), b(4, 1);
+    FilmSample lit;
+    lit.radiance = vec3(0.3f, 0.7f, 0.1f);
+    lit.alpha = 1.0f;
+    lit.hit = true;
+    lit.albedo = vec3(0.5f);
+    lit.normal = vec3(0.0f, 0.0f, 1.0f);
+    lit.depth = 2.0f;
+    auto empties = [&](int x, uint32_t n) {
+        a.add_empty_samples(x, 0, n);
+        for (uint32_t i = 0; i < n; ++i) b.add_sample(x, 0, FilmSample{});
+    };
+    empties(0, 16);          // fresh pixel
+    empties(1, 5);           // then more empties
+    empties(1, 11);
+    a.add_sample(2, 0, lit); // radiance first: the slow path
+    b.add_sample(2, 0, lit);
+    empties(2, 16);
+    empties(3, 7);           // empties, radiance, empties
+    a.add_sample(3, 0, lit);
+    b.add_sample(3, 0, lit);
+    empties(3, 9);
+    FilmOutputOptions o;
+    o.include_variance = true;
+    const FloatImage ia = a.to_float_image(o), ib = b.to_float_image(o);
+    ASSERT_EQ(ia.data.size(), ib.data.size());
+    EXPECT_EQ(std::memcmp(ia.data.data(), ib.data.data(), ia.data.size() * sizeof(float)), 0);
+    for (int x = 0; x < 4; ++x) {
+        EXPECT_EQ(a.sample_count(x, 0), b.sample_count(x, 0));
+        EXPECT_EQ(a.mean_luminance(x, 0), b.mean_luminance(x, 0));
+        EXPECT_EQ(a.variance_of_mean(x, 0), b.variance_of_mean(x, 0));
+    }
+    EXPECT_EQ(a.sample_count(1, 0), 16u);
+    EXPECT_GT(a.mean_luminance(3, 0), 0.0f);
+}
+
 TEST(Film, ParallelDisjointTilesEqualSerialBitForBit) {
     const int w = 37, h = 23, spp = 9, tile = 8;
     Film serial(w, h), parallel(w, h);
