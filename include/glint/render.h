@@ -81,6 +81,10 @@ struct RenderSettings {
     // Next-event estimation with MIS (default). Off: BSDF sampling only, which is
     // unbiased too but noisier; kept for tests that check the two agree.
     bool next_event_estimation = true;
+    // Skip tracing the camera rays of pixels outside every triangle's projection
+    // (render/camera_coverage.h): they are known to miss, so images are the same bit for
+    // bit either way. Off only to test exactly that.
+    bool camera_ray_culling = true;
 };
 
 struct RenderStats {

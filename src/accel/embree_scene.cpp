@@ -1,6 +1,7 @@
 // Embree 3 adapter: builds the two-level acceleration structure of a FlatScene (one
-// Embree scene per rigid prototype, instanced per RenderInstance; baked meshes directly
-// in the top-level scene) and answers glint's ray queries with glint's own Hit record.
+// Embree scene per rigid prototype placed more than once, instanced per RenderInstance;
+// prototypes placed once copied to world space and baked meshes directly in the
+// top-level scene) and answers glint's ray queries with glint's own Hit record.
 // The only translation unit that calls Embree.
 #include "accel/embree_scene.h"
 
@@ -456,7 +457,8 @@ Result<AccelScene> build_accel(const FlatScene& flat, const AccelOptions& option
         placed.meshes = flat.prototypes[p].primitives.data();
         placed.flat_instance = static_cast<int32_t>(i);
         placed.world_from_object = instance.world_from_object;
-        normal_matrix(instance.world_from_object, placed.normal_world_from_object);
+        // Invertible: `placeable` said so.
+        GLINT_CHECK(normal_matrix(instance.world_from_object, placed.normal_world_from_object));
         const auto slot = static_cast<int32_t>(data.instances.size());
         if (proto.flattened) {
             for (size_t k = 0; k < proto.records.size(); ++k)

@@ -61,6 +61,9 @@ struct AccelOptions {
     // DamagedHelmet that is 17% of Embree's instructions (callgrind). Hits still name
     // the instance and shade through its transforms; only the intersection test sees
     // world-space vertices, so t, u and v differ from the instanced test in the last bits.
+    // The coverage hash is the same either way, but the alpha test then reads its
+    // coverage at those u, v. Costs a transformed copy of the prototype's positions
+    // (12 bytes per vertex) in Embree's buffer.
     bool flatten_single_instances = true;
     AlphaTest alpha;
     // Asset name that prefixes warnings ("<asset>: meshes[m].primitives[p]: ...").
@@ -72,7 +75,8 @@ struct AccelOptions {
 struct AccelStats {
     BuildQuality quality = BuildQuality::Auto;  // the quality actually used
     uint64_t built_triangles = 0;               // unique triangles handed to Embree
-    uint64_t instanced_triangles = 0;           // triangles drawn through instances
+    uint64_t instanced_triangles = 0;           // triangles of placed instances (copied
+                                                // to world space ones included)
     uint32_t prototype_geometries = 0;
     uint32_t baked_geometries = 0;
     uint32_t instances = 0;            // placed instances (flattened ones included)

@@ -98,7 +98,8 @@ public:
     // std::upper_bound over cdf() finds it. Sampling's search, exposed for tests.
     uint32_t find_bin(float u) const;
     const std::vector<float>& cdf() const { return cdf_; }
-    // Distributions with at least this many bins get a guide table.
+    // Distributions with at least this many bins get a guide table: below it the full
+    // bisection is at most four steps, as short as a guided one plus the cell lookup.
     static constexpr size_t kMinGuided = 16;
 
 private:
@@ -112,7 +113,8 @@ private:
     std::vector<float> cdf_;  // size n + 1, cdf_[0] = 0, cdf_[n] = 1
     // Guide table (Chen and Ruan's 'guide table' method for discrete inversion): for u
     // in guide_cell k, the bin search only needs cdf_ entries guide_[k] .. guide_[k + 1].
-    // g + 1 entries for g = min(n, 2^20) cells; empty below kMinGuided bins.
+    // g + 1 entries for g = min(n, 2^20) cells (the cap bounds the table at 4 MiB; past
+    // it a cell spans a few bins, still a short search); empty below kMinGuided bins.
     std::vector<uint32_t> guide_;
     float integral_ = 0.0f;
 };
@@ -268,8 +270,9 @@ inline uint32_t sobol_dimension1_reversed(uint32_t index) {
 // pixel that share it.
 
 // The scramble seeds of one pixel, per dimension: computed on first use and kept for
-// the first kCached dimensions (8 bounces of the integrator), recomputed above. Shared
-// by the PixelSamplers of one pixel on one thread; not thread-safe.
+// dimensions below kCached (the integrator's first 7 bounces and most of the 8th),
+// recomputed for higher ones. Shared by the PixelSamplers of one pixel on one thread;
+// not thread-safe.
 class PixelSeeds {
 public:
     struct Dimension {
@@ -324,14 +327,16 @@ public:
     float next_1d() {
         using namespace sampling_detail;
         const PixelSeeds::Dimension s = seeds(dimension_++);
-        const uint32_t index = reverse_bits(laine_karras_permutation(reversed_index_, s.shuffle));
+        const uint32_t index =
+            reverse_bits(laine_karras_permutation(reversed_index_, s.shuffle));
         const uint32_t x = reverse_bits(laine_karras_permutation(index, s.x));
         return bits_to_unit_float(x);
     }
     vec2 next_2d() {
         using namespace sampling_detail;
         const PixelSeeds::Dimension s = seeds(dimension_++);
-        const uint32_t index = reverse_bits(laine_karras_permutation(reversed_index_, s.shuffle));
+        const uint32_t index =
+            reverse_bits(laine_karras_permutation(reversed_index_, s.shuffle));
         const uint32_t x = reverse_bits(laine_karras_permutation(index, s.x));
         const uint32_t y =
             reverse_bits(laine_karras_permutation(sobol_dimension1_reversed(index), s.y));

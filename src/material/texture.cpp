@@ -3,6 +3,7 @@
 #include "material/texture.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 
@@ -296,9 +297,14 @@ bool same_footprint(const BoundTexture& a, const BoundTexture& b) {
 
 void bind_textures(const Scene& scene, const TextureRef* const* refs, BoundTexture* out,
                    int count) {
+    // Only compared for equality, so the numbers' order across threads does not matter.
+    static std::atomic<uint32_t> next_binding{1};
+    uint32_t binding = next_binding.fetch_add(1, std::memory_order_relaxed);
+    if (binding == 0) binding = next_binding.fetch_add(1, std::memory_order_relaxed);
     for (int i = 0; i < count; ++i) {
         out[i] = bind_texture(scene, *refs[i]);
         if (!out[i].image) continue;
+        out[i].binding = binding;
         out[i].footprint = i;
         for (int j = 0; j < i; ++j)
             if (same_footprint(out[i], out[j])) {
@@ -316,7 +322,7 @@ vec4 TextureLookup::eval(const TextureRef& ref, ColorSpace color_space) {
 vec4 TextureLookup::eval(const BoundTexture& t, ColorSpace color_space) {
     if (!t.image || t.tex_coord < 0 || t.tex_coord >= uv_count_) return vec4(1.0f);
     const Image& image = *t.image;
-    if (t.footprint >= 0 && t.footprint == last_footprint_)
+    if (t.footprint >= 0 && t.footprint == last_footprint_ && t.binding == last_binding_)
         return read_texels(image, last_, color_space);
     const vec2 uv = t.transformed ? transform_uv(t.cos_rotation, t.sin_rotation, t.scale,
                                                  t.offset, uv_sets_[t.tex_coord])
@@ -337,6 +343,7 @@ vec4 TextureLookup::eval(const BoundTexture& t, ColorSpace color_space) {
         has_last_ = true;
     }
     last_footprint_ = t.footprint;
+    last_binding_ = t.binding;
     return read_texels(image, last_, color_space);
 }
 

@@ -63,8 +63,9 @@ TexelFootprint locate_texels(int w, int h, WrapMode wrap_s, WrapMode wrap_t, boo
 // applies alone), the sampler's modes, and KHR_texture_transform with its cosine and
 // sine computed. `footprint` numbers the distinct (image size, wrap, filter, UV set,
 // transform) combinations among the textures bound together (bind_textures): two of
-// them with the same number read the same texel positions at any surface point. One
-// TextureLookup must only see bound textures of one bind_textures() call.
+// them with the same number read the same texel positions at any surface point; numbers
+// of different bind_textures() calls are told apart by `binding`. Borrows the scene's
+// image: valid while the scene lives unchanged.
 struct BoundTexture {
     const Image* image = nullptr;
     int32_t tex_coord = 0;
@@ -75,6 +76,7 @@ struct BoundTexture {
     float cos_rotation = 1.0f, sin_rotation = 0.0f;
     vec2 scale{1.0f}, offset{0.0f};
     int32_t footprint = -1;  // -1: unknown (compare the UV instead)
+    uint32_t binding = 0;    // the bind_textures() call (0: bind_texture alone)
 };
 BoundTexture bind_texture(const Scene& scene, const TextureRef& ref);
 // Binds `count` references together, numbering their footprints.
@@ -112,6 +114,7 @@ private:
     bool has_last_ = false;
     Key last_key_{};
     int32_t last_footprint_ = -1;  // the bound footprint number of last_, or -1
+    uint32_t last_binding_ = 0;    // and its binding
     TexelFootprint last_;
 };
 

@@ -59,7 +59,22 @@ CameraCoverage::CameraCoverage(const FlatScene& flat, const RenderCamera& camera
     bool everything = false;
     std::vector<Projected> projected;
 
+    // A budget of triangles to project (instances counted): 16 per pixel, at least 4M.
+    // Beyond it (heavy GPU instancing) projecting costs more than the packets of empty
+    // pixels it saves; it also keeps the int32 counts (at most 2^28 here) from overflow.
+    const uint64_t max_boxes = std::max<uint64_t>(
+        uint64_t{1} << 22, 16 * static_cast<uint64_t>(w) * static_cast<uint64_t>(h));
+    uint64_t boxes = 0;
     auto add_mesh = [&](const RenderMesh& mesh, const mat4* world_from_object) {
+        // build_accel skips a mesh with bad indices; the mask must not read past it.
+        if (mesh.indices.size() % 3 != 0) return;
+        for (uint32_t index : mesh.indices)
+            if (index >= mesh.positions.size()) return;
+        boxes += mesh.triangle_count();
+        if (boxes > max_boxes) {
+            everything = true;
+            return;
+        }
         projected.resize(mesh.positions.size());
         for (size_t i = 0; i < mesh.positions.size(); ++i) {
             const vec3 world = world_from_object
@@ -70,11 +85,10 @@ CameraCoverage::CameraCoverage(const FlatScene& flat, const RenderCamera& camera
             q.magnitude = std::max(max_abs(world), origin_magnitude);
             q.depth = -p.z;
             const float d = perspective ? q.depth : 1.0f;
-            q.x = 0.5f * (p.x / (d * (perspective ? camera.tan_half_fov_x : camera.half_width)) +
-                          1.0f) * static_cast<float>(w);
-            q.y = 0.5f * (1.0f - p.y / (d * (perspective ? camera.tan_half_fov_y
-                                                          : camera.half_height))) *
-                  static_cast<float>(h);
+            const float half_x = perspective ? camera.tan_half_fov_x : camera.half_width;
+            const float half_y = perspective ? camera.tan_half_fov_y : camera.half_height;
+            q.x = 0.5f * (p.x / (d * half_x) + 1.0f) * fw;
+            q.y = 0.5f * (1.0f - p.y / (d * half_y)) * fh;
         }
         const size_t triangles = mesh.triangle_count();
         for (size_t t = 0; t < triangles && !everything; ++t) {

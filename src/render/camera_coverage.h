@@ -25,7 +25,10 @@ public:
     // grown by a margin that covers the float rounding of the projection and of the ray
     // test, overlaps it. Any triangle that reaches across the camera plane (perspective)
     // or a non-finite projection makes every pixel count, as does an image above
-    // kMaxPixels (the mask's transient counts would cost 4 bytes per pixel).
+    // kMaxPixels (the mask's transient counts would cost 4 bytes per pixel) or more than
+    // max(16 per pixel, 4M) triangles, instances counted (projecting them would cost more
+    // than tracing the camera rays of empty pixels saves).
+    // Meshes whose indices build_accel rejects are skipped, as it skips them.
     CameraCoverage(const FlatScene& flat, const RenderCamera& camera);
 
     static constexpr uint64_t kMaxPixels = uint64_t{1} << 24;

@@ -308,7 +308,8 @@ Result<RenderResult> render_frame(const Scene& scene, const Pose& pose,
     Result<RenderCamera> camera = make_camera(scene, flat, settings, diagnostics, &stats.camera);
     if (!camera) return camera.error();
     t0 = Clock::now();
-    const CameraCoverage coverage(flat, *camera);
+    const CameraCoverage coverage =
+        settings.camera_ray_culling ? CameraCoverage(flat, *camera) : CameraCoverage();
     stats.coverage_s = seconds_since(t0);
 
     // Lights: environment, punctual lights, emissive triangles.

@@ -384,6 +384,42 @@ TEST(Determinism, ThreadCountAndRepeatedRunsGiveBitIdenticalImages) {
     EXPECT_EQ(one.image.channel_count(), 13);
 }
 
+// Camera-ray culling (render/camera_coverage.h) must not change a bit: with it on and
+// off, every film channel, the recorded background and the adaptive stops agree, on a
+// framed object (empty pixels around it) with a BLEND surface and an environment map.
+TEST(Determinism, CameraRayCullingChangesNoBit) {
+    SceneBuilder b;
+    const int32_t red = b.add_material(make_material(vec4(0.8f, 0.2f, 0.2f, 1.0f), 0.0f, 0.5f));
+    Material glass = make_material(vec4(0.2f, 0.6f, 0.9f, 0.5f), 0.0f, 0.4f);
+    glass.alpha_mode = AlphaMode::Blend;
+    glass.double_sided = true;
+    const int32_t blend = b.add_material(glass);
+    b.add_mesh(make_uv_sphere(0.5f, 24, 12, red));
+    b.add_mesh(make_quad(vec3(0.6f, 0.3f, 0.4f), vec3(0.3f, 0, 0), vec3(0, 0.3f, 0), blend));
+    const FloatImage sky = make_sky_map(64, 32);
+    RenderSettings s = look_at(48, 16, vec3(0.0f, 0.5f, 4.0f), vec3(0.0f), 45.0f);
+    s.environment.mode = EnvironmentMode::Map;
+    s.environment.map = &sky;
+    for (const bool background : {false, true})
+        for (const float threshold : {0.0f, 0.05f}) {
+            s.record_background = background;
+            s.noise_threshold = threshold;
+            s.spp = threshold > 0.0f ? 64 : 16;
+            s.camera_ray_culling = true;
+            const RenderResult on = render_or_die(b.scene, s);
+            s.camera_ray_culling = false;
+            const RenderResult off = render_or_die(b.scene, s);
+            ASSERT_FALSE(on.image.empty());
+            EXPECT_TRUE(bit_identical(on.image, off.image))
+                << "background " << background << " threshold " << threshold;
+            if (background) {
+                EXPECT_TRUE(bit_identical(on.background, off.background));
+            }
+            EXPECT_GT(on.stats.culled_camera_rays, 0u);
+            EXPECT_EQ(off.stats.culled_camera_rays, 0u);
+        }
+}
+
 // Issue 7: the time budget and adaptive sampling trade time for quality but stay
 // deterministic. A budgeted render picks its sample count from timing; rendering that
 // count without a budget must give the same image bit for bit (the samples, their

@@ -378,6 +378,72 @@ TEST(Accel, StochasticCoverageIsDeterministicAndUnbiased) {
     EXPECT_NEAR(static_cast<double>(stopped) / kRays, 0.3, 5 * 0.0032);
 }
 
+// The coverage hash names a triangle by (instance slot, primitive) however the instance
+// is built, so copying a single instance to world space must keep every stochastic
+// decision, also for Embree instances placed after a copied one (their top-level ids
+// then differ from their slots) and for a baked mesh behind them all.
+TEST(Accel, StochasticCoverageSameFlattenedOrInstanced) {
+    FlatScene flat;
+    RenderPrototype once, twice;
+    once.primitives.push_back(make_quad(7, true));
+    // A second primitive off the rays' path: the copied instance then takes two
+    // top-level ids, so the Embree instances after it have ids above their slots.
+    once.primitives.push_back(make_quad(7, true));
+    for (vec3& p : once.primitives[1].positions) p.x += 10.0f;
+    twice.primitives.push_back(make_quad(7, true));
+    flat.prototypes = {once, twice};
+    RenderInstance a, b, c;
+    a.prototype = 0;
+    a.world_from_object = glm::translate(mat4(1.0f), vec3(0, 0, -2));
+    b.prototype = 1;
+    b.world_from_object = glm::translate(mat4(1.0f), vec3(0, 0, -3));
+    c = b;
+    c.world_from_object = glm::translate(mat4(1.0f), vec3(0, 0, -4));
+    flat.instances = {a, b, c};
+    RenderMesh floor;
+    floor.positions = {{-1, -1, -5}, {3, -1, -5}, {-1, 3, -5}};
+    floor.indices = {0, 1, 2};
+    floor.material = 7;
+    flat.baked.push_back(floor);
+
+    CoverageTable table;
+    table.coverage[0] = table.coverage[1] = 0.5f;
+    AccelOptions options;
+    options.alpha = AlphaTest{&table, needs_test, coverage_at};
+    AccelOptions instanced_options = options;
+    instanced_options.flatten_single_instances = false;
+    const AccelScene flattened = build(flat, options);
+    const AccelScene instanced = build(flat, instanced_options);
+    EXPECT_EQ(flattened.stats().flattened_instances, 1u);
+    EXPECT_EQ(instanced.stats().flattened_instances, 0u);
+
+    int layers[4] = {0, 0, 0, 0};  // hits per instance, then the floor
+    for (uint32_t seed = 0; seed < 4000; ++seed) {
+        // Away from the quads' diagonal and edges, where rounding could pick a side.
+        const float x = 0.05f + 0.4f * static_cast<float>(seed % 61) / 61.0f;
+        const float y = 0.55f + 0.4f * static_cast<float>(seed % 53) / 53.0f;
+        Ray ray = make_ray({x, y, 0}, {0, 0, -1});
+        ray.seed = seed;
+        Hit hf, hi;
+        const bool found_f = intersect(flattened, ray, hf);
+        ASSERT_EQ(found_f, intersect(instanced, ray, hi)) << "seed " << seed;
+        Ray shadow = ray;
+        shadow.t_max = 10.0f;
+        ASSERT_EQ(occluded(flattened, shadow), occluded(instanced, shadow)) << "seed " << seed;
+        Hit packet_f[kPacketSize], packet_i[kPacketSize];
+        ASSERT_EQ(intersect_packet16(flattened, &ray, 1, packet_f),
+                  intersect_packet16(instanced, &ray, 1, packet_i));
+        if (!found_f) continue;
+        EXPECT_EQ(hf.instance, hi.instance) << "seed " << seed;
+        EXPECT_EQ(hf.primitive, hi.primitive) << "seed " << seed;
+        EXPECT_EQ(hf.triangle, hi.triangle) << "seed " << seed;
+        EXPECT_EQ(hf.mesh, hi.mesh) << "seed " << seed;
+        EXPECT_EQ(packet_f[0].instance, packet_i[0].instance) << "seed " << seed;
+        ++layers[hf.instance >= 0 ? hf.instance : 3];
+    }
+    for (int layer : layers) EXPECT_GT(layer, 100);  // every layer takes part
+}
+
 TEST(Accel, BuildQualityAutoAndExplicit) {
     const FlatScene flat = make_scene();
     EXPECT_EQ(build(flat).stats().quality, BuildQuality::High);  // 3 triangles < 300k

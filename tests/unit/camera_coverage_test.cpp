@@ -137,6 +137,37 @@ TEST(CameraCoverage, FarFromOriginNarrowViewStaysConservative) {
     expect_culled_pixels_miss(flat, camera, rng);
 }
 
+// Triangles larger than the view and partly off the image exercise the clamps.
+TEST(CameraCoverage, LargeAndOffImageTrianglesStayConservative) {
+    std::mt19937 rng(5);
+    FlatScene flat = random_scene(rng);
+    RenderMesh big;
+    big.positions = {{-30, -1.5f, -8}, {2.5f, -1.4f, -1}, {-1, 40, -6},    // past the left/top
+                     {1.2f, 0.9f, 0.5f}, {9, 1.1f, 0.4f}, {1.3f, 7, 0.6f}};  // past the right
+    big.indices = {0, 1, 2, 3, 4, 5};
+    flat.baked.push_back(big);
+    const RenderCamera camera =
+        make_look_at_camera(vec3(0.5f, 0.5f, 5.0f), vec3(0.0f), vec3(0, 1, 0), 40.0f, 72, 56);
+    expect_culled_pixels_miss(flat, camera, rng);
+}
+
+// A mesh whose indices build_accel rejects (out of range, or not a multiple of 3) draws
+// nothing and must not be read past its vertices.
+TEST(CameraCoverage, MeshesWithBadIndicesAreSkipped) {
+    FlatScene flat;
+    RenderMesh out_of_range;
+    out_of_range.positions = {{-1, 0, -4}, {1, 0, -4}, {0, 1, -4}};
+    out_of_range.indices = {0, 1, 99};
+    RenderMesh ragged = out_of_range;
+    ragged.indices = {0, 1, 2, 0};
+    flat.baked = {out_of_range, ragged};
+    const RenderCamera camera =
+        make_look_at_camera(vec3(0.0f), vec3(0, 0, -1), vec3(0, 1, 0), 40.0f, 32, 32);
+    const CameraCoverage coverage(flat, camera);
+    EXPECT_TRUE(coverage.culls());
+    EXPECT_EQ(coverage.covered_pixels(), 0u);
+}
+
 TEST(CameraCoverage, TriangleAcrossCameraPlaneCoversEverything) {
     FlatScene flat;
     RenderMesh mesh;

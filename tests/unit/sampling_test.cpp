@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <set>
 #include <vector>
@@ -292,6 +293,40 @@ TEST(Distribution1D, GuidedSearchEqualsFullSearch) {
             for (float u : us)
                 ASSERT_EQ(d.find_bin(u), reference(u)) << "n " << n << " kind " << kind
                                                        << " u " << u;
+        }
+    }
+}
+
+// Past 2^20 bins the guide has fewer cells than bins; u outside [0, 1) (or NaN) takes
+// the full search; rebuilding an object smaller (or below kMinGuided) drops the old
+// guide. All must still give std::upper_bound's bin.
+TEST(Distribution1D, GuidedSearchEdgeCases) {
+    auto reference = [](const Distribution1D& d, float u) {
+        const std::vector<float>& cdf = d.cdf();
+        const auto it = std::upper_bound(cdf.begin(), cdf.end(), u);
+        const auto i = static_cast<size_t>(std::max<std::ptrdiff_t>(0, (it - cdf.begin()) - 1));
+        return static_cast<uint32_t>(std::min(i, d.size() - 1));
+    };
+    std::mt19937 rng(17);
+    std::uniform_real_distribution<float> value(0.0f, 1.0f);
+    std::vector<float> f((size_t{1} << 20) + 3);
+    for (float& v : f) v = value(rng) < 0.5f ? 0.0f : value(rng);
+    Distribution1D d(f);
+    const float specials[] = {std::nanf(""), -0.0f, -1.0f, 1.0f, 1.5f,
+                              std::numeric_limits<float>::infinity(), 0x1.fffffep-1f, 0.0f};
+    for (float u : specials) EXPECT_EQ(d.find_bin(u), reference(d, u)) << u;
+    for (int i = 0; i < 20000; ++i) {
+        const float u = value(rng) * 0x1.fffffep-1f;
+        ASSERT_EQ(d.find_bin(u), reference(d, u)) << u;
+    }
+    for (size_t n : {size_t{1000}, size_t{10}}) {
+        std::vector<float> g(n);
+        for (float& v : g) v = value(rng);
+        d.build(g.data(), g.size());
+        for (float u : specials) EXPECT_EQ(d.find_bin(u), reference(d, u)) << n << " " << u;
+        for (int i = 0; i < 5000; ++i) {
+            const float u = value(rng) * 0x1.fffffep-1f;
+            ASSERT_EQ(d.find_bin(u), reference(d, u)) << n << " " << u;
         }
     }
 }

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <random>
 
 #include "material/shading_point.h"
 #include "material/texture.h"
@@ -78,6 +80,69 @@ TEST(ShadingPoint, FactorsTexturesAndVertexColour) {
     EXPECT_EQ(sp.emission.z, 0.0f);
     EXPECT_FALSE(sp.unlit);
     EXPECT_FALSE(sp.back_face);
+}
+
+// The renderer's path (textures bound once per frame, bind_scene_materials) must give
+// the shading point of the per-hit path bit for bit: every material, the default one for
+// negative and out-of-range indices, textures of different sizes, UV sets and a
+// transform, at random UVs, normals, tangents and view directions.
+TEST(ShadingPoint, BoundTexturesGiveTheSameBits) {
+    Scene scene = make_scene();
+    std::mt19937 rng(4);
+    std::uniform_int_distribution<int> byte(0, 255);
+    const int sizes[4][2] = {{5, 3}, {5, 3}, {4, 4}, {5, 3}};
+    for (size_t i = 0; i < scene.images.size(); ++i) {
+        Image& img = scene.images[i];
+        img.width = sizes[i][0];
+        img.height = sizes[i][1];
+        img.pixels.resize(static_cast<size_t>(img.width * img.height * 4));
+        for (uint8_t& p : img.pixels) p = static_cast<uint8_t>(byte(rng));
+    }
+    scene.materials[0].metallic_roughness_texture.tex_coord = 1;
+    scene.materials[0].emissive_texture.transform.present = true;
+    scene.materials[0].emissive_texture.transform.rotation = 0.3f;
+    scene.materials[0].emissive_texture.transform.offset = vec2(0.2f, -0.1f);
+    Material all = scene.materials[0];
+    all.normal_texture.texture = 3;
+    all.metallic_roughness_texture.tex_coord = 0;
+    scene.materials.push_back(all);
+    const std::vector<MaterialTextures> bound = bind_scene_materials(scene);
+    ASSERT_EQ(bound.size(), scene.materials.size() + 1);
+
+    std::uniform_real_distribution<float> uv(-1.0f, 2.0f), unit(-1.0f, 1.0f);
+    auto random_unit = [&] {
+        const vec3 v(unit(rng), unit(rng), unit(rng));
+        return glm::dot(v, v) > 1e-4f ? glm::normalize(v) : vec3(0, 0, 1);
+    };
+    const auto bits = [](const ShadingPoint& p) {
+        std::vector<float> f = {p.base_color.x, p.base_color.y, p.base_color.z, p.alpha,
+                                p.metallic, p.roughness, p.emission.x, p.emission.y,
+                                p.emission.z, p.geometric_normal.x, p.geometric_normal.y,
+                                p.geometric_normal.z, p.frame.n.x, p.frame.n.y, p.frame.n.z,
+                                p.frame.t.x, p.frame.t.y, p.frame.t.z, p.bsdf.alpha,
+                                p.unlit ? 1.0f : 0.0f, p.back_face ? 1.0f : 0.0f};
+        std::vector<uint32_t> b(f.size());
+        std::memcpy(b.data(), f.data(), f.size() * sizeof(float));
+        return b;
+    };
+    const int32_t indices[] = {-1, 0, 1, 2, 3, 99};
+    for (int point = 0; point < 3000; ++point) {
+        SurfaceAttributes a;
+        a.geometric_normal = random_unit();
+        a.shading_normal = random_unit();
+        a.tangent = vec4(random_unit(), point % 2 ? 1.0f : -1.0f);
+        a.uv_count = 2;
+        a.uv[0] = vec2(uv(rng), uv(rng));
+        a.uv[1] = vec2(uv(rng), uv(rng));
+        const vec3 wo = random_unit();
+        for (int32_t index : indices) {
+            const Material& m = material_or_default(scene, index);
+            const ShadingPoint fast =
+                compute_shading_point(scene, m, textures_of(bound, index), a, wo);
+            const ShadingPoint slow = compute_shading_point(scene, index, a, wo);
+            ASSERT_EQ(bits(fast), bits(slow)) << "point " << point << " material " << index;
+        }
+    }
 }
 
 TEST(ShadingPoint, DefaultMaterial) {

@@ -285,11 +285,6 @@ TEST(EvalTexture, SamplerUvSetAndFallbacks) {
     EXPECT_EQ(eval_texture(undecoded, r0, uvs, 2, ColorSpace::Srgb), vec4(1.0f));
 }
 
-// TextureLookup reuses the previous lookup's footprint when the image size, sampler
-// modes and transformed UV agree. A shading point's sequence of lookups must give
-// exactly what separate eval_texture calls (each a fresh lookup, nothing reused) give, whether the footprint is shared
-// (same-size images, same sampler) or not (another size, another sampler, another UV
-// set, a transform, a missing image in between).
 // Textures that differ from texture 0 in exactly one footprint input each, and
 // references to all of them (and to invalid ones) on three UV sets, with and without a
 // transform.
@@ -344,6 +339,11 @@ std::array<uint32_t, 4> vec4_bits(const vec4& v) {
     return b;
 }
 
+// TextureLookup reuses the previous lookup's footprint when the image size, sampler
+// modes and transformed UV agree. A shading point's sequence of lookups must give
+// exactly what separate eval_texture calls (each a fresh lookup, nothing reused) give,
+// whether the footprint is shared (same-size images, same sampler) or not (another
+// size, another sampler, another UV set, a transform, a missing image in between).
 TEST(TextureLookup, SameBitsAsSeparateLookups) {
     const LookupFixture f = make_lookup_fixture();
     const Scene& scene = f.scene;
@@ -397,6 +397,40 @@ TEST(TextureLookup, BoundTexturesSameBitsAsReferences) {
         }
     }
     EXPECT_GT(shared, 1000u);  // footprints really were shared by number
+}
+
+// Footprint numbers repeat in every binding (0..3 for each material); one lookup that
+// sees textures of two bindings, or mixes them with references, must not reuse a
+// footprint across them.
+TEST(TextureLookup, MixedBindingsAndReferencesSameBits) {
+    const LookupFixture f = make_lookup_fixture();
+    std::mt19937 rng(9);
+    std::uniform_real_distribution<float> coord(-1.5f, 2.5f);
+    std::uniform_int_distribution<size_t> pick(0, f.refs.size() - 1);
+    std::uniform_int_distribution<int> slot(0, 3), source(0, 2);
+    for (int point = 0; point < 2000; ++point) {
+        const TextureRef* first[4];
+        const TextureRef* second[4];
+        for (int i = 0; i < 4; ++i) {
+            first[i] = &f.refs[pick(rng)];
+            second[i] = &f.refs[pick(rng)];
+        }
+        BoundTexture a[4], b[4];
+        bind_textures(f.scene, first, a, 4);
+        bind_textures(f.scene, second, b, 4);
+        vec2 uvs[2] = {vec2(coord(rng), coord(rng)), vec2(coord(rng), coord(rng))};
+        TextureLookup lookup(f.scene, uvs, 2);
+        for (int k = 0; k < 8; ++k) {
+            const int i = slot(rng), from = source(rng);
+            const TextureRef& ref = from == 0 ? *first[i] : *second[i];
+            const vec4 got = from == 0   ? lookup.eval(a[i], ColorSpace::Linear)
+                             : from == 1 ? lookup.eval(b[i], ColorSpace::Linear)
+                                         : lookup.eval(ref, ColorSpace::Linear);
+            ASSERT_EQ(vec4_bits(got), vec4_bits(eval_texture(f.scene, ref, uvs, 2,
+                                                             ColorSpace::Linear)))
+                << "point " << point << " lookup " << k;
+        }
+    }
 }
 
 }  // namespace
