@@ -273,12 +273,6 @@ void trace_camera_samples(const IntegratorContext& ctx, uint32_t px, uint32_t py
     static_assert(kCameraBatch == kPacketSize, "one camera batch is one Embree packet");
     const bool may_hit = !ctx.coverage || ctx.coverage->may_hit(static_cast<int>(px),
                                                                 static_cast<int>(py));
-    if (!may_hit && !background) {
-        // The empty samples the misses below would give, without the camera rays.
-        for (uint32_t i = 0; i < count; ++i) out[i] = FilmSample{};
-        counters.culled_camera_rays += count;
-        return;
-    }
     PixelSeeds seeds(px, py, ctx.seed);
     PixelSampler samplers[kCameraBatch];
     Ray rays[kCameraBatch];

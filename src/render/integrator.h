@@ -72,7 +72,8 @@ SurfaceAttributes interpolate_hit(const AccelScene& accel, const Hit& hit);
 // at most kCameraBatch: their camera rays are traced together as one coherent 16-wide
 // Embree packet (primary rays of one pixel are nearly parallel, which packets trace
 // about four times faster than single rays), then each path continues alone. Pixels
-// outside ctx.coverage skip the packet: their camera rays are known misses. Results
+// outside ctx.coverage skip the packet: their camera rays are known misses (render_frame
+// does not even call this for them unless it records the background). Results
 // depend only on the pixel and sample indices, never on the thread. `out` and
 // `background` (optional: the environment radiance each camera ray sees when it misses,
 // 0 when it hits) hold `count` entries.
