@@ -168,42 +168,33 @@ TEST(CameraCoverage, MeshesWithBadIndicesAreSkipped) {
     EXPECT_EQ(coverage.covered_pixels(), 0u);
 }
 
-TEST(CameraCoverage, TriangleAcrossCameraPlaneCoversEverything) {
+// The mask of one triangle seen by a camera at the origin looking down -Z.
+CameraCoverage one_triangle(const std::vector<vec3>& positions, int width, int height) {
     FlatScene flat;
     RenderMesh mesh;
-    mesh.positions = {{-1, 0, 4}, {1, 0, 4}, {0, 1, -4}};  // camera at z = 0 looking -Z
+    mesh.positions = positions;
     mesh.indices = {0, 1, 2};
     flat.baked.push_back(mesh);
-    const RenderCamera camera =
-        make_look_at_camera(vec3(0.0f), vec3(0, 0, -1), vec3(0, 1, 0), 40.0f, 32, 32);
-    const CameraCoverage coverage(flat, camera);
+    return CameraCoverage(flat, make_look_at_camera(vec3(0.0f), vec3(0, 0, -1), vec3(0, 1, 0),
+                                                    40.0f, width, height));
+}
+
+TEST(CameraCoverage, TriangleAcrossCameraPlaneCoversEverything) {
+    const CameraCoverage coverage = one_triangle({{-1, 0, 4}, {1, 0, 4}, {0, 1, -4}}, 32, 32);
     EXPECT_FALSE(coverage.culls());
     EXPECT_EQ(coverage.covered_pixels(), 32u * 32u);
     EXPECT_TRUE(coverage.may_hit(0, 0));
 }
 
 TEST(CameraCoverage, TriangleBehindCameraCoversNothing) {
-    FlatScene flat;
-    RenderMesh mesh;
-    mesh.positions = {{-1, 0, 4}, {1, 0, 4}, {0, 1, 5}};
-    mesh.indices = {0, 1, 2};
-    flat.baked.push_back(mesh);
-    const RenderCamera camera =
-        make_look_at_camera(vec3(0.0f), vec3(0, 0, -1), vec3(0, 1, 0), 40.0f, 32, 32);
-    const CameraCoverage coverage(flat, camera);
+    const CameraCoverage coverage = one_triangle({{-1, 0, 4}, {1, 0, 4}, {0, 1, 5}}, 32, 32);
     EXPECT_TRUE(coverage.culls());
     EXPECT_EQ(coverage.covered_pixels(), 0u);
 }
 
 TEST(CameraCoverage, HugeImageDoesNotCull) {
-    FlatScene flat;
-    RenderMesh mesh;
-    mesh.positions = {{-0.1f, 0, -4}, {0.1f, 0, -4}, {0, 0.1f, -4}};
-    mesh.indices = {0, 1, 2};
-    flat.baked.push_back(mesh);
-    const RenderCamera camera =
-        make_look_at_camera(vec3(0.0f), vec3(0, 0, -1), vec3(0, 1, 0), 40.0f, 8192, 4096);
-    const CameraCoverage coverage(flat, camera);
+    const CameraCoverage coverage =
+        one_triangle({{-0.1f, 0, -4}, {0.1f, 0, -4}, {0, 0.1f, -4}}, 8192, 4096);
     EXPECT_FALSE(coverage.culls());
     EXPECT_TRUE(coverage.may_hit(0, 0));
     EXPECT_EQ(coverage.covered_pixels(), 8192u * 4096u);
