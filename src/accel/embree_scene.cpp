@@ -426,9 +426,9 @@ Result<AccelScene> build_accel(const FlatScene& flat, const AccelOptions& option
 
     data.instances.reserve(flat.instances.size());
     data.slot_of_flat.assign(flat.instances.size(), kInvalidIndex);
+    const std::string prefix = options.asset + (options.asset.empty() ? "" : ": ");
     for (size_t i = 0; i < flat.instances.size(); ++i) {
         const RenderInstance& instance = flat.instances[i];
-        const std::string prefix = options.asset + (options.asset.empty() ? "" : ": ");
         if (instance.prototype < 0 ||
             instance.prototype >= static_cast<int32_t>(flat.prototypes.size())) {
             diagnostics.warn(prefix + "instances[" + std::to_string(i) + "]: prototype " +
