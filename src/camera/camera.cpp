@@ -197,9 +197,11 @@ Ray generate_ray(const RenderCamera& camera, float x, float y) {
     return ray;
 }
 
-bool project_to_pixel(const RenderCamera& camera, const vec3& world, vec2& pixel) {
+bool project_to_pixel(const RenderCamera& camera, const vec3& world, vec2& pixel,
+                      float* depth_out) {
     const mat3 rotation(camera.world_from_camera);
     const vec3 p = glm::transpose(rotation) * (world - camera.position());
+    if (depth_out) *depth_out = -p.z;
     float ndc_x = 0.0f;
     float ndc_y = 0.0f;
     if (camera.projection == Projection::Perspective) {

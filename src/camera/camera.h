@@ -50,8 +50,11 @@ struct RenderCamera {
 Ray generate_ray(const RenderCamera& camera, float x, float y);
 
 // Projects a world point to pixel coordinates (same convention as generate_ray). False
-// when the point is not in front of the camera (perspective depth <= 0).
-bool project_to_pixel(const RenderCamera& camera, const vec3& world, vec2& pixel);
+// when the point is not in front of the camera (perspective depth <= 0); `pixel` is then
+// left as it was. `depth` (optional) receives the distance along the view axis, also
+// then.
+bool project_to_pixel(const RenderCamera& camera, const vec3& world, vec2& pixel,
+                      float* depth = nullptr);
 
 // glTF camera placed by the pose (`world_from_camera` = PlacedCamera::world_from_camera;
 // node scale is removed, only rotation and translation are kept).

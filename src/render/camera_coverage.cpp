@@ -42,9 +42,7 @@ CameraCoverage::CameraCoverage(const FlatScene& flat, const RenderCamera& camera
         return;
     }
     const bool perspective = camera.projection == Projection::Perspective;
-    const mat3 camera_from_world = glm::transpose(mat3(camera.world_from_camera));
-    const vec3 origin = camera.position();
-    const float origin_magnitude = max_abs(origin);
+    const float origin_magnitude = max_abs(camera.position());
     // World size of one pixel at depth 1 (perspective) or anywhere (orthographic): the
     // smaller side, should pixels not be square.
     const float fw = static_cast<float>(w), fh = static_cast<float>(h);
@@ -80,15 +78,14 @@ CameraCoverage::CameraCoverage(const FlatScene& flat, const RenderCamera& camera
             const vec3 world = world_from_object
                                    ? transform_point(*world_from_object, mesh.positions[i])
                                    : mesh.positions[i];
-            const vec3 p = camera_from_world * (world - origin);
             Projected& q = projected[i];
             q.magnitude = std::max(max_abs(world), origin_magnitude);
-            q.depth = -p.z;
-            const float d = perspective ? q.depth : 1.0f;
-            const float half_x = perspective ? camera.tan_half_fov_x : camera.half_width;
-            const float half_y = perspective ? camera.tan_half_fov_y : camera.half_height;
-            q.x = 0.5f * (p.x / (d * half_x) + 1.0f) * fw;
-            q.y = 0.5f * (1.0f - p.y / (d * half_y)) * fh;
+            // Behind the camera plane the pixel is not needed: such a triangle is skipped
+            // or turns culling off below.
+            vec2 pixel(0.0f);
+            project_to_pixel(camera, world, pixel, &q.depth);
+            q.x = pixel.x;
+            q.y = pixel.y;
         }
         const size_t triangles = mesh.triangle_count();
         for (size_t t = 0; t < triangles && !everything; ++t) {
