@@ -178,34 +178,14 @@ void Distribution2D::build(std::vector<float>&& values, int nu, int nv) {
     const auto h = static_cast<size_t>(nv_);
     func_ = std::move(values);
     func_.resize(w * h);
-    conditional_.resize((w + 1) * h);
-    row_integral_.resize(h);
+    for (float& v : func_) v = (v > 0.0f && is_finite(v)) ? v : 0.0f;
+    rows_.resize(h);
+    std::vector<float> row_integral(h);
     for (size_t y = 0; y < h; ++y) {
-        float* f = func_.data() + y * w;
-        float* cdf = conditional_.data() + y * (w + 1);
-        double sum = 0.0;
-        for (size_t x = 0; x < w; ++x) {
-            const float v = f[x];
-            f[x] = (v > 0.0f && is_finite(v)) ? v : 0.0f;
-            sum += f[x];
-        }
-        cdf[0] = 0.0f;
-        if (sum > 0.0) {
-            const double inv = 1.0 / sum;
-            double run = 0.0;
-            for (size_t x = 0; x < w; ++x) {
-                run += f[x];
-                cdf[x + 1] = static_cast<float>(run * inv);
-            }
-        } else {
-            for (size_t x = 0; x < w; ++x)
-                cdf[x + 1] = static_cast<float>(static_cast<double>(x + 1) /
-                                                static_cast<double>(w));
-        }
-        cdf[w] = 1.0f;
-        row_integral_[y] = w > 0 ? static_cast<float>(sum / static_cast<double>(w)) : 0.0f;
+        rows_[y].build(func_.data() + y * w, w);
+        row_integral[y] = rows_[y].integral();
     }
-    marginal_.build(row_integral_.data(), h);
+    marginal_.build(row_integral.data(), h);
 }
 
 vec2 Distribution2D::sample_continuous(const vec2& u, float* pdf_out) const {
@@ -213,25 +193,11 @@ vec2 Distribution2D::sample_continuous(const vec2& u, float* pdf_out) const {
         if (pdf_out) *pdf_out = 0.0f;
         return vec2(0.0f);
     }
-    float pdf_v = 0.0f;
+    float pdf_v = 0.0f, pdf_u = 0.0f;
     uint32_t row = 0;
     const float v = marginal_.sample_continuous(u.y, &pdf_v, &row);
-    const auto w = static_cast<size_t>(nu_);
-    const float* cdf = conditional_.data() + row * (w + 1);
-    // Binary search in the row's conditional CDF.
-    const size_t end = upper_bound_index(cdf, w + 1, u.x);
-    size_t col = end > 0 ? end - 1 : 0;
-    col = std::min(col, w - 1);
-    const float width = cdf[col + 1] - cdf[col];
-    const float du =
-        std::clamp(width > 0.0f ? (u.x - cdf[col]) / width : 0.0f, 0.0f, kOneMinusEpsilon);
-    const float x = std::min((static_cast<float>(col) + du) / static_cast<float>(nu_),
-                             kOneMinusEpsilon);
-    if (pdf_out) {
-        const float ri = row_integral_[row];
-        const float pdf_u = ri > 0.0f ? func_[row * w + col] / ri : 0.0f;
-        *pdf_out = pdf_v * pdf_u;
-    }
+    const float x = rows_[row].sample_continuous(u.x, &pdf_u);
+    if (pdf_out) *pdf_out = pdf_v * pdf_u;
     return vec2(x, v);
 }
 

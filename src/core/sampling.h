@@ -143,9 +143,11 @@ public:
 private:
     int nu_ = 0;
     int nv_ = 0;
-    std::vector<float> func_;          // nu * nv values (clamped to >= 0)
-    std::vector<float> conditional_;   // nv rows of nu + 1 cdf entries
-    std::vector<float> row_integral_;  // nv
+    std::vector<float> func_;           // nu * nv values (clamped to >= 0)
+    // The conditional distribution of each row, with its guide table: a row is chosen
+    // at random for every sample, so an unguided bisection of its CDF would be a chain
+    // of dependent cache misses (it was the environment sampler's largest stall).
+    std::vector<Distribution1D> rows_;  // nv
     Distribution1D marginal_;
 };
 

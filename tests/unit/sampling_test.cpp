@@ -188,6 +188,62 @@ TEST(Distribution2D, PdfNormalisedAndSamplesMatch) {
     }
 }
 
+// Each row's conditional distribution has a guide table; the samples must be the ones
+// an unguided bisection of the same row CDF gives (the CDF built as Distribution2D
+// always built it: double running sums times 1 / sum, the last entry 1), bit for bit,
+// including rows of zeros (uniform) and rows with a single non-zero value.
+TEST(Distribution2D, GuidedRowsGiveTheBisectionsSamples) {
+    constexpr int kNu = 256, kNv = 9;
+    std::vector<float> f(kNu * kNv, 0.0f);
+    Pcg32 fill(21);
+    for (int y = 0; y < kNv; ++y)
+        for (int x = 0; x < kNu; ++x) {
+            float v = 0.0f;
+            if (y == 3) v = 0.0f;                       // all zero
+            else if (y == 5) v = x == 77 ? 4.0f : 0.0f;  // one texel
+            else v = fill.next_float() < 0.3f ? 0.0f : std::pow(fill.next_float(), 4.0f);
+            f[y * kNu + x] = v;
+        }
+    const Distribution2D d(f.data(), kNu, kNv);
+    std::vector<float> row_integral(kNv);
+    std::vector<std::vector<float>> cdfs(kNv, std::vector<float>(kNu + 1));
+    for (int y = 0; y < kNv; ++y) {
+        std::vector<float>& cdf = cdfs[y];
+        double sum = 0.0;
+        for (int x = 0; x < kNu; ++x) sum += f[y * kNu + x];
+        cdf[0] = 0.0f;
+        double run = 0.0;
+        for (int x = 0; x < kNu; ++x) {
+            run += f[y * kNu + x];
+            cdf[x + 1] = sum > 0.0 ? static_cast<float>(run * (1.0 / sum))
+                                   : static_cast<float>(static_cast<double>(x + 1) / kNu);
+        }
+        cdf[kNu] = 1.0f;
+        row_integral[y] = static_cast<float>(sum / kNu);
+    }
+    const Distribution1D marginal(row_integral);
+    Pcg32 rng(8);
+    for (int i = 0; i < 100000; ++i) {
+        const vec2 u(rng.next_float(), rng.next_float());
+        float pdf = 0.0f;
+        const vec2 p = d.sample_continuous(u, &pdf);
+        float pdf_v = 0.0f;
+        uint32_t row = 0;
+        const float v = marginal.sample_continuous(u.y, &pdf_v, &row);
+        const std::vector<float>& cdf = cdfs[row];
+        const size_t end = upper_bound_index(cdf.data(), cdf.size(), u.x);
+        const size_t col = std::min<size_t>(end > 0 ? end - 1 : 0, kNu - 1);
+        const float width = cdf[col + 1] - cdf[col];
+        const float du =
+            std::clamp(width > 0.0f ? (u.x - cdf[col]) / width : 0.0f, 0.0f, kOneMinusEpsilon);
+        const float x = std::min((static_cast<float>(col) + du) / kNu, kOneMinusEpsilon);
+        const float ri = row_integral[row];
+        const float pdf_u = ri > 0.0f ? f[row * kNu + col] / ri : 0.0f;
+        ASSERT_EQ(p, vec2(x, v)) << u.x << " " << u.y;
+        ASSERT_EQ(pdf, pdf_v * pdf_u);
+    }
+}
+
 TEST(Sobol, OwenScrambleIsNestedPermutation) {
     // The top k output bits depend only on the top k input bits and, for fixed
     // lower-level choices, form a permutation: the 256 values i << 24 map to 256
