@@ -94,17 +94,32 @@ Environment Environment::make_studio(float rotation_rad, float intensity) {
 void Environment::build_distribution() {
     const auto w = static_cast<size_t>(width_);
     const auto h = static_cast<size_t>(height_);
+    // Cells: halve the coarse grid while it is wider than 256 cells and the map divides
+    // evenly; 256 x 128 cells keep the coarse tables near 256 KB. Cells stay at most
+    // 4 x 4 texels, since sample() reads all of a cell's records (256 bytes): a 2k map
+    // gets 512 x 256 cells instead.
+    constexpr size_t kMaxCoarseWidth = 256;
+    constexpr size_t kMaxBlock = 4;
+    size_t f = 1;
+    int shift = 0;
+    while (w / f > kMaxCoarseWidth && f < kMaxBlock && w % (2 * f) == 0 && h % (2 * f) == 0) {
+        f *= 2;
+        ++shift;
+    }
+    block_ = static_cast<int>(f);
+    block_shift_ = shift;
+
     texels_.assign(w * h, vec4(0.0f));
     double sum = 0.0;
     for (size_t y = 0; y < h; ++y) {
         const float sin_theta =
             std::sin(kPi * (static_cast<float>(y) + 0.5f) / static_cast<float>(h));
         const float* row = rgb_.data() + y * w * 3u;
-        vec4* out = texels_.data() + y * w;
         for (size_t x = 0; x < w; ++x) {
             const vec3 rgb(row[3 * x], row[3 * x + 1], row[3 * x + 2]);
-            out[x] = vec4(rgb, luminance(rgb) * sin_theta);
-            sum += out[x].w;
+            vec4& out = texels_[texel_index(static_cast<int>(x), static_cast<int>(y))];
+            out = vec4(rgb, luminance(rgb) * sin_theta);
+            sum += out.w;
         }
     }
     std::vector<float>().swap(rgb_);
@@ -113,28 +128,24 @@ void Environment::build_distribution() {
     // luminance is 2 pi^2 times the mean of the weights.
     luminance_integral_ = 2.0f * kPi * kPi * fine_mean_;
 
-    // Blocks: halve the coarse grid while it is wider than 256 cells and the map divides
-    // evenly; 256 x 128 cells keep the coarse tables near 256 KB.
-    constexpr size_t kMaxCoarseWidth = 256;
-    size_t f = 1;
-    while (w / f > kMaxCoarseWidth && w % (2 * f) == 0 && h % (2 * f) == 0) f *= 2;
-    block_ = static_cast<int>(f);
+    // The coarse level: each cell's summed weight (its records are contiguous).
     const size_t cw = w / f, ch = h / f, n = f * f;
     std::vector<float> coarse(cw * ch, 0.0f);
-    cell_cdf_.assign(cw * ch * n, 0.0f);
-    for (size_t cy = 0; cy < ch; ++cy)
-        for (size_t cx = 0; cx < cw; ++cx) {
-            float* cdf = cell_cdf_.data() + (cy * cw + cx) * n;
-            double acc = 0.0;
-            for (size_t k = 0; k < n; ++k) {
-                acc += texels_[(cy * f + k / f) * w + cx * f + k % f].w;
-                cdf[k] = static_cast<float>(acc);
-            }
-            coarse[cy * cw + cx] = static_cast<float>(acc);
-            for (size_t k = 0; k < n; ++k) cdf[k] = acc > 0.0 ? cdf[k] / static_cast<float>(acc) : 0.0f;
-            if (acc > 0.0) cdf[n - 1] = 1.0f;
-        }
+    for (size_t c = 0; c < cw * ch; ++c) {
+        double acc = 0.0;
+        for (size_t k = 0; k < n; ++k) acc += texels_[c * n + k].w;
+        coarse[c] = static_cast<float>(acc);
+    }
     coarse_.build(std::move(coarse), static_cast<int>(cw), static_cast<int>(ch));
+}
+
+size_t Environment::texel_index(int x, int y) const {
+    const auto ux = static_cast<size_t>(x), uy = static_cast<size_t>(y);
+    if (block_shift_ == 0) return uy * static_cast<size_t>(width_) + ux;
+    const auto s = static_cast<size_t>(block_shift_);
+    const size_t mask = (size_t{1} << s) - 1;
+    const size_t cell = (uy >> s) * (static_cast<size_t>(width_) >> s) + (ux >> s);
+    return (cell << (2 * s)) + ((uy & mask) << s) + (ux & mask);
 }
 
 vec3 Environment::to_local(const vec3& d) const {
@@ -152,75 +163,114 @@ vec3 Environment::eval(const vec3& dir) const {
 }
 
 vec3 Environment::eval(const vec3& dir, float* pdf_out) const {
-    if (kind_ == Kind::Uniform) {
-        *pdf_out = uniform_sphere_pdf();
-        return uniform_;
-    }
-    *pdf_out = 0.0f;
+    return eval(locate(dir), pdf_out);
+}
+
+EnvironmentTexel Environment::locate(const vec3& dir) const {
+    EnvironmentTexel t;
     // A non-finite direction (from a degenerate path) sees nothing and has no density.
-    if (width_ == 0 || height_ == 0 || !is_finite(dir)) return vec3(0.0f);
+    if (kind_ != Kind::Map || width_ == 0 || height_ == 0 || !is_finite(dir)) return t;
     const vec3 local = to_local(dir);
     vec2 uv = direction_to_equirect(local);
     uv.x -= std::floor(uv.x);  // atan2 gives [-pi, pi]; u = 1 wraps to column 0
     uv = glm::min(uv, vec2(kOneMinusEpsilon));
     const int x = std::clamp(static_cast<int>(uv.x * static_cast<float>(width_)), 0, width_ - 1);
     const int y = std::clamp(static_cast<int>(uv.y * static_cast<float>(height_)), 0, height_ - 1);
-    const vec4& record =
-        texels_[static_cast<size_t>(y) * static_cast<size_t>(width_) + static_cast<size_t>(x)];
+    t.index = texel_index(x, y);
     // sin(theta) from x and z: exact near the poles, where 1 - y^2 cancels.
-    const float sin_theta = std::sqrt(local.x * local.x + local.z * local.z);
-    if (!is_black() && sin_theta > 0.0f)
-        *pdf_out = record.w / fine_mean_ / (2.0f * kPi * kPi * sin_theta);
+    t.sin_theta = std::sqrt(local.x * local.x + local.z * local.z);
+    t.valid = true;
+    return t;
+}
+
+void Environment::prefetch(const EnvironmentTexel& texel) const {
+#if defined(__GNUC__)
+    if (texel.valid) __builtin_prefetch(texels_.data() + texel.index);
+#else
+    (void)texel;
+#endif
+}
+
+vec3 Environment::eval(const EnvironmentTexel& texel, float* pdf_out) const {
+    if (kind_ == Kind::Uniform) {
+        *pdf_out = uniform_sphere_pdf();
+        return uniform_;
+    }
+    *pdf_out = 0.0f;
+    if (!texel.valid) return vec3(0.0f);
+    const vec4& record = texels_[texel.index];
+    if (!is_black() && texel.sin_theta > 0.0f)
+        *pdf_out = record.w / fine_mean_ / (2.0f * kPi * kPi * texel.sin_theta);
     return vec3(record);
 }
 
 EnvironmentSample Environment::sample(const vec2& u) const {
+    return sample_cell(choose_cell(u));
+}
+
+EnvironmentCell Environment::choose_cell(const vec2& u) const {
+    EnvironmentCell c;
+    if (kind_ == Kind::Uniform) {
+        c.fx = u.x;
+        c.fy = u.y;
+        return c;
+    }
+    if (is_black()) return c;
+    // Level 1: a cell of the coarse grid, and the position inside it.
+    float pdf_cell = 0.0f;
+    const vec2 at = coarse_.sample_continuous(u, &pdf_cell);
+    if (!(pdf_cell > 0.0f)) return c;
+    const int cw = coarse_.width(), ch = coarse_.height();
+    const float cx_f = at.x * static_cast<float>(cw), cy_f = at.y * static_cast<float>(ch);
+    c.cx = std::min(static_cast<int>(cx_f), cw - 1);
+    c.cy = std::min(static_cast<int>(cy_f), ch - 1);
+    c.fx = std::clamp(cx_f - static_cast<float>(c.cx), 0.0f, kOneMinusEpsilon);
+    c.fy = std::clamp(cy_f - static_cast<float>(c.cy), 0.0f, kOneMinusEpsilon);
+    const auto n = static_cast<size_t>(block_) * static_cast<size_t>(block_);
+    c.records = texels_.data() +
+                (static_cast<size_t>(c.cy) * static_cast<size_t>(cw) + static_cast<size_t>(c.cx)) * n;
+#if defined(__GNUC__)
+    // A cell is at most 16 records of 16 bytes: four cache lines.
+    for (size_t b = 0; b < n * sizeof(vec4); b += 64)
+        __builtin_prefetch(reinterpret_cast<const char*>(c.records) + b);
+#endif
+    return c;
+}
+
+EnvironmentSample Environment::sample_cell(const EnvironmentCell& c) const {
     EnvironmentSample s;
     if (kind_ == Kind::Uniform) {
-        s.wi = sample_uniform_sphere(u);
+        s.wi = sample_uniform_sphere(vec2(c.fx, c.fy));
         s.radiance = uniform_;
         s.pdf = uniform_sphere_pdf();
         return s;
     }
-    if (is_black()) return s;
-    // Level 1: a cell of the coarse grid, and the position inside it.
-    float pdf_cell = 0.0f;
-    const vec2 c = coarse_.sample_continuous(u, &pdf_cell);
-    if (!(pdf_cell > 0.0f)) return s;
-    const int cw = coarse_.width(), ch = coarse_.height(), f = block_;
-    const float cx_f = c.x * static_cast<float>(cw), cy_f = c.y * static_cast<float>(ch);
-    const int cx = std::min(static_cast<int>(cx_f), cw - 1);
-    const int cy = std::min(static_cast<int>(cy_f), ch - 1);
-    const float fx = std::clamp(cx_f - static_cast<float>(cx), 0.0f, kOneMinusEpsilon);
-    float fy = std::clamp(cy_f - static_cast<float>(cy), 0.0f, kOneMinusEpsilon);
-    // The cell's CDF and then its chosen texel record are both likely cache misses (the
-    // tables of a 1k map are 2 MB and 8 MB, read at random). Fetching the cell's texel
-    // rows now lets the two misses overlap instead of following one another; for blocks
-    // of up to 4 x 4 texels that is two lines per row (the span may straddle a line).
-#if defined(__GNUC__)
-    if (f <= 4)
-        for (int r = 0; r < f; ++r) {
-            const vec4* row = texels_.data() +
-                              static_cast<size_t>(cy * f + r) * static_cast<size_t>(width_) +
-                              static_cast<size_t>(cx * f);
-            __builtin_prefetch(row);
-            __builtin_prefetch(row + (f - 1));
-        }
-#endif
-    // Level 2: the texel inside the cell by its CDF (fy picks it and is rescaled to a
-    // fresh uniform number inside the texel; fx is kept as the texel's u offset).
+    if (!c.records) return s;
+    const int cx = c.cx, cy = c.cy, f = block_;
+    const float fx = c.fx;
+    float fy = c.fy;
+    // Level 2: the texel inside the cell, in proportion to its weight. fy picks it and
+    // is rescaled to a fresh uniform number inside the texel; fx is kept as the
+    // texel's u offset.
     const auto n = static_cast<size_t>(f) * static_cast<size_t>(f);
-    const float* cdf = cell_cdf_.data() +
-                       (static_cast<size_t>(cy) * static_cast<size_t>(cw) +
-                        static_cast<size_t>(cx)) * n;
-    const size_t k = std::min(upper_bound_index(cdf, n, fy), n - 1);
-    const float lo = k > 0 ? cdf[k - 1] : 0.0f;
-    const float width = cdf[k] - lo;
-    fy = std::clamp(width > 0.0f ? (fy - lo) / width : 0.5f, 0.0f, kOneMinusEpsilon);
+    const vec4* cell = c.records;
+    constexpr size_t kMaxCell = 16;  // build_distribution's kMaxBlock squared
+    float prefix[kMaxCell];
+    float total = 0.0f;
+    const size_t m = std::min(n, kMaxCell);
+    for (size_t k = 0; k < m; ++k) prefix[k] = (total += cell[k].w);
+    // The first texel whose inclusive prefix exceeds fy * total (upper_bound); texels of
+    // weight 0 are never chosen. Rounding can put the target at the very top: then the
+    // last texel with weight is.
+    const float target = fy * total;
+    size_t k = std::min(upper_bound_index(prefix, m, target), m - 1);
+    while (k > 0 && !(cell[k].w > 0.0f)) --k;
+    const float lo = k > 0 ? prefix[k - 1] : 0.0f;
+    fy = std::clamp(cell[k].w > 0.0f ? (target - lo) / cell[k].w : 0.5f, 0.0f,
+                    kOneMinusEpsilon);
     const int tx = cx * f + static_cast<int>(k % static_cast<size_t>(f));
     const int ty = cy * f + static_cast<int>(k / static_cast<size_t>(f));
-    const vec4& record = texels_[static_cast<size_t>(ty) * static_cast<size_t>(width_) +
-                                 static_cast<size_t>(tx)];
+    const vec4& record = cell[k];
     const float weight = record.w;
     if (!(weight > 0.0f)) return s;
     const float pdf_uv = weight / fine_mean_;

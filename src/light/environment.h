@@ -24,6 +24,24 @@ struct EnvironmentSample {
     float pdf = 0.0f;     // solid angle density; 0 means no sample
 };
 
+// Where the radiance of one direction is stored (Environment::locate): found before a
+// ray is traced, so that its record can be fetched while the ray is in flight, and read
+// by eval() if the ray escapes. `valid` is false for non-finite directions and for
+// environments without a map.
+struct EnvironmentTexel {
+    size_t index = 0;
+    float sin_theta = 0.0f;
+    bool valid = false;
+};
+
+// The first level of a map sample (Environment::choose_cell): the coarse cell, where
+// in it the sample falls, and the cell's records, whose read has been started.
+struct EnvironmentCell {
+    const vec4* records = nullptr;  // null: no sample
+    int cx = 0, cy = 0;
+    float fx = 0.0f, fy = 0.0f;     // position inside the cell, [0, 1)
+};
+
 // Environment radiance in world space. Rotation: the map is turned by rotation_rad about
 // +Y (right-handed: positive angles take -Z toward -X), so a feature the unrotated map
 // shows toward direction d appears toward R_y(rotation) d. `intensity` scales the
@@ -53,8 +71,20 @@ public:
     vec3 eval(const vec3& dir) const;
     // eval(dir), and pdf(dir) in *pdf, for the price of one lookup (escaped rays need both).
     vec3 eval(const vec3& dir, float* pdf) const;
+    // eval(dir, pdf) in two steps: locate(dir) does the arithmetic, prefetch() starts
+    // reading the texel's record (a likely cache miss: a 1k map's records are 8 MB),
+    // and eval(texel, pdf) returns what eval(dir, pdf) would.
+    EnvironmentTexel locate(const vec3& dir) const;
+    void prefetch(const EnvironmentTexel& texel) const;
+    vec3 eval(const EnvironmentTexel& texel, float* pdf) const;
     // Direction with density proportional to luminance x (texel solid angle).
     EnvironmentSample sample(const vec2& u) const;
+    // sample(u) in two steps, so that the integrator can do other work while a map's
+    // cell is read from memory: choose_cell(u) picks the cell from the cache-resident
+    // coarse level and prefetches the cell's records; sample_cell() then picks the
+    // texel and gives sample(u). For a uniform environment choose_cell keeps u only.
+    EnvironmentCell choose_cell(const vec2& u) const;
+    EnvironmentSample sample_cell(const EnvironmentCell& cell) const;
     // Solid-angle density of sample() producing `dir`.
     float pdf(const vec3& dir) const;
 
@@ -73,19 +103,23 @@ private:
     int width_ = 0;
     int height_ = 0;
     std::vector<float> rgb_;  // width * height * 3, intensity applied; freed once built
-    // width * height texels: RGB radiance and, in w, the sampling weight luminance x
-    // sin(theta). One record per texel, so eval() and pdf() of a direction (which the
-    // integrator asks together on every escaped ray) cost one cache line, not two.
-    std::vector<vec4> texels_;
+    // One record per texel: RGB radiance and, in w, the sampling weight luminance x
+    // sin(theta). eval() and pdf() of a direction (which the integrator asks together on
+    // every escaped ray) cost one cache line, not two.
     // Importance sampling in two levels, exact at texel resolution: `coarse_` picks a
-    // block of block_ x block_ texels (its tables stay cache-resident: 256 x 128 cells
-    // for a 1k map instead of 1024 x 512), then the block's own CDF picks the texel.
+    // cell of block_ x block_ texels (its tables stay cache-resident: 256 x 128 cells
+    // for a 1k map instead of 1024 x 512), then the cell's own weights pick the texel.
+    // The records are stored cell by cell (texel_index()), so that the second level
+    // reads one contiguous run of block_^2 records (256 bytes for 4 x 4) and nothing
+    // else: a separate per-cell CDF table would be a second cache miss per sample.
     // The density is the full-resolution piecewise-constant one either way:
     // pdf(uv) = texels_[texel].w / fine_mean_.
+    std::vector<vec4> texels_;
+    size_t texel_index(int x, int y) const;
     Distribution2D coarse_;
-    std::vector<float> cell_cdf_;  // per cell, block_^2 inclusive cumulative fractions
     float fine_mean_ = 0.0f;
     int block_ = 1;
+    int block_shift_ = 0;  // log2(block_)
     float cos_rot_ = 1.0f;
     float sin_rot_ = 0.0f;
     float luminance_integral_ = 0.0f;

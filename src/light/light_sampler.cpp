@@ -56,14 +56,27 @@ float LightSampler::triangle_selection_probability(uint32_t index) const {
 }
 
 LightSample LightSampler::sample(const vec3& p, float u_select, const vec2& u) const {
+    return sample(p, choose(u_select, u));
+}
+
+LightChoice LightSampler::choose(float u_select, const vec2& u) const {
+    LightChoice c;
+    if (empty()) return c;
+    c.slot = select_.sample_discrete(u_select, &c.pmf);
+    c.u = u;
+    if (environment_ && c.slot == 0 && c.pmf > 0.0f) c.cell = environment_->choose_cell(u);
+    return c;
+}
+
+LightSample LightSampler::sample(const vec3& p, const LightChoice& choice) const {
     LightSample s;
-    if (empty()) return s;
-    float pmf = 0.0f;
-    const uint32_t slot = select_.sample_discrete(u_select, &pmf);
+    const float pmf = choice.pmf;
     if (!(pmf > 0.0f)) return s;
+    const uint32_t slot = choice.slot;
+    const vec2& u = choice.u;
 
     if (environment_ && slot == 0) {
-        const EnvironmentSample es = environment_->sample(u);
+        const EnvironmentSample es = environment_->sample_cell(choice.cell);
         s.kind = LightKind::Environment;
         s.wi = es.wi;
         s.distance = std::numeric_limits<float>::infinity();

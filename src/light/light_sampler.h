@@ -33,6 +33,16 @@ struct LightSample {
     uint32_t index = 0;     // punctual or triangle index as given to build()
 };
 
+// The first step of LightSampler::sample: the light chosen (its slot and selection
+// probability; pmf 0: none) and the numbers for a point on it; for the environment, the
+// map cell too, whose read choose() has started. It does not depend on the shaded point.
+struct LightChoice {
+    uint32_t slot = 0;
+    float pmf = 0.0f;
+    vec2 u{0.0f};
+    EnvironmentCell cell;
+};
+
 class LightSampler {
 public:
     // `scene` (for emissive materials and textures) and `environment` (may be null: no
@@ -52,6 +62,11 @@ public:
     // Next-event estimation from point p: one light chosen with u_select, a point or
     // direction on it with u. The caller traces a shadow ray toward wi up to distance.
     LightSample sample(const vec3& p, float u_select, const vec2& u) const;
+    // The same in two steps: choose() can run before the shaded point is known (the
+    // integrator calls it before shading, so that an environment cell is read from
+    // memory meanwhile); sample(p, choose(u_select, u)) is sample(p, u_select, u).
+    LightChoice choose(float u_select, const vec2& u) const;
+    LightSample sample(const vec3& p, const LightChoice& choice) const;
 
     // Probability of choosing each light (for tests and diagnostics).
     float environment_selection_probability() const;

@@ -115,6 +115,10 @@ FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
     vec3 prev_point(0.0f);
     bool camera_ray = true;
     int passes = 0;
+    // The environment texel of the current ray's direction, located (and its record
+    // prefetched) when the ray was set up, so that an escape does not wait for memory.
+    EnvironmentTexel escape_texel;
+    bool escape_located = false;
 
     for (int bounce = 0;;) {
         Hit hit;
@@ -137,7 +141,8 @@ FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
                     if (background) *background = ctx.environment->eval(dir);
                 } else {
                     float env_pdf = 0.0f;
-                    const vec3 le = ctx.environment->eval(dir, &env_pdf);
+                    const vec3 le = ctx.environment->eval(
+                        escape_located ? escape_texel : ctx.environment->locate(dir), &env_pdf);
                     // lights.pdf_environment(dir), without a second lookup.
                     const float light_pdf =
                         ctx.next_event_estimation ? lights.environment_pmf() * env_pdf : 0.0f;
@@ -166,6 +171,15 @@ FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
         }
 
         sampler.set_dimension(2 + static_cast<uint32_t>(bounce) * kDimensionsPerBounce);
+        // The light for next-event estimation is chosen before shading, in the same
+        // sampler order: an environment map's cell is then read from memory while the
+        // surface is shaded. The last bounce samples no light.
+        LightChoice light_choice;
+        if (bounce < ctx.max_bounces) {
+            const float u_light = sampler.next_1d();
+            const vec2 u_point = sampler.next_2d();
+            light_choice = lights.choose(u_light, u_point);
+        }
         const ShadingPoint sp =
             ctx.material_textures
                 ? compute_shading_point(scene, material,
@@ -204,9 +218,7 @@ FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
         const vec3 wo_local = sp.frame.to_local(wo);
 
         // Next-event estimation: one light sample, one shadow ray.
-        const float u_light = sampler.next_1d();
-        const vec2 u_point = sampler.next_2d();
-        const LightSample ls = lights.sample(p, u_light, u_point);
+        const LightSample ls = lights.sample(p, light_choice);
         if (ctx.next_event_estimation && ls.valid && ls.pdf > 0.0f &&
             glm::dot(ls.wi, ng) > 0.0f) {
             const vec3 wi_local = sp.frame.to_local(ls.wi);
@@ -254,6 +266,14 @@ FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
         ray = Ray{};
         ray.origin = offset_origin(p, ng, wi);
         ray.direction = wi;
+        // Most bounce rays of an object lit by a map escape to it (DamagedHelmet: 6 in
+        // 7): start reading their texel now, while the ray is traced. The direction is
+        // normalised exactly as the escape branch does it.
+        if (ctx.environment && ctx.environment->kind() == Environment::Kind::Map) {
+            escape_texel = ctx.environment->locate(glm::normalize(ray.direction));
+            ctx.environment->prefetch(escape_texel);
+            escape_located = true;
+        }
         if (ctx.ray_seeds)
             ray.seed = hash_u32(px, py, sample_index,
                                 ctx.seed + 0x632be5abu * static_cast<uint32_t>(bounce));

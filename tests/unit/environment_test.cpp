@@ -214,6 +214,92 @@ TEST(Environment, TwoLevelSamplingIsExactAtTexelResolution) {
     EXPECT_GT(on_sun, n * p_sun * 0.9);
 }
 
+// Maps are stored and sampled by cells of up to 4 x 4 texels (2 x 2 for a 1000-wide
+// map, 4 x 4 for 1k and 2k maps, whose coarse grids are then 256 and 512 cells wide).
+// Whatever the cell size, a one-texel sun is hit with its texel probability, texels of
+// weight 0 inside a sampled cell are never chosen, and eval() of the direction a sample
+// gives finds that sample's texel: the cell-by-cell texel order is the same one for
+// both.
+TEST(Environment, CellSamplingIsExactForEveryCellSize) {
+    struct Size {
+        int w, h;
+    };
+    for (const Size size : {Size{1000, 500}, Size{1024, 512}, Size{2048, 1024}}) {
+        const int w = size.w, h = size.h;
+        std::vector<float> rgb(static_cast<size_t>(w) * h * 3, 0.0f);
+        // A checkerboard of black and grey texels (so every cell mixes weights 0 and >0,
+        // the black ones in varying positions) and a sun off the cell boundaries.
+        for (int y = 0; y < h; ++y)
+            for (int x = 0; x < w; ++x)
+                if ((x + y) % 2 == 0)
+                    for (int c = 0; c < 3; ++c)
+                        rgb[(static_cast<size_t>(y) * w + x) * 3 + c] = 0.05f + 0.01f * static_cast<float>(x % 3);
+        const int sun_y = h * 2 / 5 + 1;
+        const int sun_x = w * 3 / 5 + 1 + (w * 3 / 5 + 1 + sun_y) % 2;  // a grey texel
+        ASSERT_EQ((sun_x + sun_y) % 2, 0);
+        for (int c = 0; c < 3; ++c)
+            rgb[(static_cast<size_t>(sun_y) * w + sun_x) * 3 + c] = 2.0e5f;
+        const Environment env = Environment::make_from_rgb(w, h, rgb, 0.0f, 1.0f);
+        double total = 0.0, sun = 0.0;
+        for (int y = 0; y < h; ++y) {
+            const double st = std::sin(kPi * (y + 0.5) / h);
+            for (int x = 0; x < w; ++x) {
+                const double l = rgb[(static_cast<size_t>(y) * w + x) * 3];  // grey
+                total += st * l;
+                if (x == sun_x && y == sun_y) sun = st * l;
+            }
+        }
+        const double p_sun = sun / total;
+        Pcg32 rng(11);
+        constexpr int n = 40000;
+        int on_sun = 0, checked = 0;
+        for (int i = 0; i < n; ++i) {
+            const EnvironmentSample s = env.sample(vec2(rng.next_float(), rng.next_float()));
+            ASSERT_GT(s.pdf, 0.0f);
+            ASSERT_GT(luminance(s.radiance), 0.0f) << w;  // never a black texel
+            vec2 uv = direction_to_equirect(s.wi);
+            uv.x -= std::floor(uv.x);
+            const float fx = uv.x * static_cast<float>(w), fy = uv.y * static_cast<float>(h);
+            if (std::abs(fx - std::round(fx)) < 1e-2f || std::abs(fy - std::round(fy)) < 1e-2f)
+                continue;  // the direction round trip may cross a texel border
+            ++checked;
+            const int tx = static_cast<int>(fx), ty = static_cast<int>(fy);
+            on_sun += tx == sun_x && ty == sun_y;
+            const float* texel = &rgb[(static_cast<size_t>(ty) * w + tx) * 3];
+            ASSERT_EQ(s.radiance, vec3(texel[0], texel[1], texel[2])) << w << " " << tx << " " << ty;
+            ASSERT_EQ(env.eval(s.wi), s.radiance);
+            ASSERT_NEAR(env.pdf(s.wi), s.pdf, 2e-3f * s.pdf);
+        }
+        EXPECT_GT(checked, n * 9 / 10);
+        const double sigma = std::sqrt(n * p_sun * (1.0 - p_sun));
+        EXPECT_NEAR(on_sun, n * p_sun, 5.0 * sigma + 0.05 * n * p_sun) << w;
+    }
+}
+
+// locate() + eval(texel) is the integrator's way to ask eval(dir): located before the
+// ray is traced and prefetched, read when it escapes. It must give the same radiance and
+// density, also for non-finite directions and for a uniform environment.
+TEST(Environment, LocatedTexelEvaluatesLikeTheDirection) {
+    const Environment maps[] = {make_test_map(1024, 512, 0.4f), make_test_map(64, 32, 0.0f),
+                                Environment::make_uniform(vec3(0.3f, 0.4f, 0.5f))};
+    Pcg32 rng(3);
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    std::vector<vec3> dirs = {vec3(0, 1, 0), vec3(0, -1, 0), vec3(nan, 0, 1), vec3(INFINITY, 0, 0)};
+    for (int i = 0; i < 5000; ++i)
+        dirs.push_back(sample_uniform_sphere(vec2(rng.next_float(), rng.next_float())));
+    for (const Environment& env : maps)
+        for (const vec3& d : dirs) {
+            const EnvironmentTexel t = env.locate(d);
+            env.prefetch(t);
+            float pdf_dir = -1.0f, pdf_texel = -2.0f;
+            const vec3 by_dir = env.eval(d, &pdf_dir);
+            const vec3 by_texel = env.eval(t, &pdf_texel);
+            ASSERT_EQ(by_dir, by_texel);
+            ASSERT_EQ(pdf_dir, pdf_texel);
+            ASSERT_EQ(t.valid, env.kind() == Environment::Kind::Map && is_finite(d));
+        }
+}
+
 TEST(Environment, PdfIntegratesToOne) {
     const Environment env = make_test_map(64, 32, 0.3f);
     // Midpoint quadrature in (theta, phi) with the sin(theta) Jacobian, 8x finer than

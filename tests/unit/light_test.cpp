@@ -275,5 +275,45 @@ TEST(LightSampler, EnvironmentSelectionAndPdf) {
     EXPECT_FALSE(none.sample(vec3(0.0f), 0.5f, vec2(0.5f)).valid);
 }
 
+// The integrator chooses the light before it knows the shaded point (so that an
+// environment cell is read while the surface is shaded): choose() and then sample() must
+// give exactly the sample that sample(p, u_select, u) gives, for every kind of light.
+TEST(LightSampler, ChoosingFirstGivesTheSameSample) {
+    const Scene scene = make_scene();
+    std::vector<float> rgb(64 * 32 * 3);
+    Pcg32 fill(4);
+    for (float& v : rgb) v = fill.next_float();
+    const Environment env = Environment::make_from_rgb(64, 32, rgb, 0.2f, 1.0f);
+    PunctualLight point;
+    point.type = LightType::Point;
+    point.position = vec3(0.0f, 2.0f, 0.0f);
+    point.intensity = vec3(30.0f);
+    LightSampler ls;
+    Bounds3 bounds;
+    bounds.extend(vec3(-1.0f));
+    bounds.extend(vec3(1.0f));
+    ls.build(scene, &env, {point}, {tri(0, 0, 1, 1, 1), tri(-1, -1, 1, 1, 1)}, bounds);
+    ASSERT_GT(ls.environment_selection_probability(), 0.0f);
+    Pcg32 rng(9);
+    bool kinds[3] = {false, false, false};
+    for (int i = 0; i < 20000; ++i) {
+        const vec3 p(rng.next_float() - 0.5f, rng.next_float() - 0.5f, 0.5f + rng.next_float());
+        const float u_select = rng.next_float();
+        const vec2 u(rng.next_float(), rng.next_float());
+        const LightSample a = ls.sample(p, u_select, u);
+        const LightSample b = ls.sample(p, ls.choose(u_select, u));
+        ASSERT_EQ(a.valid, b.valid);
+        ASSERT_EQ(a.kind, b.kind);
+        ASSERT_EQ(a.index, b.index);
+        ASSERT_EQ(a.wi, b.wi);
+        ASSERT_EQ(a.li, b.li);
+        ASSERT_EQ(a.pdf, b.pdf);
+        ASSERT_EQ(a.distance == b.distance || (std::isinf(a.distance) && std::isinf(b.distance)),
+                  true);
+        if (a.valid) kinds[static_cast<int>(a.kind)] = true;
+    }
+    EXPECT_TRUE(kinds[0] && kinds[1] && kinds[2]);
+}
+
 }  // namespace
 }  // namespace glint
