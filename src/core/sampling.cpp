@@ -167,28 +167,23 @@ float Distribution1D::pdf(float x) const {
 // Distribution2D
 
 void Distribution2D::build(const float* values, int nu, int nv) {
-    const size_t n = static_cast<size_t>(std::max(nu, 0)) * static_cast<size_t>(std::max(nv, 0));
-    build(std::vector<float>(values, values + n), nu, nv);
-}
-
-void Distribution2D::build(std::vector<float>&& values, int nu, int nv) {
     nu_ = std::max(nu, 0);
     nv_ = std::max(nv, 0);
     const auto w = static_cast<size_t>(nu_);
     const auto h = static_cast<size_t>(nv_);
-    func_ = std::move(values);
-    func_.resize(w * h);
-    for (float& v : func_) v = (v > 0.0f && is_finite(v)) ? v : 0.0f;
     rows_.resize(h);
     std::vector<float> row_integral(h);
     for (size_t y = 0; y < h; ++y) {
-        rows_[y].build(func_.data() + y * w, w);
+        rows_[y].build(values + y * w, w);
         row_integral[y] = rows_[y].integral();
     }
     marginal_.build(row_integral.data(), h);
 }
 
-vec2 Distribution2D::sample_continuous(const vec2& u, float* pdf_out) const {
+vec2 Distribution2D::sample_continuous(const vec2& u, float* pdf_out, uint32_t* column_out,
+                                       uint32_t* row_out) const {
+    if (column_out) *column_out = 0;
+    if (row_out) *row_out = 0;
     if (nu_ == 0 || nv_ == 0) {
         if (pdf_out) *pdf_out = 0.0f;
         return vec2(0.0f);
@@ -196,7 +191,8 @@ vec2 Distribution2D::sample_continuous(const vec2& u, float* pdf_out) const {
     float pdf_v = 0.0f, pdf_u = 0.0f;
     uint32_t row = 0;
     const float v = marginal_.sample_continuous(u.y, &pdf_v, &row);
-    const float x = rows_[row].sample_continuous(u.x, &pdf_u);
+    const float x = rows_[row].sample_continuous(u.x, &pdf_u, column_out);
+    if (row_out) *row_out = row;
     if (pdf_out) *pdf_out = pdf_v * pdf_u;
     return vec2(x, v);
 }
@@ -207,8 +203,7 @@ float Distribution2D::pdf(const vec2& p) const {
     if (!(p.x >= 0.0f && p.x < 1.0f && p.y >= 0.0f && p.y < 1.0f)) return 0.0f;
     const int x = std::min(static_cast<int>(p.x * static_cast<float>(nu_)), nu_ - 1);
     const int y = std::min(static_cast<int>(p.y * static_cast<float>(nv_)), nv_ - 1);
-    return func_[static_cast<size_t>(y) * static_cast<size_t>(nu_) + static_cast<size_t>(x)] /
-           total;
+    return rows_[static_cast<size_t>(y)].value(static_cast<size_t>(x)) / total;
 }
 
 }  // namespace glint

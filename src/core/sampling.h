@@ -128,8 +128,6 @@ public:
     Distribution2D(const float* values, int nu, int nv) { build(values, nu, nv); }
 
     void build(const float* values, int nu, int nv);
-    // Same, taking ownership of the values (no copy of the nu x nv table).
-    void build(std::vector<float>&& values, int nu, int nv);
 
     int width() const { return nu_; }
     int height() const { return nv_; }
@@ -137,17 +135,17 @@ public:
 
     // Sample p in [0,1)^2 with density *pdf with respect to area on the unit square;
     // *pdf = 0 when the function is zero everywhere.
-    vec2 sample_continuous(const vec2& u, float* pdf) const;
+    vec2 sample_continuous(const vec2& u, float* pdf, uint32_t* column = nullptr,
+                           uint32_t* row = nullptr) const;
     float pdf(const vec2& p) const;
 
 private:
     int nu_ = 0;
     int nv_ = 0;
-    std::vector<float> func_;           // nu * nv values (clamped to >= 0)
     // The conditional distribution of each row, with its guide table: a row is chosen
     // at random for every sample, so an unguided bisection of its CDF would be a chain
     // of dependent cache misses (it was the environment sampler's largest stall).
-    std::vector<Distribution1D> rows_;  // nv
+    std::vector<Distribution1D> rows_;  // nv, each holding its nu values (clamped to >= 0)
     Distribution1D marginal_;
 };
 

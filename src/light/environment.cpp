@@ -17,11 +17,17 @@ vec2 direction_to_equirect(const vec3& d) {
     return vec2(u, v);
 }
 
-vec3 equirect_to_direction(const vec2& uv) {
+vec3 equirect_to_direction(const vec2& uv, float* sin_theta) {
     const float phi = (uv.x - 0.5f) * 2.0f * kPi;
     const float theta = uv.y * kPi;
     const float s = std::sin(theta);
+    *sin_theta = s;
     return vec3(s * std::sin(phi), std::cos(theta), -s * std::cos(phi));
+}
+
+vec3 equirect_to_direction(const vec2& uv) {
+    float sin_theta = 0.0f;
+    return equirect_to_direction(uv, &sin_theta);
 }
 
 Environment Environment::make_uniform(const vec3& radiance) {
@@ -94,15 +100,14 @@ Environment Environment::make_studio(float rotation_rad, float intensity) {
 void Environment::build_distribution() {
     const auto w = static_cast<size_t>(width_);
     const auto h = static_cast<size_t>(height_);
-    // Cells: halve the coarse grid while it is wider than 256 cells and the map divides
-    // evenly; 256 x 128 cells keep the coarse tables near 256 KB. Cells stay at most
-    // 4 x 4 texels, since sample() reads all of a cell's records (256 bytes): a 2k map
-    // gets 512 x 256 cells instead.
+    // Cells: halve the coarse grid while it is wider than 256 cells, the map divides
+    // evenly and cells stay within kMaxBlock: a 1k map gets 256 x 128 cells (coarse
+    // tables of ~400 KB with their guides), a 2k map 512 x 256.
     constexpr size_t kMaxCoarseWidth = 256;
-    constexpr size_t kMaxBlock = 4;
     size_t f = 1;
     int shift = 0;
-    while (w / f > kMaxCoarseWidth && f < kMaxBlock && w % (2 * f) == 0 && h % (2 * f) == 0) {
+    while (w / f > kMaxCoarseWidth && f < static_cast<size_t>(kMaxBlock) && w % (2 * f) == 0 &&
+           h % (2 * f) == 0) {
         f *= 2;
         ++shift;
     }
@@ -136,7 +141,7 @@ void Environment::build_distribution() {
         for (size_t k = 0; k < n; ++k) acc += texels_[c * n + k].w;
         coarse[c] = static_cast<float>(acc);
     }
-    coarse_.build(std::move(coarse), static_cast<int>(cw), static_cast<int>(ch));
+    coarse_.build(coarse.data(), static_cast<int>(cw), static_cast<int>(ch));
 }
 
 size_t Environment::texel_index(int x, int y) const {
@@ -218,19 +223,25 @@ EnvironmentCell Environment::choose_cell(const vec2& u) const {
     if (is_black()) return c;
     // Level 1: a cell of the coarse grid, and the position inside it.
     float pdf_cell = 0.0f;
-    const vec2 at = coarse_.sample_continuous(u, &pdf_cell);
-    if (!(pdf_cell > 0.0f)) return c;
-    const int cw = coarse_.width(), ch = coarse_.height();
-    const float cx_f = at.x * static_cast<float>(cw), cy_f = at.y * static_cast<float>(ch);
-    c.cx = std::min(static_cast<int>(cx_f), cw - 1);
-    c.cy = std::min(static_cast<int>(cy_f), ch - 1);
-    c.fx = std::clamp(cx_f - static_cast<float>(c.cx), 0.0f, kOneMinusEpsilon);
-    c.fy = std::clamp(cy_f - static_cast<float>(c.cy), 0.0f, kOneMinusEpsilon);
+    uint32_t column = 0, row = 0;
+    const vec2 at = coarse_.sample_continuous(u, &pdf_cell, &column, &row);
+    // A non-finite u (never from glint's sampler) gives a non-finite position: no sample.
+    if (!(pdf_cell > 0.0f) || !is_finite(at)) return c;
+    // The cell is the one the distribution chose, not floor(at * size): rounding in the
+    // continuous coordinate can reach the next cell, which may have no weight.
+    const int cw = coarse_.width();
+    c.cx = static_cast<int>(column);
+    c.cy = static_cast<int>(row);
+    c.fx = std::clamp(at.x * static_cast<float>(cw) - static_cast<float>(c.cx), 0.0f,
+                      kOneMinusEpsilon);
+    c.fy = std::clamp(at.y * static_cast<float>(coarse_.height()) - static_cast<float>(c.cy),
+                      0.0f, kOneMinusEpsilon);
     const auto n = static_cast<size_t>(block_) * static_cast<size_t>(block_);
     c.records = texels_.data() +
                 (static_cast<size_t>(c.cy) * static_cast<size_t>(cw) + static_cast<size_t>(c.cx)) * n;
 #if defined(__GNUC__)
-    // A cell is at most 16 records of 16 bytes: four cache lines.
+    // The cell's records: n x 16 bytes from a 64-byte boundary (texels_ is aligned and a
+    // cell of n = 1, 4 or 16 records starts at a multiple of n), i.e. one to four lines.
     for (size_t b = 0; b < n * sizeof(vec4); b += 64)
         __builtin_prefetch(reinterpret_cast<const char*>(c.records) + b);
 #endif
@@ -254,16 +265,14 @@ EnvironmentSample Environment::sample_cell(const EnvironmentCell& c) const {
     // texel's u offset.
     const auto n = static_cast<size_t>(f) * static_cast<size_t>(f);
     const vec4* cell = c.records;
-    constexpr size_t kMaxCell = 16;  // build_distribution's kMaxBlock squared
-    float prefix[kMaxCell];
+    float prefix[kMaxBlock * kMaxBlock];  // n <= kMaxBlock^2 (build_distribution)
     float total = 0.0f;
-    const size_t m = std::min(n, kMaxCell);
-    for (size_t k = 0; k < m; ++k) prefix[k] = (total += cell[k].w);
+    for (size_t k = 0; k < n; ++k) prefix[k] = (total += cell[k].w);
     // The first texel whose inclusive prefix exceeds fy * total (upper_bound); texels of
     // weight 0 are never chosen. Rounding can put the target at the very top: then the
     // last texel with weight is.
     const float target = fy * total;
-    size_t k = std::min(upper_bound_index(prefix, m, target), m - 1);
+    size_t k = std::min(upper_bound_index(prefix, n, target), n - 1);
     while (k > 0 && !(cell[k].w > 0.0f)) --k;
     const float lo = k > 0 ? prefix[k - 1] : 0.0f;
     fy = std::clamp(cell[k].w > 0.0f ? (target - lo) / cell[k].w : 0.5f, 0.0f,
@@ -278,9 +287,11 @@ EnvironmentSample Environment::sample_cell(const EnvironmentCell& c) const {
                            kOneMinusEpsilon),
                   std::min((static_cast<float>(ty) + fy) / static_cast<float>(height_),
                            kOneMinusEpsilon));
-    const float sin_theta = std::sin(uv.y * kPi);
+    // sin(theta) comes with the direction (libm's sinf is not merged across calls).
+    float sin_theta = 0.0f;
+    const vec3 local = equirect_to_direction(uv, &sin_theta);
     if (!(sin_theta > 0.0f)) return s;
-    s.wi = to_world(equirect_to_direction(uv));
+    s.wi = to_world(local);
     s.radiance = vec3(record);
     // Jacobian of (u, v) -> direction: d omega = 2 pi^2 sin(theta) du dv.
     s.pdf = pdf_uv / (2.0f * kPi * kPi * sin_theta);

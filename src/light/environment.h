@@ -5,6 +5,7 @@
 
 #include <vector>
 
+#include "core/aligned_allocator.h"
 #include "core/sampling.h"
 #include "glint/image.h"
 #include "glint/math.h"
@@ -17,6 +18,8 @@ namespace glint {
 // So the image's centre column looks toward -Z, u = 0.75 toward +X, the top row is +Y.
 vec2 direction_to_equirect(const vec3& dir);
 vec3 equirect_to_direction(const vec2& uv);
+// The same, also giving sin(theta) = sin(pi v), which it computes anyway.
+vec3 equirect_to_direction(const vec2& uv, float* sin_theta);
 
 struct EnvironmentSample {
     vec3 wi{0.0f};        // world direction toward the environment (unit)
@@ -108,14 +111,19 @@ private:
     // every escaped ray) cost one cache line, not two.
     // Importance sampling in two levels, exact at texel resolution: `coarse_` picks a
     // cell of block_ x block_ texels (its tables stay cache-resident: 256 x 128 cells
-    // for a 1k map instead of 1024 x 512), then the cell's own weights pick the texel.
+    // for a 1k map instead of 1024 x 512; maps above 1k get w / 4 x h / 4 cells, since
+    // cells stay at most 4 x 4), then the cell's own weights pick the texel.
     // The records are stored cell by cell (texel_index()), so that the second level
     // reads one contiguous run of block_^2 records (256 bytes for 4 x 4) and nothing
     // else: a separate per-cell CDF table would be a second cache miss per sample.
     // The density is the full-resolution piecewise-constant one either way:
     // pdf(uv) = texels_[texel].w / fine_mean_.
-    std::vector<vec4> texels_;
+    // 64-byte aligned: a cell of 2 x 2 or 4 x 4 records is exactly one or four lines.
+    std::vector<vec4, AlignedAllocator<vec4, 64>> texels_;
     size_t texel_index(int x, int y) const;
+    // Cells are at most kMaxBlock x kMaxBlock texels: sample_cell() reads all of a
+    // cell's records, 256 bytes at this size.
+    static constexpr int kMaxBlock = 4;
     Distribution2D coarse_;
     float fine_mean_ = 0.0f;
     int block_ = 1;

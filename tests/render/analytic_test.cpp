@@ -147,7 +147,8 @@ struct FurnaceResult {
 // fully covered (A = 1, no silhouette) and with the view within `max_view_deg` of the
 // normal. The view angle comes from the first-hit normal AOV: on a unit sphere at the
 // origin the hit point is the normal.
-FurnaceResult run_furnace(float metallic, float roughness, float max_view_deg) {
+FurnaceResult run_furnace(float metallic, float roughness, float max_view_deg,
+                          const FloatImage* map = nullptr) {
     SceneBuilder b;
     // 128 x 64 segments: faces span 2.8 degrees, so shading and geometric normals differ
     // by at most ~2 degrees (0.035 rad) at face corners.
@@ -157,6 +158,10 @@ FurnaceResult run_furnace(float metallic, float roughness, float max_view_deg) {
     RenderSettings s = look_at(64, 64, eye, vec3(0.0f), 32.0f);
     s.environment.mode = EnvironmentMode::Uniform;
     s.environment.color = vec3(1.0f);
+    if (map) {
+        s.environment.mode = EnvironmentMode::Map;
+        s.environment.map = map;
+    }
     s.max_bounces = 64;  // Russian roulette stays on (after 3 bounces)
     const RenderResult r = render_or_die(b.scene, s);
     FurnaceResult out;
@@ -233,6 +238,19 @@ TEST(WhiteFurnace, RoughWhiteDielectricMatchesAppendixBAlbedo) {
     EXPECT_LE(f.value.mean, 1.0 + 4.0 * f.value.stderr_ + kFurnaceBias);
     EXPECT_GE(f.value.mean, f.e_min - 4.0 * f.value.stderr_ - kFurnaceBias);
     EXPECT_GT(f.e_min, 0.95);  // the model's deficit is a few percent at most here
+}
+
+// The same furnace lit by a map whose texels are all 1: the environment is the same
+// function, reached through the map's paths instead (importance sampling by cells, the
+// escaped ray's texel located before the ray is traced, light chosen before shading).
+TEST(WhiteFurnace, ConstantMapLightsLikeTheUniformEnvironment) {
+    FloatImage map(1024, 512, {"R", "G", "B"});  // 4 x 4 texel cells
+    std::fill(map.data.begin(), map.data.end(), 1.0f);
+    const FurnaceResult f = run_furnace(0.0f, 1.0f, 60.0f, &map);
+    ASSERT_GT(f.value.pixels, 500u);
+    EXPECT_LT(std::fabs(f.excess.mean), 4.0 * f.excess.stderr_ + kFurnaceBias);
+    EXPECT_LE(f.value.mean, 1.0 + 4.0 * f.value.stderr_ + kFurnaceBias);
+    EXPECT_GE(f.value.mean, f.e_min - 4.0 * f.value.stderr_ - kFurnaceBias);
 }
 
 TEST(WhiteFurnace, SmootherWhiteDielectricAtMostEnvironment) {

@@ -173,8 +173,8 @@ TEST(Environment, EvalWithPdfEqualsEvalAndTheTexelDensity) {
     EXPECT_EQ(pdf, uniform_sphere_pdf());
 }
 
-// A 1k map is sampled in two levels (blocks of 4 x 4 texels, then the texel inside the
-// block); the density must still be the full-resolution one. A one-texel "sun" holding
+// A 1k map is sampled in two levels (cells of 4 x 4 texels, then the texel inside the
+// cell); the density must still be the full-resolution one. A one-texel "sun" holding
 // most of the luminance is hit with exactly its texel probability, and every sample's
 // pdf and radiance agree with pdf() and eval().
 TEST(Environment, TwoLevelSamplingIsExactAtTexelResolution) {
@@ -214,8 +214,10 @@ TEST(Environment, TwoLevelSamplingIsExactAtTexelResolution) {
     EXPECT_GT(on_sun, n * p_sun * 0.9);
 }
 
-// Maps are stored and sampled by cells of up to 4 x 4 texels (2 x 2 for a 1000-wide
-// map, 4 x 4 for 1k and 2k maps, whose coarse grids are then 256 and 512 cells wide).
+// Maps are stored and sampled by cells of up to 4 x 4 texels: single texels for a map
+// whose size does not halve (1001 x 500), 2 x 2 for 512 x 256 (the studio map's size)
+// and 1000 x 502 (which halves only once), 4 x 4 for 1k and 2k maps (coarse grids of
+// 256 and 512 cells across).
 // Whatever the cell size, a one-texel sun is hit with its texel probability, texels of
 // weight 0 inside a sampled cell are never chosen, and eval() of the direction a sample
 // gives finds that sample's texel: the cell-by-cell texel order is the same one for
@@ -224,7 +226,8 @@ TEST(Environment, CellSamplingIsExactForEveryCellSize) {
     struct Size {
         int w, h;
     };
-    for (const Size size : {Size{1000, 500}, Size{1024, 512}, Size{2048, 1024}}) {
+    for (const Size size : {Size{1001, 500}, Size{512, 256}, Size{1000, 502}, Size{1024, 512},
+                            Size{2048, 1024}}) {
         const int w = size.w, h = size.h;
         std::vector<float> rgb(static_cast<size_t>(w) * h * 3, 0.0f);
         // A checkerboard of black and grey texels (so every cell mixes weights 0 and >0,
@@ -254,8 +257,9 @@ TEST(Environment, CellSamplingIsExactForEveryCellSize) {
         constexpr int n = 40000;
         int on_sun = 0, checked = 0;
         for (int i = 0; i < n; ++i) {
-            const EnvironmentSample s = env.sample(vec2(rng.next_float(), rng.next_float()));
-            ASSERT_GT(s.pdf, 0.0f);
+            const vec2 u(rng.next_float(), rng.next_float());
+            const EnvironmentSample s = env.sample(u);
+            ASSERT_GT(s.pdf, 0.0f) << w << " " << u.x << " " << u.y;
             ASSERT_GT(luminance(s.radiance), 0.0f) << w;  // never a black texel
             vec2 uv = direction_to_equirect(s.wi);
             uv.x -= std::floor(uv.x);
@@ -274,6 +278,23 @@ TEST(Environment, CellSamplingIsExactForEveryCellSize) {
         const double sigma = std::sqrt(n * p_sun * (1.0 - p_sun));
         EXPECT_NEAR(on_sun, n * p_sun, 5.0 * sigma + 0.05 * n * p_sun) << w;
     }
+}
+
+// Sample numbers outside [0, 1) or NaN (glint's sampler never makes them) give either
+// no sample or a valid one, and never read outside the map (the sanitizer build checks).
+TEST(Environment, SampleOfBadNumbersIsSafe) {
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    for (const Environment& env : {make_test_map(1024, 512, 0.0f), make_test_map(64, 32, 0.0f)})
+        for (const vec2 u : {vec2(nan, 0.5f), vec2(0.5f, nan), vec2(nan), vec2(-1.0f, 2.0f),
+                             vec2(1.0f), vec2(INFINITY, -INFINITY)}) {
+            const EnvironmentSample s = env.sample(u);
+            if (s.pdf > 0.0f) {
+                EXPECT_TRUE(is_finite(s.wi));
+                EXPECT_NEAR(glm::length(s.wi), 1.0f, 1e-5f);
+            } else {
+                EXPECT_EQ(s.pdf, 0.0f);
+            }
+        }
 }
 
 // locate() + eval(texel) is the integrator's way to ask eval(dir): located before the
