@@ -115,10 +115,10 @@ FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
     vec3 prev_point(0.0f);
     bool camera_ray = true;
     int passes = 0;
-    // The environment texel of the current ray's direction, located (and its record
-    // prefetched) when the ray was set up, so that an escape does not wait for memory.
+    // The environment texel of the current bounce ray's direction, located (and its
+    // record prefetched) when the ray was set up, so that an escape does not wait for
+    // memory. Only maps locate; a uniform environment's eval ignores the texel.
     EnvironmentTexel escape_texel;
-    bool escape_located = false;
 
     for (int bounce = 0;;) {
         Hit hit;
@@ -136,13 +136,12 @@ FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
             // beauty (transparent background; the caller composites it if asked).
             // A camera ray's miss only matters when the caller records the background.
             if (ctx.environment && (!camera_ray || background)) {
-                const vec3 dir = glm::normalize(ray.direction);
                 if (camera_ray) {
-                    if (background) *background = ctx.environment->eval(dir);
+                    if (background)
+                        *background = ctx.environment->eval(glm::normalize(ray.direction));
                 } else {
                     float env_pdf = 0.0f;
-                    const vec3 le = ctx.environment->eval(
-                        escape_located ? escape_texel : ctx.environment->locate(dir), &env_pdf);
+                    const vec3 le = ctx.environment->eval(escape_texel, &env_pdf);
                     // lights.pdf_environment(dir), without a second lookup.
                     const float light_pdf =
                         ctx.next_event_estimation ? lights.environment_pmf() * env_pdf : 0.0f;
@@ -272,7 +271,6 @@ FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
         if (ctx.environment && ctx.environment->kind() == Environment::Kind::Map) {
             escape_texel = ctx.environment->locate(glm::normalize(ray.direction));
             ctx.environment->prefetch(escape_texel);
-            escape_located = true;
         }
         if (ctx.ray_seeds)
             ray.seed = hash_u32(px, py, sample_index,

@@ -318,6 +318,15 @@ TEST(Environment, LocatedTexelEvaluatesLikeTheDirection) {
             ASSERT_EQ(by_dir, by_texel);
             ASSERT_EQ(pdf_dir, pdf_texel);
             ASSERT_EQ(t.valid, env.kind() == Environment::Kind::Map && is_finite(d));
+            // What each kind gives without a located texel: a map nothing, a uniform
+            // environment its radiance and the uniform density.
+            if (env.kind() == Environment::Kind::Uniform) {
+                ASSERT_EQ(by_texel, vec3(0.3f, 0.4f, 0.5f));
+                ASSERT_EQ(pdf_texel, uniform_sphere_pdf());
+            } else if (!t.valid) {
+                ASSERT_EQ(by_texel, vec3(0.0f));
+                ASSERT_EQ(pdf_texel, 0.0f);
+            }
         }
 }
 
