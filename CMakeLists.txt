@@ -86,20 +86,6 @@ file(GLOB_RECURSE GLINT_LIB_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/
 list(FILTER GLINT_LIB_SOURCES EXCLUDE REGEX "/src/apps/")
 # The OpenImageIO module is its own shared object, loaded on demand (see below).
 list(FILTER GLINT_LIB_SOURCES EXCLUDE REGEX "/src/io/oiio_module/")
-add_library(glint_lib STATIC ${GLINT_LIB_SOURCES})
-add_library(glint::lib ALIAS glint_lib)
-target_include_directories(glint_lib
-  PUBLIC ${PROJECT_SOURCE_DIR}/include
-  PRIVATE ${PROJECT_SOURCE_DIR}/src)
-target_include_directories(glint_lib SYSTEM PRIVATE /usr/include/stb)
-target_compile_definitions(glint_lib PRIVATE GLINT_VERSION="${PROJECT_VERSION}")
-target_link_libraries(glint_lib
-  PUBLIC glm::glm
-  PRIVATE glint_warnings embree TinyGLTF::TinyGLTF TBB::tbb
-          fmt::fmt nlohmann_json::nlohmann_json draco::draco
-          meshoptimizer::meshoptimizer Threads::Threads
-          OpenEXR::OpenEXR PNG::PNG JPEG::JPEG PkgConfig::WEBP ${CMAKE_DL_LIBS})
-
 # Link-time optimization (issue 7): the renderer's hot path crosses translation units
 # (integrator -> shading point -> texture -> BSDF), and inlining across them makes
 # DamagedHelmet's 512 x 512 x 64 spp render about 10% faster. In the portable x86-64
@@ -119,13 +105,64 @@ if(GLINT_LTO AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND _glint_build_type STRE
   check_ipo_supported(RESULT _glint_ipo_ok OUTPUT _glint_ipo_msg LANGUAGES CXX)
   if(_glint_ipo_ok)
     set(GLINT_LTO_ACTIVE ON)
-    set_property(TARGET glint_lib PROPERTY INTERPROCEDURAL_OPTIMIZATION ON)
-    target_compile_options(glint_lib PRIVATE -ffat-lto-objects)
   else()
     message(STATUS "glint: no link-time optimization (${_glint_ipo_msg})")
   endif()
 endif()
 message(STATUS "glint: link-time optimization ${GLINT_LTO_ACTIVE}")
+
+# An x86-64-v3 (AVX2) build of the library and executable beside the portable one
+# (issue 7): the portable glint starts it in its place on CPUs that have AVX2, BMI1/2,
+# F16C, LZCNT and MOVBE (apps/common/code_dispatch.cpp), which renders about 5% faster.
+# Fused multiply-adds are off in it (-ffp-contract=off), so both builds compute the same
+# float operations and write bit-identical images (tests/unit/code_target_test.cpp).
+# GCC 12+ only (it names the x86-64-v3 level for the CPU check); never with sanitizers.
+option(GLINT_X86_64_V3 "x86-64 GCC builds: also build glint-x86-64-v3 (AVX2)" ON)
+set(GLINT_X86_64_V3_ACTIVE OFF)
+if(GLINT_X86_64_V3 AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64)$"
+   AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 12
+   AND NOT GLINT_SANITIZE AND NOT GLINT_BUILD_FUZZ)
+  set(GLINT_X86_64_V3_ACTIVE ON)
+endif()
+set(GLINT_X86_64_V3_FLAGS -march=x86-64-v3 -ffp-contract=off)
+message(STATUS "glint: x86-64-v3 build ${GLINT_X86_64_V3_ACTIVE}")
+
+# glint_add_library(target code_target [compile options...]): the library from
+# GLINT_LIB_SOURCES, compiled for one instruction set.
+function(glint_add_library target code_target)
+  add_library(${target} STATIC ${GLINT_LIB_SOURCES})
+  target_include_directories(${target}
+    PUBLIC ${PROJECT_SOURCE_DIR}/include
+    PRIVATE ${PROJECT_SOURCE_DIR}/src)
+  target_include_directories(${target} SYSTEM PRIVATE /usr/include/stb)
+  target_compile_definitions(${target} PRIVATE GLINT_VERSION="${PROJECT_VERSION}"
+    GLINT_CODE_TARGET="${code_target}"
+    GLINT_OIIO_MODULE_FILE="$<TARGET_FILE_NAME:glint_oiio>"
+    GLINT_OIIO_MODULE_BUILD_PATH="$<TARGET_FILE:glint_oiio>"
+    GLINT_OIIO_MODULE_INSTALL_PATH="${CMAKE_INSTALL_FULL_LIBDIR}/glint/$<TARGET_FILE_NAME:glint_oiio>")
+  target_compile_options(${target} PRIVATE ${ARGN})
+  target_link_libraries(${target}
+    PUBLIC glm::glm
+    PRIVATE glint_warnings embree TinyGLTF::TinyGLTF TBB::tbb
+            fmt::fmt nlohmann_json::nlohmann_json draco::draco
+            meshoptimizer::meshoptimizer Threads::Threads
+            OpenEXR::OpenEXR PNG::PNG JPEG::JPEG PkgConfig::WEBP ${CMAKE_DL_LIBS})
+  if(GLINT_LTO_ACTIVE)
+    set_property(TARGET ${target} PROPERTY INTERPROCEDURAL_OPTIMIZATION ON)
+    target_compile_options(${target} PRIVATE -ffat-lto-objects)
+  endif()
+endfunction()
+
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64)$")
+  set(_glint_portable_target x86-64)
+else()
+  set(_glint_portable_target baseline)
+endif()
+glint_add_library(glint_lib ${_glint_portable_target})
+add_library(glint::lib ALIAS glint_lib)
+if(GLINT_X86_64_V3_ACTIVE)
+  glint_add_library(glint_lib_x86_64_v3 x86-64-v3 ${GLINT_X86_64_V3_FLAGS})
+endif()
 
 # --- The OpenImageIO module --------------------------------------------------------------
 # OpenImageIO pulls in ~250 shared libraries (0.5 s of dynamic linking per process), so
@@ -138,24 +175,36 @@ target_link_libraries(glint_oiio PRIVATE glint_warnings OpenImageIO::OpenImageIO
 set_target_properties(glint_oiio PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}
   CXX_VISIBILITY_PRESET hidden)
-target_compile_definitions(glint_lib PRIVATE
-  GLINT_OIIO_MODULE_FILE="$<TARGET_FILE_NAME:glint_oiio>"
-  GLINT_OIIO_MODULE_BUILD_PATH="$<TARGET_FILE:glint_oiio>"
-  GLINT_OIIO_MODULE_INSTALL_PATH="${CMAKE_INSTALL_FULL_LIBDIR}/glint/$<TARGET_FILE_NAME:glint_oiio>")
 
 # --- The executable ----------------------------------------------------------------------
 file(GLOB GLINT_APP_SOURCES CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/src/apps/*.cpp ${PROJECT_SOURCE_DIR}/src/apps/common/*.cpp)
-add_executable(glint ${GLINT_APP_SOURCES})
-target_include_directories(glint PRIVATE ${PROJECT_SOURCE_DIR}/src/apps)
-target_compile_definitions(glint PRIVATE GLINT_VERSION="${PROJECT_VERSION}")
-target_link_libraries(glint PRIVATE glint_lib glint_warnings CLI11::CLI11 fmt::fmt
-                      nlohmann_json::nlohmann_json TBB::tbb)
-add_dependencies(glint glint_oiio)
-if(GLINT_LTO_ACTIVE)
-  set_property(TARGET glint PROPERTY INTERPROCEDURAL_OPTIMIZATION ON)
-endif()
+# glint_add_executable(target library [compile options...])
+function(glint_add_executable target library)
+  add_executable(${target} ${GLINT_APP_SOURCES})
+  target_include_directories(${target} PRIVATE ${PROJECT_SOURCE_DIR}/src/apps)
+  target_compile_definitions(${target} PRIVATE GLINT_VERSION="${PROJECT_VERSION}")
+  target_compile_options(${target} PRIVATE ${ARGN})
+  target_link_options(${target} PRIVATE ${ARGN})
+  target_link_libraries(${target} PRIVATE ${library} glint_warnings CLI11::CLI11 fmt::fmt
+                        nlohmann_json::nlohmann_json TBB::tbb)
+  add_dependencies(${target} glint_oiio)
+  if(GLINT_LTO_ACTIVE)
+    set_property(TARGET ${target} PROPERTY INTERPROCEDURAL_OPTIMIZATION ON)
+  endif()
+endfunction()
+
+glint_add_executable(glint glint_lib)
 install(TARGETS glint RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(GLINT_X86_64_V3_ACTIVE)
+  # Beside glint in the build tree; in libexec/glint when installed.
+  glint_add_executable(glint-x86-64-v3 glint_lib_x86_64_v3 ${GLINT_X86_64_V3_FLAGS})
+  add_dependencies(glint glint-x86-64-v3)
+  target_compile_definitions(glint PRIVATE GLINT_DISPATCH_X86_64_V3=1
+    GLINT_X86_64_V3_FILE="$<TARGET_FILE_NAME:glint-x86-64-v3>"
+    GLINT_X86_64_V3_INSTALL_PATH="${CMAKE_INSTALL_FULL_LIBEXECDIR}/glint/$<TARGET_FILE_NAME:glint-x86-64-v3>")
+  install(TARGETS glint-x86-64-v3 RUNTIME DESTINATION ${CMAKE_INSTALL_LIBEXECDIR}/glint)
+endif()
 install(TARGETS glint_oiio LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/glint)
 
 if(GLINT_BUILD_TESTS)

@@ -18,7 +18,8 @@ function(glint_gtest_dir dir label)
       GLINT_SHARED_ASSETS="${GLINT_SHARED_ASSETS}"
       GLINT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       GLINT_TEST_OUTPUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/output"
-      GLINT_EXE="$<TARGET_FILE:glint>")
+      GLINT_EXE="$<TARGET_FILE:glint>"
+      GLINT_X86_64_V3_BUILT=$<BOOL:${GLINT_X86_64_V3_ACTIVE}>)
     target_link_libraries(${_target} PRIVATE glint_lib glint_warnings GTest::gtest
                           GTest::gtest_main nlohmann_json::nlohmann_json TBB::tbb)
     add_dependencies(${_target} glint)

@@ -4,8 +4,10 @@
 #include <cstring>
 #include <string>
 
+#include "common/code_dispatch.h"
 #include "common/exit_codes.h"
 #include "common/subcommands.h"
+#include "glint/build_info.h"
 #include "glint/process_memory.h"
 
 namespace {
@@ -47,6 +49,7 @@ void print_help(std::FILE* out) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    glint::apps::run_fastest_build(argv);
     glint::configure_process_memory();
     if (argc < 2) {
         print_help(stderr);
@@ -58,7 +61,7 @@ int main(int argc, char** argv) {
         return glint::exit_code::kOk;
     }
     if (command == "--version") {
-        std::printf("glint %s\n", GLINT_VERSION);
+        std::printf("glint %s (%s code)\n", GLINT_VERSION, glint::code_target());
         return glint::exit_code::kOk;
     }
     for (const Subcommand& s : kSubcommands) {

@@ -13,6 +13,7 @@
 #include "common/exit_codes.h"
 #include "common/resource_usage.h"
 #include "common/subcommands.h"
+#include "glint/build_info.h"
 
 namespace glint::apps {
 
@@ -152,6 +153,7 @@ int render_main(int argc, char** argv) {
                     before_render_s + st.first_tile_s);
         std::printf("spp: %u of %u\ncamera: %s\n", st.spp_used, settings.spp,
                     st.camera.c_str());
+        std::printf("code: %s\n", code_target());
         std::printf("peak memory: %.1f MiB (decoded textures %.1f MiB, render geometry "
                     "%.1f MiB)\n",
                     peak_resident_mib(), static_cast<double>(texture_bytes) / 1048576.0,

@@ -13,25 +13,18 @@
 #include <mutex>
 #include <vector>
 
-namespace glint {
-namespace {
+#include "glint/build_info.h"
 
 #ifndef GLINT_OIIO_MODULE_FILE
 #define GLINT_OIIO_MODULE_FILE "libglint_oiio.so"
 #endif
 
-std::string executable_dir() {
-    std::error_code ec;
-    const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-    return ec ? std::string() : exe.parent_path().string();
-}
-
-}  // namespace
+namespace glint {
 
 std::vector<std::string> oiio_module_candidates() {
     std::vector<std::string> out;
     if (const char* env = std::getenv("GLINT_OIIO_MODULE"); env && *env) out.push_back(env);
-    if (const std::string dir = executable_dir(); !dir.empty())
+    if (const std::string dir = executable_directory(); !dir.empty())
         out.push_back(dir + "/" GLINT_OIIO_MODULE_FILE);
 #ifdef GLINT_OIIO_MODULE_BUILD_PATH
     out.push_back(GLINT_OIIO_MODULE_BUILD_PATH);
