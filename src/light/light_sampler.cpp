@@ -5,6 +5,9 @@
 #include <cmath>
 #include <limits>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include "core/color.h"
 
 namespace glint {
@@ -18,8 +21,14 @@ void LightSampler::build(const Scene& scene, const Environment* environment,
     punctual_ = std::move(punctual);
     triangles_ = std::move(triangles);
     info_.resize(triangles_.size());
-    for (size_t i = 0; i < triangles_.size(); ++i)
-        info_[i] = compute_emissive_info(scene, triangles_[i]);
+    // Each triangle's emission is averaged over its texels (most of the light set-up
+    // time of a textured emitter); each task writes its own entries only.
+    constexpr size_t kGrain = 256;
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, triangles_.size(), kGrain),
+                      [&](const tbb::blocked_range<size_t>& r) {
+                          for (size_t i = r.begin(); i != r.end(); ++i)
+                              info_[i] = compute_emissive_info(scene, triangles_[i]);
+                      });
 
     // An empty or point-like scene still needs a radius for the power estimates of
     // infinitely distant lights; 1 m is the scale of a typical glTF asset.

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <future>
+#include <system_error>
 
 #include <fmt/format.h>
 
@@ -44,6 +46,15 @@ Result<LoadedAsset> load_posed_asset(const std::string& file, const PoseArgs& ar
     LoadedAsset asset;
     asset.scene = std::move(*imported);
     asset.timings.import_s = seconds_since(t0);
+    // The file's digest (for the output's metadata) is computed on its own thread while
+    // the textures decode: it only reads the file, which import just accepted.
+    const auto hash_file = [&file] { return sha256_file_hex(file); };
+    std::future<Result<std::string>> digest;
+    try {
+        digest = std::async(std::launch::async, hash_file);
+    } catch (const std::system_error&) {  // no thread to be had: hash when asked
+        digest = std::async(std::launch::deferred, hash_file);
+    }
     ImageDecodeOptions decode;
     decode.max_texture_pixels = options.limits.max_texture_pixels;
     decode.max_total_texture_pixels = options.limits.max_total_texture_pixels;
@@ -71,9 +82,8 @@ Result<LoadedAsset> load_posed_asset(const std::string& file, const PoseArgs& ar
     asset.pose = evaluate_pose(scene, pose, diagnostics);
     asset.timings.pose_s = seconds_since(t0);
     t0 = Clock::now();
-    Result<std::string> digest = sha256_file_hex(file);
-    if (digest) asset.sha256 = *digest;
-    asset.timings.hash_s = seconds_since(t0);
+    if (Result<std::string> hex = digest.get()) asset.sha256 = *hex;
+    asset.timings.hash_s = seconds_since(t0);  // the wait for it, after decode and pose
     return asset;
 }
 

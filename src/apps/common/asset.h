@@ -34,7 +34,8 @@ struct LoadTimings {
     double import_s = 0.0;  // read + parse + resolve buffers and images (encoded)
     double decode_s = 0.0;  // texture decode
     double pose_s = 0.0;    // animation, skinning and morph targets at the chosen time
-    double hash_s = 0.0;    // SHA-256 of the asset file (output metadata)
+    double hash_s = 0.0;    // waiting for the SHA-256 of the asset file (output metadata),
+                            // which is computed while the textures decode
 };
 
 struct LoadedAsset {
