@@ -8,21 +8,27 @@
 #include <utility>
 
 #include "core/color.h"
+#include "core/fast_math.h"
 
 namespace glint {
 
+// Both mappings run for every light sample and escaped ray of a map-lit render, so
+// they use core/fast_math.h's polynomials (within two float ulps of libm's functions:
+// a texel boundary moves by at most 1.6e-4 of a texel).
 vec2 direction_to_equirect(const vec3& d) {
-    const float u = 0.5f + std::atan2(d.x, -d.z) * (0.5f * kInvPi);
-    const float v = std::acos(std::clamp(d.y, -1.0f, 1.0f)) * kInvPi;
+    const float u = 0.5f + fast_atan2(d.x, -d.z) * (0.5f * kInvPi);
+    const float v = fast_acos(std::clamp(d.y, -1.0f, 1.0f)) * kInvPi;
     return vec2(u, v);
 }
 
 vec3 equirect_to_direction(const vec2& uv, float* sin_theta) {
     const float phi = (uv.x - 0.5f) * 2.0f * kPi;
     const float theta = uv.y * kPi;
-    const float s = std::sin(theta);
-    *sin_theta = s;
-    return vec3(s * std::sin(phi), std::cos(theta), -s * std::cos(phi));
+    float sin_t = 0.0f, cos_t = 0.0f, sin_p = 0.0f, cos_p = 0.0f;
+    fast_sincos(theta, &sin_t, &cos_t);
+    fast_sincos(phi, &sin_p, &cos_p);
+    *sin_theta = sin_t;
+    return vec3(sin_t * sin_p, cos_t, -sin_t * cos_p);
 }
 
 vec3 equirect_to_direction(const vec2& uv) {
@@ -287,7 +293,7 @@ EnvironmentSample Environment::sample_cell(const EnvironmentCell& c) const {
                            kOneMinusEpsilon),
                   std::min((static_cast<float>(ty) + fy) / static_cast<float>(height_),
                            kOneMinusEpsilon));
-    // sin(theta) comes with the direction (libm's sinf is not merged across calls).
+    // sin(theta) comes with the direction, which computes it anyway.
     float sin_theta = 0.0f;
     const vec3 local = equirect_to_direction(uv, &sin_theta);
     if (!(sin_theta > 0.0f)) return s;
