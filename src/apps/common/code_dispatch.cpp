@@ -20,8 +20,12 @@ void run_fastest_build([[maybe_unused]] char** argv) {
     // as GCC's libgcc checks it (GCC 12+).
     __builtin_cpu_init();
     if (!__builtin_cpu_supports("x86-64-v3")) return;
+    // Beside glint (the build tree), in libexec/glint relative to it (an installed or
+    // relocated tree), in libexec/glint of the configured install prefix.
+    const std::string dir = executable_directory();
     const std::string candidates[] = {
-        executable_directory() + "/" GLINT_X86_64_V3_FILE,
+        dir + "/" GLINT_X86_64_V3_FILE,
+        dir + "/../libexec/glint/" GLINT_X86_64_V3_FILE,
         GLINT_X86_64_V3_INSTALL_PATH,
     };
     for (const std::string& path : candidates)

@@ -8,7 +8,8 @@ namespace glint::apps {
 // that executable, same arguments and environment, and does not return. It returns
 // (and glint goes on in its portable code) when the CPU lacks x86-64-v3, when the
 // environment variable GLINT_CODE is "x86-64" (force the portable code), or when the
-// executable cannot be started (not found beside glint nor in its install location).
+// executable cannot be started (not found beside glint, nor in ../libexec/glint beside
+// it, nor in the install prefix's libexec/glint).
 // Both builds write bit-identical images, so the choice only changes speed.
 // Call first in main, before any thread exists.
 void run_fastest_build(char** argv);
