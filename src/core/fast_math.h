@@ -1,8 +1,9 @@
-// Polynomial float approximations of atan2, acos and sin/cos for the environment map's
-// direction <-> texel mappings, which every light sample and every escaped ray of a
-// map-lit render evaluates (libm's atan2f, acosf and sincosf were 4.5% of such a
-// render). Each is a few multiply-adds with no branches on the data beyond octant
-// folding. The polynomials are near-minimax Chebyshev fits made by
+// Polynomial float approximations of atan2, acos and sin/cos for the renderer's
+// per-sample angles: the environment map's direction <-> texel mappings, which every
+// light sample and escaped ray of a map-lit render evaluates (libm's atan2f, acosf and
+// sincosf were 4.5% of such a render), and the azimuths of the sampling warps and GGX
+// sampling (sincosf was 1.7% of a render under a uniform sky). Each is a few
+// multiply-adds with no branches on the data beyond octant folding. The polynomials are near-minimax Chebyshev fits made by
 // scripts/fit_fast_math.py (mpmath); their own errors are below 3e-8, so the results are
 // within a few float ulps of the exact functions (fast_math_test measures it).
 #pragma once
@@ -60,10 +61,10 @@ inline float fast_atan2(float y, float x) {
     return y < 0.0f ? -r : r;
 }
 
-// acos(x) in [0, pi]; x is clamped to [-1, 1].
+// acos(x) in [0, pi]; x is clamped to [-1, 1] (NaN stays NaN).
 inline float fast_acos(float x) {
     using namespace fast_math_detail;
-    const float c = std::fmin(std::fabs(x), 1.0f);
+    const float c = std::min(std::fabs(x), 1.0f);  // (fmin is a libm call)
     const float r = std::sqrt(1.0f - c) * polynomial(c, kAcos);
     return x < 0.0f ? (kPiHi - r) + kPiLo : r;
 }

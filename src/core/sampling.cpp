@@ -6,6 +6,7 @@
 #include <cmath>
 #include <utility>
 
+#include "core/fast_math.h"
 #include "core/rng.h"
 
 namespace glint {
@@ -25,7 +26,9 @@ vec2 sample_uniform_disk_concentric(const vec2& u) {
         r = oy;
         theta = kPi / 2.0f - (kPi / 4.0f) * (ox / oy);
     }
-    return r * vec2(std::cos(theta), std::sin(theta));
+    float sin_t = 0.0f, cos_t = 0.0f;
+    fast_sincos(theta, &sin_t, &cos_t);
+    return r * vec2(cos_t, sin_t);
 }
 
 vec3 sample_cosine_hemisphere(const vec2& u) {
@@ -37,22 +40,25 @@ vec3 sample_cosine_hemisphere(const vec2& u) {
 vec3 sample_uniform_sphere(const vec2& u) {
     const float z = 1.0f - 2.0f * u.x;
     const float r = std::sqrt(std::max(0.0f, 1.0f - z * z));
-    const float phi = 2.0f * kPi * u.y;
-    return vec3(r * std::cos(phi), r * std::sin(phi), z);
+    float sin_p = 0.0f, cos_p = 0.0f;
+    fast_sincos(2.0f * kPi * u.y, &sin_p, &cos_p);
+    return vec3(r * cos_p, r * sin_p, z);
 }
 
 vec3 sample_uniform_hemisphere(const vec2& u) {
     const float z = u.x;
     const float r = std::sqrt(std::max(0.0f, 1.0f - z * z));
-    const float phi = 2.0f * kPi * u.y;
-    return vec3(r * std::cos(phi), r * std::sin(phi), z);
+    float sin_p = 0.0f, cos_p = 0.0f;
+    fast_sincos(2.0f * kPi * u.y, &sin_p, &cos_p);
+    return vec3(r * cos_p, r * sin_p, z);
 }
 
 vec3 sample_uniform_cone(const vec2& u, float cos_theta_max) {
     const float cos_theta = (1.0f - u.x) + u.x * cos_theta_max;
     const float sin_theta = std::sqrt(std::max(0.0f, 1.0f - cos_theta * cos_theta));
-    const float phi = 2.0f * kPi * u.y;
-    return vec3(sin_theta * std::cos(phi), sin_theta * std::sin(phi), cos_theta);
+    float sin_p = 0.0f, cos_p = 0.0f;
+    fast_sincos(2.0f * kPi * u.y, &sin_p, &cos_p);
+    return vec3(sin_theta * cos_p, sin_theta * sin_p, cos_theta);
 }
 
 vec2 sample_uniform_triangle(const vec2& u) {

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "core/color.h"
+#include "core/fast_math.h"
 #include "core/sampling.h"
 
 namespace glint {
@@ -71,9 +72,10 @@ vec3 sample_ggx_vndf(const vec3& wo, float alpha, const vec2& u) {
                                  : vec3(1.0f, 0.0f, 0.0f);
     const vec3 t2 = glm::cross(vh, t1);
     const float r = std::sqrt(u.x);
-    const float phi = 2.0f * kPi * u.y;
-    const float p1 = r * std::cos(phi);
-    float p2 = r * std::sin(phi);
+    float sin_p = 0.0f, cos_p = 0.0f;
+    fast_sincos(2.0f * kPi * u.y, &sin_p, &cos_p);
+    const float p1 = r * cos_p;
+    float p2 = r * sin_p;
     const float s = 0.5f * (1.0f + vh.z);
     p2 = (1.0f - s) * std::sqrt(std::max(0.0f, 1.0f - p1 * p1)) + s * p2;
     const vec3 nh =
