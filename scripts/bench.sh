@@ -10,7 +10,13 @@ b=${1:-build}
 out=$(mktemp -d)
 "$b/bench/glint_raytrace_bench" --benchmark_filter='trace/helmet/' \
     --benchmark_format=json > "$out/raw.json"
-"$b/bench/glint_render_bench" --benchmark_format=json > "$out/render.json"
+# glint's own throughput with the code glint itself runs on this CPU.
+render_bench="$b/bench/glint_render_bench"
+if "$b/glint" --version | grep -q "x86-64-v3 code" && [ -x "${render_bench}_x86_64_v3" ]; then
+    render_bench="${render_bench}_x86_64_v3"
+fi
+echo "glint's throughput from $(basename "$render_bench")"
+"$render_bench" --benchmark_format=json > "$out/render.json"
 if [ -x "$b/bench/glint_pose_bench" ]; then "$b/bench/glint_pose_bench"; fi
 python3 - "$out/raw.json" "$out/render.json" <<'PY'
 import json, sys
