@@ -210,8 +210,10 @@ vec3 Environment::eval(const EnvironmentTexel& texel, float* pdf_out) const {
     *pdf_out = 0.0f;
     if (!texel.valid) return vec3(0.0f);
     const vec4& record = texels_[texel.index];
-    if (!is_black() && texel.sin_theta > 0.0f)
-        *pdf_out = record.w / fine_mean_ / (2.0f * kPi * kPi * texel.sin_theta);
+    // 2 pi^2 fine_mean_ sin(theta) (see sample_cell); 0 (black map, pole, underflow):
+    // no density.
+    const float scale = luminance_integral_ * texel.sin_theta;
+    if (scale > 0.0f) *pdf_out = record.w / scale;
     return vec3(record);
 }
 
@@ -288,7 +290,6 @@ EnvironmentSample Environment::sample_cell(const EnvironmentCell& c) const {
     const vec4& record = cell[k];
     const float weight = record.w;
     if (!(weight > 0.0f)) return s;
-    const float pdf_uv = weight / fine_mean_;
     const vec2 uv(std::min((static_cast<float>(tx) + fx) / static_cast<float>(width_),
                            kOneMinusEpsilon),
                   std::min((static_cast<float>(ty) + fy) / static_cast<float>(height_),
@@ -296,11 +297,14 @@ EnvironmentSample Environment::sample_cell(const EnvironmentCell& c) const {
     // sin(theta) comes with the direction, which computes it anyway.
     float sin_theta = 0.0f;
     const vec3 local = equirect_to_direction(uv, &sin_theta);
-    if (!(sin_theta > 0.0f)) return s;
+    // pdf(uv) = weight / fine_mean_, and the Jacobian of (u, v) -> direction is
+    // d omega = 2 pi^2 sin(theta) du dv; luminance_integral_ = 2 pi^2 fine_mean_, so one
+    // division gives the solid-angle density. 0 (a pole, underflow): no sample.
+    const float scale = luminance_integral_ * sin_theta;
+    if (!(scale > 0.0f)) return s;
     s.wi = to_world(local);
     s.radiance = vec3(record);
-    // Jacobian of (u, v) -> direction: d omega = 2 pi^2 sin(theta) du dv.
-    s.pdf = pdf_uv / (2.0f * kPi * kPi * sin_theta);
+    s.pdf = weight / scale;
     return s;
 }
 
