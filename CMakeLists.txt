@@ -113,7 +113,7 @@ message(STATUS "glint: link-time optimization ${GLINT_LTO_ACTIVE}")
 
 # An x86-64-v3 (AVX2) build of the library and executable beside the portable one
 # (issue 7): the portable glint starts it in its place on CPUs that have AVX2, BMI1/2,
-# F16C, LZCNT and MOVBE (apps/common/code_dispatch.cpp), which renders about 5% faster.
+# F16C, LZCNT and MOVBE (apps/common/code_dispatch.cpp); it renders 2-3% faster.
 # Fused multiply-adds are off in it (-ffp-contract=off), so both builds compute the same
 # float operations and write bit-identical images (tests/unit/code_target_test.cpp).
 # GCC 12+ only (it names the x86-64-v3 level for the CPU check); never with sanitizers.

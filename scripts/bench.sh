@@ -12,9 +12,9 @@ out=$(mktemp -d)
     --benchmark_format=json > "$out/raw.json"
 # glint's own throughput with the code glint itself runs on this CPU.
 render_bench="$b/bench/glint_render_bench"
-if "$b/glint" --version | grep -q "x86-64-v3 code" && [ -x "${render_bench}_x86_64_v3" ]; then
-    render_bench="${render_bench}_x86_64_v3"
-fi
+case "$("$b/glint" --version)" in
+    *"x86-64-v3 code"*) [ -x "${render_bench}_x86_64_v3" ] && render_bench="${render_bench}_x86_64_v3" ;;
+esac
 echo "glint's throughput from $(basename "$render_bench")"
 "$render_bench" --benchmark_format=json > "$out/render.json"
 if [ -x "$b/bench/glint_pose_bench" ]; then "$b/bench/glint_pose_bench"; fi

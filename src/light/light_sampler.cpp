@@ -21,8 +21,8 @@ void LightSampler::build(const Scene& scene, const Environment* environment,
     punctual_ = std::move(punctual);
     triangles_ = std::move(triangles);
     info_.resize(triangles_.size());
-    // Each triangle's emission is averaged over its texels (most of the light set-up
-    // time of a textured emitter); each task writes its own entries only.
+    // A textured emitter's average emission takes 16 texture lookups per triangle (most
+    // of the light set-up time); each task writes its own entries only.
     constexpr size_t kGrain = 256;
     tbb::parallel_for(tbb::blocked_range<size_t>(0, triangles_.size(), kGrain),
                       [&](const tbb::blocked_range<size_t>& r) {
