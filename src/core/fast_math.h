@@ -3,9 +3,10 @@
 // light sample and escaped ray of a map-lit render evaluates (libm's atan2f, acosf and
 // sincosf were 4.5% of such a render), and the azimuths of the sampling warps and GGX
 // sampling (sincosf was 1.7% of a render under a uniform sky). Each is a few
-// multiply-adds with no branches on the data beyond octant folding. The polynomials are near-minimax Chebyshev fits made by
-// scripts/fit_fast_math.py (mpmath); their own errors are below 3e-8, so the results are
-// within a few float ulps of the exact functions (fast_math_test measures it).
+// multiply-adds with no branches on the data beyond octant folding. The polynomials are
+// near-minimax Chebyshev fits made by scripts/fit_fast_math.py (mpmath); their own
+// errors are below 3e-8, so the results are within two float ulps of the exact
+// functions (fast_math_test checks it).
 #pragma once
 
 #include <algorithm>
@@ -69,7 +70,7 @@ inline float fast_acos(float x) {
     return x < 0.0f ? (kPiHi - r) + kPiLo : r;
 }
 
-// sin(a) and cos(a), for the equirectangular angles (|a| <= 2 pi; up to |a| = 16 the
+// sin(a) and cos(a) for the renderer's angles (|a| <= 2 pi; up to |a| = 16 the
 // reduction stays exact); other arguments, NaN included, go to libm.
 inline void fast_sincos(float a, float* s, float* c) {
     using namespace fast_math_detail;
@@ -79,7 +80,8 @@ inline void fast_sincos(float a, float* s, float* c) {
         return;
     }
     // a = k pi/2 + r with |r| <= pi/4 (Cody and Waite's reduction): kQuarterTurnHi has
-    // 20 significant bits, so k * kQuarterTurnHi is exact for |k| <= 15 and r keeps its low bits.
+    // 20 significant bits, so k * kQuarterTurnHi is exact for |k| <= 15 (|a| <= 16 gives
+    // |k| <= 10) and r keeps its low bits.
     constexpr float kQuarterTurnHi = 1.5707950592041015625f;
     constexpr float kQuarterTurnLo = 1.2675907950567313217e-6f;  // pi/2 - kQuarterTurnHi
     const float scaled = a * (2.0f * kInvPi);

@@ -62,6 +62,7 @@ TEST(FastMath, AcosIsAccurateOnTheWholeRange) {
     EXPECT_NEAR(fast_acos(-1.0f), M_PI, kAngleTolerance);
     EXPECT_NEAR(fast_acos(0.0f), M_PI / 2, kAngleTolerance);
     EXPECT_EQ(fast_acos(1.5f), 0.0f);  // clamped
+    EXPECT_TRUE(std::isnan(fast_acos(std::nanf(""))));  // as documented
     EXPECT_NEAR(fast_acos(-7.0f), M_PI, kAngleTolerance);
 }
 
