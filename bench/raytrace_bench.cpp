@@ -22,9 +22,13 @@
 #include "accel/embree_scene.h"
 #include "accel/hit.h"
 #include "camera/camera.h"
+#include "core/frame.h"
+#include "core/rng.h"
+#include "core/sampling.h"
 #include "glint/gltf_import.h"
 #include "glint/pose.h"
 #include "glint/process_memory.h"
+#include "render/camera_coverage.h"
 
 namespace glint {
 namespace {
@@ -70,6 +74,9 @@ struct BenchScene {
     AccelScene accel;
     std::vector<Ray> random_rays;  // origins in the bounds, uniform directions
     std::vector<Ray> camera_rays;  // 512x512, ordered by 4x4 tiles (packet order)
+    // Per camera ray: whether glint's coverage mask lets it hit (render/camera_coverage.h);
+    // glint resolves the others without tracing.
+    std::vector<uint8_t> camera_covered;
     uint64_t triangles = 0;
 };
 
@@ -112,13 +119,16 @@ std::unique_ptr<BenchScene> finish(FlatScene flat, bool robust = true) {
     const RenderCamera camera =
         make_auto_camera({bounds, points.data(), points.size()}, AutoFrameOptions{},
                          kImageSize, kImageSize);
+    const CameraCoverage coverage(scene->flat, camera);
     scene->camera_rays.reserve(static_cast<size_t>(kImageSize) * kImageSize);
     for (int ty = 0; ty < kImageSize; ty += 4)
         for (int tx = 0; tx < kImageSize; tx += 4)
-            for (int k = 0; k < 16; ++k)
+            for (int k = 0; k < 16; ++k) {
                 scene->camera_rays.push_back(
                     generate_ray(camera, static_cast<float>(tx + k % 4) + 0.5f,
                                  static_cast<float>(ty + k / 4) + 0.5f));
+                scene->camera_covered.push_back(coverage.may_hit(tx + k % 4, ty + k / 4));
+            }
     return scene;
 }
 
@@ -240,6 +250,122 @@ void trace(benchmark::State& state, const std::string& name, Query query) {
     state.counters["triangles"] = static_cast<double>(scene->triangles);
 }
 
+// The "shading-free Embree path loop": for each of the 512 x 512 camera rays,
+// a path of up to kLoopBounces cosine-weighted bounces off the geometric normal, with
+// one rtcOccluded1 shadow ray (a cosine-weighted direction, as towards a uniform sky)
+// at every hit, and nothing else: no materials, textures, lights or film. Its path
+// segments (rtcIntersect1 calls) per second are the limit glint's own segments per
+// second compare with, since a glint segment also brings a shadow ray per hit. With
+// `cull`, camera rays that glint's coverage mask rules out are skipped as glint skips
+// them, so that both count the same kind of traced segments; without it, every camera
+// ray is traced (the misses are cheap: they leave the bounds at once). Camera rays go in
+// 16-wide packets, the bounces and shadow rays one at a time.
+constexpr int kLoopBounces = 4;
+
+void path_loop(benchmark::State& state, const std::string& name, bool cull) {
+    two_threads();
+    BenchScene* scene = get_scene(name);
+    if (!scene) {
+        state.SkipWithError("scene unavailable (asset missing or import failed)");
+        return;
+    }
+    const RTCScene native = native_scene(scene->accel);
+    const std::vector<Ray>& rays = scene->camera_rays;
+    // Offsets the next ray's origin off the surface (the loop has no robust spawning).
+    const float epsilon = 1e-4f * glm::length(scene->accel.bounds().extent());
+    std::atomic<uint64_t> segments{0}, shadow_rays{0};
+    uint32_t pass = 0;
+    const std::clock_t cpu_start = std::clock();
+    for (auto _ : state) {
+        ++pass;
+        // kGrain is a multiple of 16, and so is the ray count: whole packets per task.
+        tbb::parallel_for(
+            tbb::blocked_range<size_t>(0, rays.size(), kGrain),
+            [&](const tbb::blocked_range<size_t>& range) {
+                uint64_t local_segments = 0, local_shadow = 0;
+                RTCIntersectContext context;
+                rtcInitIntersectContext(&context);
+                for (size_t base = range.begin(); base < range.end(); base += kPacketSize) {
+                    // Camera rays in one 16-wide packet (4 x 4 pixels), as glint traces
+                    // them: the strongest raw way to trace them.
+                    alignas(64) int valid[kPacketSize];
+                    alignas(64) RTCRayHit16 packet;
+                    for (uint32_t k = 0; k < kPacketSize; ++k) {
+                        const Ray& ray = rays[base + k];
+                        valid[k] = (cull && !scene->camera_covered[base + k]) ? 0 : -1;
+                        packet.ray.org_x[k] = ray.origin.x;
+                        packet.ray.org_y[k] = ray.origin.y;
+                        packet.ray.org_z[k] = ray.origin.z;
+                        packet.ray.dir_x[k] = ray.direction.x;
+                        packet.ray.dir_y[k] = ray.direction.y;
+                        packet.ray.dir_z[k] = ray.direction.z;
+                        packet.ray.tnear[k] = ray.t_min;
+                        packet.ray.tfar[k] = ray.t_max;
+                        packet.ray.time[k] = 0.0f;
+                        packet.ray.mask[k] = 0xffffffffu;
+                        packet.ray.id[k] = 0;
+                        packet.ray.flags[k] = 0;
+                        packet.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+                        packet.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+                        local_segments += valid[k] != 0;
+                    }
+                    rtcIntersect16(valid, native, &context, &packet);
+                    for (uint32_t k = 0; k < kPacketSize; ++k) {
+                        if (!valid[k] || packet.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID)
+                            continue;
+                        const size_t i = base + k;
+                        Pcg32 rng(i, pass);  // per path: the same paths whatever the threads
+                        vec3 org(packet.ray.org_x[k], packet.ray.org_y[k], packet.ray.org_z[k]);
+                        vec3 dir(packet.ray.dir_x[k], packet.ray.dir_y[k], packet.ray.dir_z[k]);
+                        float t = packet.ray.tfar[k];
+                        vec3 ng(packet.hit.Ng_x[k], packet.hit.Ng_y[k], packet.hit.Ng_z[k]);
+                        for (int bounce = 0;; ++bounce) {
+                            vec3 n = glm::normalize(ng);
+                            if (glm::dot(n, dir) > 0.0f) n = -n;
+                            const vec3 p = org + t * dir + epsilon * n;
+                            const Frame frame = Frame::from_normal(n);
+                            Ray shadow;
+                            shadow.origin = p;
+                            shadow.direction = frame.to_world(sample_cosine_hemisphere(
+                                vec2(rng.next_float(), rng.next_float())));
+                            RTCRay sr = to_embree(shadow);
+                            rtcOccluded1(native, &context, &sr);
+                            ++local_shadow;
+                            if (bounce == kLoopBounces) break;
+                            Ray next;
+                            next.origin = p;
+                            next.direction = frame.to_world(sample_cosine_hemisphere(
+                                vec2(rng.next_float(), rng.next_float())));
+                            RTCRayHit rh;
+                            rh.ray = to_embree(next);
+                            rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+                            rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+                            rtcIntersect1(native, &context, &rh);
+                            ++local_segments;
+                            if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) break;
+                            org = next.origin;
+                            dir = next.direction;
+                            t = rh.ray.tfar;
+                            ng = vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z);
+                        }
+                    }
+                }
+                segments += local_segments;
+                shadow_rays += local_shadow;
+            });
+    }
+    const double cpu_s = static_cast<double>(std::clock() - cpu_start) /
+                         static_cast<double>(CLOCKS_PER_SEC);
+    state.counters["segments/s"] = benchmark::Counter(static_cast<double>(segments.load()),
+                                                      benchmark::Counter::kIsRate);
+    state.counters["rays/s"] = benchmark::Counter(
+        static_cast<double>(segments.load() + shadow_rays.load()), benchmark::Counter::kIsRate);
+    state.counters["segments/cpu_s"] = static_cast<double>(segments.load()) / cpu_s;
+    state.counters["segments/camera_ray"] =
+        static_cast<double>(segments.load()) /
+        static_cast<double>(rays.size() * static_cast<size_t>(state.iterations()));
+}
+
 // Builds `flat` (a generated sphere, or DamagedHelmet when triangles == 0).
 void build(benchmark::State& state, uint64_t triangles, BuildQuality quality,
            bool robust) {
@@ -295,6 +421,12 @@ void register_all() {
                 ->Unit(benchmark::kMillisecond);
         }
     }
+    for (bool cull : {false, true})
+        benchmark::RegisterBenchmark(cull ? "trace/helmet/raw_path_loop_culled"
+                                          : "trace/helmet/raw_path_loop",
+                                     [cull](benchmark::State& s) { path_loop(s, "helmet", cull); })
+            ->UseRealTime()
+            ->Unit(benchmark::kMillisecond);
     const std::pair<const char*, uint64_t> build_scenes[] = {
         {"helmet", 0}, {"sphere15k", 15'000}, {"sphere1M", 1'000'000}};
     for (const auto& [scene_name, tris] : build_scenes) {

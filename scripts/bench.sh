@@ -29,17 +29,25 @@ ri = raw["trace/helmet/raw_rtcIntersect1"]["rays/s"]
 ro = raw["trace/helmet/raw_rtcOccluded1"]["rays/s"]
 pk = raw["trace/helmet/glint_packet16_camera"]["rays/s"]
 pc = raw["trace/helmet/raw_rtcIntersect1_camera"]["rays/s"]
+loop = raw["trace/helmet/raw_path_loop_culled"]
+ls, lr = loop["segments/s"], loop["rays/s"]
 print(f"raw Embree, DamagedHelmet, 2 threads: rtcIntersect1 {ri/1e6:.2f} M/s, "
       f"rtcOccluded1 {ro/1e6:.2f} M/s, primary rays one by one {pc/1e6:.2f} M/s, "
       f"in 16-wide packets {pk/1e6:.2f} M/s")
+print(f"raw shading-free path loop (<= 4 bounces, 1 shadow ray per hit, camera rays "
+      f"culled as glint culls them): {ls/1e6:.2f} M path segments/s, {lr/1e6:.2f} M "
+      f"rays/s incl. shadow rays")
 for name, b in ren.items():
     seg = b["segments/s"]
     culled = b.get("culled/s", 0.0)
-    print(f"{name}: {b['render_s']:.2f} s render, {seg/1e6:.2f} M traced path segments/s "
-          f"(ratio to raw rtcIntersect1 {seg/ri:.2f}; {(seg + culled)/1e6:.2f} M/s and "
-          f"ratio {(seg + culled)/ri:.2f} counting the culled camera rays as resolved "
-          f"segments), {b['rays/s']/1e6:.2f} M traced rays/s incl. shadow rays, "
-          f"{b['samples/s']/1e6:.2f} M samples/s")
+    rays = b["rays/s"]
+    print(f"{name}: {b['render_s']:.2f} s render, {b['samples/s']/1e6:.2f} M samples/s")
+    print(f"  {seg/1e6:.2f} M traced path segments/s: ratio {seg/ri:.2f} to raw "
+          f"rtcIntersect1, {seg/ls:.2f} to the path loop's segments/s")
+    print(f"  {rays/1e6:.2f} M traced rays/s incl. shadow rays: ratio {rays/lr:.2f} to the "
+          f"path loop's rays/s")
+    print(f"  counting the culled camera rays as resolved segments: "
+          f"{(seg + culled)/1e6:.2f} M/s, ratio {(seg + culled)/ri:.2f} to rtcIntersect1")
 PY
 if [ -x "$b/bench/glint_scaling_bench" ]; then
     # Medians of GLINT_SCALING_REPS runs per row (default 3); about a minute on 2 cores.
