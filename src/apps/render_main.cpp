@@ -13,6 +13,7 @@
 #include "common/exit_codes.h"
 #include "common/resource_usage.h"
 #include "common/subcommands.h"
+#include "common/thread_limit.h"
 #include "glint/build_info.h"
 
 namespace glint::apps {
@@ -55,6 +56,7 @@ int render_main(int argc, char** argv) {
     } catch (const CLI::ParseError& e) {
         return app.exit(e) == 0 ? exit_code::kOk : exit_code::kUsage;
     }
+    const ThreadLimit thread_limit(render_args.threads);
 
     // Camera selection.
     if (!camera_position.empty() || !camera_target.empty()) {
@@ -154,6 +156,8 @@ int render_main(int argc, char** argv) {
         std::printf("spp: %u of %u\ncamera: %s\n", st.spp_used, settings.spp,
                     st.camera.c_str());
         std::printf("code: %s\n", code_target());
+        // After the outputs are written: every thread pool the command used is counted.
+        std::printf("threads: %d in the process\n", process_threads());
         std::printf("peak memory: %.1f MiB (decoded textures %.1f MiB, render geometry "
                     "%.1f MiB)\n",
                     peak_resident_mib(), static_cast<double>(texture_bytes) / 1048576.0,

@@ -34,6 +34,7 @@
 #include "common/exit_codes.h"
 #include "common/jobs.h"
 #include "common/subcommands.h"
+#include "common/thread_limit.h"
 #include "glint/hash.h"
 
 namespace glint::apps {
@@ -148,6 +149,7 @@ Status apply_camera(const json& camera, const ThumbConfig& cfg, CameraSpec& spec
 }
 
 json render_one(const ThumbJob& job, const ThumbConfig& cfg) {
+    const ThreadLimit thread_limit(cfg.worker_threads);
     const auto t0 = Clock::now();
     json r;
     r["input"] = job.input;

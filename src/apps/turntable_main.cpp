@@ -17,6 +17,7 @@
 #include "common/exit_codes.h"
 #include "common/jobs.h"
 #include "common/subcommands.h"
+#include "common/thread_limit.h"
 
 namespace glint::apps {
 
@@ -111,6 +112,7 @@ int turntable_main(int argc, char** argv) {
     } catch (const CLI::ParseError& e) {
         return app.exit(e) == 0 ? exit_code::kOk : exit_code::kUsage;
     }
+    const ThreadLimit thread_limit(render_args.threads);
     auto usage = [&](const std::string& message) {
         std::fprintf(stderr, "%s: %s\n", kCommand, message.c_str());
         return exit_code::kUsage;

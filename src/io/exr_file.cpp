@@ -12,11 +12,11 @@
 #include <OpenEXR/ImfOutputFile.h>
 #include <OpenEXR/ImfStringAttribute.h>
 #include <OpenEXR/ImfThreading.h>
+#include <tbb/global_control.h>
 
 #include <algorithm>
 #include <mutex>
 #include <set>
-#include <thread>
 
 #include "io/codecs.h"
 #include "io/pixel_buffer.h"
@@ -24,17 +24,21 @@
 namespace glint {
 namespace {
 
-// OpenEXR compresses and decompresses blocks of scanlines on its own thread pool; size
-// it once. Eight workers saturate ZIP on film-sized images; more only add threads.
-constexpr unsigned kMaxExrThreads = 8;
+// OpenEXR compresses and decompresses blocks of scanlines on its own thread pool, sized
+// once, at the first EXR read or write, to the process's cap on parallel threads (TBB's
+// max_allowed_parallelism: the cores, or --threads, see apps/common/thread_limit.h) and
+// at most eight, which saturate ZIP on film-sized images. Under a cap of one thread the
+// work stays on the calling thread (OpenEXR's 0 threads: no pool).
+constexpr size_t kMaxExrThreads = 8;
 
 int exr_threads() {
     static std::once_flag once;
     static int threads = 0;
     std::call_once(once, [] {
-        const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-        threads = int(std::min(hw, kMaxExrThreads));
-        Imf::setGlobalThreadCount(threads);
+        const size_t cap =
+            tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism);
+        threads = cap <= 1 ? 0 : static_cast<int>(std::min(cap, kMaxExrThreads));
+        if (threads > 0) Imf::setGlobalThreadCount(threads);
     });
     return threads;
 }

@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "common/exit_codes.h"
+#include "common/thread_limit.h"
 #include "glint/gltf_import.h"
 #include "glint/hash.h"
 
@@ -47,11 +48,14 @@ Result<LoadedAsset> load_posed_asset(const std::string& file, const PoseArgs& ar
     asset.scene = std::move(*imported);
     asset.timings.import_s = seconds_since(t0);
     // The file's digest (for the output's metadata) is computed on its own thread while
-    // the textures decode: it only reads the file, which import just accepted.
+    // the textures decode: it only reads the file, which import just accepted. Under
+    // --threads 1 it is computed after them, on the one thread.
     const auto hash_file = [&file] { return sha256_file_hex(file); };
     std::future<Result<std::string>> digest;
     try {
-        digest = std::async(std::launch::async, hash_file);
+        digest = std::async(ThreadLimit::current() > 1 ? std::launch::async
+                                                       : std::launch::deferred,
+                            hash_file);
     } catch (const std::system_error&) {  // no thread to be had: hash when asked
         digest = std::async(std::launch::deferred, hash_file);
     }

@@ -15,6 +15,20 @@ inline double peak_resident_mib() {
     return static_cast<double>(usage.ru_maxrss) / 1024.0;
 }
 
+// Threads of this process now, from /proc/self/status; 0 when /proc is unavailable.
+// Threads a library started stay until exit, so at the end of a command it counts
+// every pool the command used.
+inline int process_threads() {
+    int threads = 0;
+    if (FILE* f = std::fopen("/proc/self/status", "r")) {
+        char line[256];
+        while (std::fgets(line, sizeof(line), f))
+            if (std::sscanf(line, "Threads: %d", &threads) == 1) break;
+        std::fclose(f);
+    }
+    return threads;
+}
+
 // Seconds from this process's exec to now, from /proc/self/stat's start time (field 22,
 // clock ticks since boot) and /proc/uptime; both tick at 1/100 s, so the figure is good
 // to about 20 ms. Used to show the start-up cost (dynamic linking) a user cannot see from
