@@ -282,15 +282,12 @@ json render_one(const ThumbJob& job, const ThumbConfig& cfg) {
 std::string canonical_settings(const ThumbConfig& cfg, const std::string& env_sha) {
     const RenderArgs& a = cfg.render;
     return fmt::format(
-        "glint {}|size {}|spp {}|seed {}|bounces {}|env {} {} {}|envcolor {}|envrot {}|"
-        "envint {}|bg {}|tonemap {}|ev {}|noise {}|budget {}|timeout {}|az {}|el {}|fill {}|"
-        "fov {}|anim {}|time {}|loop {}|scene {}|fdo {}",
-        GLINT_VERSION, cfg.size, a.spp, a.seed, a.max_bounces, a.env.empty() ? "-" : "file",
-        fs::path(a.env).filename().string(), env_sha, a.env_color, a.env_rotation_deg,
-        a.env_intensity, a.background, a.tonemap, a.exposure_ev, a.noise_threshold,
-        a.time_budget_s, a.time_budget_s > 0 ? 0.0 : cfg.timeout_s, cfg.azimuth_deg,
-        cfg.elevation_deg, cfg.fill, cfg.yfov_deg, cfg.pose.animation, cfg.pose.time_s,
-        cfg.pose.loop, cfg.pose.scene, cfg.freedesktop);
+        "glint {}|size {}|{}|timeout {}|az {}|el {}|fill {}|fov {}|anim {}|time {}|loop {}|"
+        "scene {}|fdo {}",
+        GLINT_VERSION, cfg.size, canonical_render_args(a, env_sha),
+        a.time_budget_s > 0 ? 0.0 : cfg.timeout_s, cfg.azimuth_deg, cfg.elevation_deg,
+        cfg.fill, cfg.yfov_deg, cfg.pose.animation, cfg.pose.time_s, cfg.pose.loop,
+        cfg.pose.scene, cfg.freedesktop);
 }
 
 std::string job_settings_sha(const ThumbConfig& cfg, const ThumbJob& job) {

@@ -2,10 +2,12 @@
 // posed geometry, with ONE orbit framing (target and distance) computed over every
 // azimuth and, with --animate, every sampled animation time, so the model never jumps
 // in size. Writes numbered PNG frames, a contact sheet and a looping GIF.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,6 +20,7 @@
 #include "common/jobs.h"
 #include "common/subcommands.h"
 #include "common/thread_limit.h"
+#include "glint/hash.h"
 
 namespace glint::apps {
 
@@ -66,12 +69,15 @@ int turntable_main(int argc, char** argv) {
         "-o DIR writes DIR/frame_0000.png ..., DIR/contact_sheet.png and DIR/turntable.gif;\n"
         "-o PATTERN (printf style, e.g. out/f_%03d.png) names the frames, the sheet and the\n"
         "GIF go beside them. With --animate one orbit covers one loop of the animation (or\n"
-        "--duration seconds). Exit status: 0 all frames written, 2 bad asset or every frame\n"
+        "--duration seconds). A re-run keeps the frames that are up to date (their PNG text\n"
+        "chunks glint:source_sha256 and glint:settings_sha256 match) and renders the rest,\n"
+        "unless --force. Exit status: 0 all frames written, 2 bad asset or every frame\n"
         "failed, 3 bad usage, 4 some frames failed.",
         kCommand};
     std::string file, out, sheet_path, gif_path, report_path;
     int frames = 36, size = 512;
-    bool animate = false, no_gif = false, no_sheet = false, quiet = false, verbose = false;
+    bool animate = false, no_gif = false, no_sheet = false, quiet = false, verbose = false,
+         force = false;
     double duration_s = 0.0, fps = 24.0;
     float start_azimuth = 0.0f;
     CameraSpec camera;
@@ -103,6 +109,7 @@ int turntable_main(int argc, char** argv) {
     app.add_option("--report", report_path,
                    "JSONL report: one line per frame (status, output, seconds, triangles, "
                    "warnings, sha256, azimuth, time)");
+    app.add_flag("--force", force, "re-render frames that are up to date");
     app.add_flag("-q,--quiet", quiet, "only error lines");
     app.add_flag("-v,--verbose", verbose, "a line per frame and every warning");
     add_pose_options(app, pose_args);
@@ -152,6 +159,13 @@ int turntable_main(int argc, char** argv) {
     Result<ToneMapOptions> tonemap = make_tonemap_options(render_args);
     if (!tonemap) return usage(tonemap.error().message);
     settings.width = settings.height = size;
+
+    std::string env_sha;
+    if (!render_args.env.empty()) {
+        Result<std::string> e = sha256_file_hex(render_args.env);
+        if (!e) return usage("--env: " + e.error().message);
+        env_sha = *e;
+    }
 
     Progress progress(kCommand, quiet, verbose);
     Diagnostics diagnostics;
@@ -220,10 +234,44 @@ int turntable_main(int argc, char** argv) {
         if (!report) return usage(report_path + ": cannot open the report for writing");
     }
 
+    // Resumability: each frame's PNG records a digest of everything its pixels depend on
+    // besides the asset (whose SHA-256 it records too): the options, the whole orbit's
+    // framing inputs, and the frame's own azimuth and time.
+    const std::string orbit_settings = fmt::format(
+        "glint {}|turntable|size {}|{}|frames {}|el {}|fov {}|fill {}|start {}|anim {}|"
+        "time {}|loop {}|scene {}|animate {}|duration {}",
+        GLINT_VERSION, size, canonical_render_args(render_args, env_sha), frames,
+        camera.elevation_deg, camera.yfov_deg, camera.fill, start_azimuth, pose_args.animation,
+        pose_args.time_s, pose_args.loop, pose_args.scene, animate, duration_s);
+    auto frame_settings_sha = [&](int i) {
+        return sha256_hex(orbit_settings + fmt::format("|frame {}|az {}|t {}", i,
+                                                       azimuths[static_cast<size_t>(i)],
+                                                       times[static_cast<size_t>(i)]));
+    };
+    // The frame's pixels when `path` is a frame this run would write unchanged.
+    auto up_to_date = [&](const std::string& path, const std::string& settings_sha)
+        -> std::optional<std::vector<uint8_t>> {
+        std::error_code exists_ec;
+        if (force || asset->sha256.empty() || !fs::exists(path, exists_ec)) return std::nullopt;
+        ImageFileInfo info;
+        Result<FloatImage> old = read_image(path, &info);
+        const std::string* src = info.metadata.find("glint:source_sha256");
+        const std::string* set = info.metadata.find("glint:settings_sha256");
+        if (!old || !src || !set || *src != asset->sha256 || *set != settings_sha ||
+            info.format != "png" || info.bits_per_sample != 8 || old->width != size ||
+            old->height != size || old->channel_count() != 4)
+            return std::nullopt;
+        std::vector<uint8_t> rgba(old->data.size());
+        for (size_t k = 0; k < rgba.size(); ++k)  // 8-bit values read as v / 255: exact
+            rgba[k] = static_cast<uint8_t>(
+                std::lround(std::clamp(old->data[k], 0.0f, 1.0f) * 255.0f));
+        return rgba;
+    };
+
     const size_t frame_bytes = static_cast<size_t>(size) * static_cast<size_t>(size) * 4;
     std::vector<std::vector<uint8_t>> pixels;
     pixels.reserve(static_cast<size_t>(frames));
-    int failed = 0;
+    int failed = 0, skipped = 0;
     progress.start(static_cast<size_t>(frames));
     for (int i = 0; i < frames; ++i) {
         const auto t0 = Clock::now();
@@ -238,6 +286,19 @@ int turntable_main(int argc, char** argv) {
         r["sha256"] = asset->sha256;
         r["warnings"] = json::array();
         r["triangles"] = 0;
+        const std::string settings_sha = frame_settings_sha(i);
+        if (std::optional<std::vector<uint8_t>> kept = up_to_date(path, settings_sha)) {
+            ++skipped;
+            r["status"] = "skipped";
+            r["seconds"] = std::chrono::duration<double>(Clock::now() - t0).count();
+            progress.end_item("up to date " + path);
+            pixels.push_back(std::move(*kept));
+            if (report) {
+                std::fprintf(report, "%s\n", r.dump().c_str());
+                std::fflush(report);
+            }
+            continue;
+        }
         settings.camera = camera;
         settings.camera.azimuth_deg = azimuths[static_cast<size_t>(i)];
         const Pose pose = animate ? pose_at(times[static_cast<size_t>(i)]) : asset->pose;
@@ -264,6 +325,7 @@ int turntable_main(int argc, char** argv) {
                 rgba = std::move(*mapped);
                 ImageMetadata meta = render_metadata(settings, *result, asset->sha256);
                 meta.set("glint:frame", std::to_string(i));
+                meta.set("glint:settings_sha256", settings_sha);
                 if (Status s = write_png(path, rgba, size, size, meta); !s)
                     error = s.error().message;
             }
@@ -324,7 +386,8 @@ int turntable_main(int argc, char** argv) {
     progress.finish();
     const double total_s = std::chrono::duration<double>(Clock::now() - start).count();
     if (!quiet)
-        std::printf("%d frame(s) rendered, %d failed in %s%s%s\n", frames - failed, failed,
+        std::printf("%d frame(s) rendered, %s%d failed in %s%s%s\n", frames - failed - skipped,
+                    skipped > 0 ? fmt::format("{} up to date, ", skipped).c_str() : "", failed,
                     format_seconds(total_s).c_str(),
                     no_sheet || failed == frames ? "" : ("; sheet " + sheet_path).c_str(),
                     no_gif || failed == frames ? "" : ("; gif " + gif_path).c_str());

@@ -1,7 +1,10 @@
 // End-to-end tests of `glint turntable`: frame count and names, contact sheet size, the
 // GIF's frame count, constant framing (the object's projected height stays put while the
-// orbit turns), printf-style patterns, and --animate times over a real animated asset.
+// orbit turns), printf-style patterns, --animate times over a real animated asset, and
+// resuming an interrupted run.
 #include <cmath>
+#include <map>
+#include <string>
 
 #include "jobs_fixture.h"
 
@@ -103,6 +106,58 @@ TEST(TurntableCli, AnimateCoversOneLoop) {
     ASSERT_EQ(lines.size(), 4u);
     for (size_t i = 0; i < 4; ++i)
         EXPECT_NEAR(lines[i]["time"].get<double>(), duration * double(i) / 4.0, 1e-5);
+}
+
+}  // namespace
+}  // namespace glint::jobs_test
+
+namespace glint::jobs_test {
+namespace {
+
+// A re-run keeps the frames whose PNG records the same asset and settings and renders
+// only the others; the kept frames go into the sheet and GIF as read back, so every file
+// comes out byte-identical to an uninterrupted run. Other settings, a changed asset or
+// --force render every frame again.
+TEST(TurntableCli, ResumesFramesThatAreUpToDate) {
+    const fs::path dir = scratch("turntable_resume");
+    write_json(dir / "cube.gltf", one_cube());
+    const std::string args = "turntable cube.gltf -o tt --frames 4 --size 32 --spp 2";
+    CliRun r = run_glint(dir, args);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const char* const files[] = {"frame_0000.png", "frame_0001.png", "frame_0002.png",
+                                 "frame_0003.png", "contact_sheet.png", "turntable.gif"};
+    std::map<std::string, std::string> first;
+    for (const char* f : files) first[f] = read_text(dir / "tt" / f);
+
+    // An interrupted run: frame 2 and the sheet are missing.
+    fs::remove(dir / "tt/frame_0002.png");
+    fs::remove(dir / "tt/contact_sheet.png");
+    r = run_glint(dir, args + " --report again.jsonl");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("1 frame(s) rendered, 3 up to date, 0 failed"), std::string::npos)
+        << r.out;
+    for (const char* f : files)
+        EXPECT_TRUE(read_text(dir / "tt" / f) == first[f]) << f << " differs after resuming";
+    const std::vector<json> lines = read_jsonl(dir / "again.jsonl");
+    ASSERT_EQ(lines.size(), 4u);
+    for (int i = 0; i < 4; ++i)
+        EXPECT_EQ(lines[size_t(i)]["status"], i == 2 ? "rendered" : "skipped") << i;
+
+    // Another option changes every frame's settings digest.
+    r = run_glint(dir, args + " --elevation 30");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("4 frame(s) rendered, 0 failed"), std::string::npos) << r.out;
+    r = run_glint(dir, args + " --elevation 30 --force");
+    EXPECT_NE(r.out.find("4 frame(s) rendered, 0 failed"), std::string::npos) << r.out;
+    // So does another asset under the same name.
+    json moved = one_cube();
+    moved["nodes"][0]["translation"] = {0.25, 0, 0};
+    write_json(dir / "cube.gltf", moved);
+    r = run_glint(dir, args + " --elevation 30");
+    EXPECT_NE(r.out.find("4 frame(s) rendered, 0 failed"), std::string::npos) << r.out;
+    r = run_glint(dir, args + " --elevation 30");
+    EXPECT_NE(r.out.find("0 frame(s) rendered, 4 up to date, 0 failed"), std::string::npos)
+        << r.out;
 }
 
 }  // namespace

@@ -116,6 +116,16 @@ void add_render_options(CLI::App& app, RenderArgs& args, uint32_t default_spp) {
                    "stop sampling after this many seconds of rendering (0: none)");
 }
 
+std::string canonical_render_args(const RenderArgs& a, const std::string& env_sha) {
+    return fmt::format(
+        "spp {}|seed {}|bounces {}|env {} {} {}|envcolor {}|envrot {}|envint {}|bg {}|"
+        "tonemap {}|ev {}|noise {}|budget {}",
+        a.spp, a.seed, a.max_bounces, a.env.empty() ? "-" : "file",
+        std::filesystem::path(a.env).filename().string(), env_sha, a.env_color,
+        a.env_rotation_deg, a.env_intensity, a.background, a.tonemap, a.exposure_ev,
+        a.noise_threshold, a.time_budget_s);
+}
+
 bool parse_vec3(const std::string& text, vec3& out) {
     float x = 0, y = 0, z = 0;
     char tail = 0;

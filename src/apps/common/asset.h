@@ -72,6 +72,10 @@ struct RenderArgs {
     float time_budget_s = 0.0f;
 };
 void add_render_options(CLI::App& app, RenderArgs& args, uint32_t default_spp);
+// The options of `args` that change a tone-mapped image, as one canonical text (threads
+// are left out: they never change it), for the settings digests that make thumb and
+// turntable resumable. `env_sha` is the environment file's SHA-256 (empty without one).
+std::string canonical_render_args(const RenderArgs& args, const std::string& env_sha);
 
 // Environment image storage that must outlive the RenderSettings pointing at it.
 struct EnvironmentHolder {
