@@ -167,17 +167,21 @@ tbb::global_control& two_threads() {
     return control;
 }
 
+// The named scene with tracing on 2 threads, or null after marking the benchmark skipped.
+BenchScene* scene_for(benchmark::State& state, const std::string& name) {
+    two_threads();
+    BenchScene* scene = get_scene(name);
+    if (!scene) state.SkipWithError("scene unavailable (asset missing or import failed)");
+    return scene;
+}
+
 enum class Query {
     RawIntersect1, RawOccluded1, GlintIntersect, GlintOccluded, Packet16, RawCamera1
 };
 
 void trace(benchmark::State& state, const std::string& name, Query query) {
-    two_threads();
-    BenchScene* scene = get_scene(name);
-    if (!scene) {
-        state.SkipWithError("scene unavailable (asset missing or import failed)");
-        return;
-    }
+    BenchScene* scene = scene_for(state, name);
+    if (!scene) return;
     const RTCScene native = native_scene(scene->accel);
     const std::vector<Ray>& rays =
         (query == Query::Packet16 || query == Query::RawCamera1) ? scene->camera_rays
@@ -263,12 +267,8 @@ void trace(benchmark::State& state, const std::string& name, Query query) {
 constexpr int kLoopBounces = 4;
 
 void path_loop(benchmark::State& state, const std::string& name, bool cull) {
-    two_threads();
-    BenchScene* scene = get_scene(name);
-    if (!scene) {
-        state.SkipWithError("scene unavailable (asset missing or import failed)");
-        return;
-    }
+    BenchScene* scene = scene_for(state, name);
+    if (!scene) return;
     const RTCScene native = native_scene(scene->accel);
     const std::vector<Ray>& rays = scene->camera_rays;
     // Offsets the next ray's origin off the surface (the loop has no robust spawning).
