@@ -8,6 +8,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -65,6 +66,11 @@ inline void write_file(const fixture_fs::path& path, const std::string& text) {
 }
 inline void write_file(const fixture_fs::path& path, const std::vector<uint8_t>& bytes) {
     write_file(path, bytes.data(), bytes.size());
+}
+// The whole file (empty when it cannot be read).
+inline std::vector<uint8_t> read_file(const fixture_fs::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    return std::vector<uint8_t>(std::istreambuf_iterator<char>(in), {});
 }
 
 // One asset under construction. Typical use:

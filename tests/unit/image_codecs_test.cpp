@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "gltf_fixture.h"
 #include "glint/gltf_import.h"
 #include "glint/image_io.h"
 #include "io/codecs.h"
@@ -33,22 +34,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path output_dir(const std::string& sub) {
-    const fs::path dir = fs::path(GLINT_TEST_OUTPUT_DIR) / "image_codecs" / sub;
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
+using testing::read_file;
+using testing::write_file;
 
-std::vector<uint8_t> read_bytes(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    return std::vector<uint8_t>(std::istreambuf_iterator<char>(in), {});
-}
-
-void write_bytes(const fs::path& path, const std::vector<uint8_t>& bytes) {
-    std::ofstream out(path, std::ios::binary);
-    out.write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
-}
+fs::path output_dir(const std::string& sub) { return testing::scratch_dir("image_codecs", sub); }
 
 // Decodes `bytes` the way decode_images() does for one image: header check first.
 std::string decode_rgba8(const std::vector<uint8_t>& bytes, Rgba8Image& out) {
@@ -68,7 +57,7 @@ std::string decode_rgba8(const std::vector<uint8_t>& bytes, Rgba8Image& out) {
 // OpenImageIO's decode of `bytes` (written to `file`) expanded to straight RGBA8 the
 // way glint expands channels: the oracle for the native decoders.
 std::vector<uint8_t> oiio_rgba8(const std::vector<uint8_t>& bytes, const fs::path& file) {
-    write_bytes(file, bytes);
+    write_file(file, bytes);
     OIIO::ImageSpec config;
     config.attribute("oiio:UnassociatedAlpha", 1);
     auto input = OIIO::ImageInput::open(file.string(), &config);
@@ -306,7 +295,7 @@ TEST(PngCodec, SixteenBitScalingIsRoundedExhaustively) {
 TEST(PngCodec, ReadImageKeepsStoredChannelsAndDepth) {
     const fs::path dir = output_dir("png_read");
     const PngSpec spec = png_spec(2, 1, 4, 16);
-    write_bytes(dir / "ga16.png", make_png(spec, {0, 65535, 65535, 257}));
+    write_file(dir / "ga16.png", make_png(spec, {0, 65535, 65535, 257}));
     ImageFileInfo info;
     Result<FloatImage> image = read_image((dir / "ga16.png").string(), &info);
     ASSERT_TRUE(image.ok()) << image.error().message;
@@ -334,11 +323,11 @@ TEST(PngCodec, WrittenFileIsReadByOpenImageIoWithItsText) {
     EXPECT_EQ(input->spec().nchannels, 4);
     EXPECT_EQ(input->spec().get_string_attribute("glint:spp"), "16");
     EXPECT_EQ(input->spec().get_string_attribute("Thumb::URI"), "file:///a%20b.glb");
-    EXPECT_EQ(oiio_rgba8(read_bytes(path), dir / "copy.png"), rgba);
+    EXPECT_EQ(oiio_rgba8(read_file(path), dir / "copy.png"), rgba);
     // Same input, same bytes (no time chunk, fixed zlib level).
     const std::string again = (dir / "again.png").string();
     ASSERT_TRUE(write_png(again, rgba, 7, 5, meta).ok());
-    EXPECT_EQ(read_bytes(path), read_bytes(again));
+    EXPECT_EQ(read_file(path), read_file(again));
 }
 
 // --- JPEG through libjpeg-turbo's encoder --------------------------------------------
@@ -579,7 +568,7 @@ TEST(NativeDecoders, MatchOpenImageIoOnSampleAssets) {
     for (const Image& image : scene->images) encoded.push_back(image.encoded);
     for (const char* file : {"BoxTextured/glTF/CesiumLogoFlat.png", "InterpolationTest/glTF/l.jpg",
                              "WaterBottle/glTF/WaterBottle_baseColor.png"})
-        if (fs::exists(assets / file)) encoded.push_back(read_bytes(assets / file));
+        if (fs::exists(assets / file)) encoded.push_back(read_file(assets / file));
     ASSERT_GE(encoded.size(), 6u);
     for (size_t i = 0; i < encoded.size(); ++i) {
         Rgba8Image native;
@@ -619,7 +608,7 @@ TEST(HdrReader, FlatScanlinesGiveExactFloats) {
     // huge (e = 255), a (1,1,1,e) pixel read as a value, a mid grey.
     const std::vector<uint8_t> rgbe = {0,   0,   0,  0,   128, 64, 32, 129, 255, 1, 17, 1,
                                        200, 100, 50, 255, 1,   1,  1,  130, 99,  99, 99, 128};
-    write_bytes(dir / "flat.hdr",
+    write_file(dir / "flat.hdr",
                 hdr_file("#?RADIANCE\n# made by hand\nFORMAT=32-bit_rle_rgbe\nEXPOSURE=1.0\n\n"
                          "-Y 2 +X 3\n", rgbe));
     ImageFileInfo info;
@@ -654,7 +643,7 @@ TEST(HdrReader, RunLengthAndFlatScanlinesMix) {
         body.insert(body.end(), p.begin(), p.end());
         expected.insert(expected.end(), p.begin(), p.end());
     }
-    write_bytes(dir / "rle.hdr", hdr_file("#?RGBE\nFORMAT=32-bit_rle_rgbe\n\n-Y 2 +X 10\n", body));
+    write_file(dir / "rle.hdr", hdr_file("#?RGBE\nFORMAT=32-bit_rle_rgbe\n\n-Y 2 +X 10\n", body));
     Result<FloatImage> image = read_image((dir / "rle.hdr").string());
     ASSERT_TRUE(image.ok()) << image.error().message;
     expect_hdr_pixels(*image, expected);
@@ -678,7 +667,7 @@ TEST(HdrReader, RunLengthAndFlatScanlinesMix) {
     };
     for (size_t i = 0; i < bad.size(); ++i) {
         const fs::path file = dir / ("bad" + std::to_string(i) + ".hdr");
-        write_bytes(file, hdr_file(bad[i].header, bad[i].body));
+        write_file(file, hdr_file(bad[i].header, bad[i].body));
         Result<FloatImage> r = read_image(file.string());
         ASSERT_FALSE(r.ok()) << i;
         EXPECT_NE(r.error().message.find(bad[i].expect), std::string::npos) << r.error().message;
@@ -788,17 +777,17 @@ TEST(ReadImage, TruncatedFilesOfEveryFormatAreErrors) {
     ASSERT_TRUE(write_exr((dir / "full.exr").string(), film, {}).ok());
     std::vector<uint8_t> rgb(32 * 32 * 3);
     for (size_t i = 0; i < rgb.size(); ++i) rgb[i] = uint8_t(i * 7 % 256);
-    write_bytes(dir / "full.jpg", encode_jpeg(32, 32, 3, JCS_RGB, rgb, 90));
-    write_bytes(dir / "full.webp", webp_lossless(rgba, 32, 32));
+    write_file(dir / "full.jpg", encode_jpeg(32, 32, 3, JCS_RGB, rgb, 90));
+    write_file(dir / "full.webp", webp_lossless(rgba, 32, 32));
     std::vector<uint8_t> hdr_body;
     for (int i = 0; i < 32 * 32; ++i) hdr_body.insert(hdr_body.end(), {9, 8, 7, 128});
-    write_bytes(dir / "full.hdr", hdr_file("#?RADIANCE\n\n-Y 32 +X 32\n", hdr_body));
+    write_file(dir / "full.hdr", hdr_file("#?RADIANCE\n\n-Y 32 +X 32\n", hdr_body));
     for (const char* name : {"full.png", "full.exr", "full.jpg", "full.webp", "full.hdr"}) {
-        const std::vector<uint8_t> bytes = read_bytes(dir / name);
+        const std::vector<uint8_t> bytes = read_file(dir / name);
         ASSERT_TRUE(read_image((dir / name).string()).ok()) << name;
         for (double fraction : {0.1, 0.5, 0.9}) {
             const fs::path cut = dir / ("cut_" + std::to_string(int(fraction * 10)) + "_" + name);
-            write_bytes(cut, std::vector<uint8_t>(bytes.begin(),
+            write_file(cut, std::vector<uint8_t>(bytes.begin(),
                                                   bytes.begin() + long(double(bytes.size()) * fraction)));
             Result<FloatImage> r = read_image(cut.string());
             EXPECT_FALSE(r.ok()) << cut.filename();
@@ -809,7 +798,7 @@ TEST(ReadImage, TruncatedFilesOfEveryFormatAreErrors) {
         // Byte garbage over the middle: an error or a same-size image, never a crash.
         std::vector<uint8_t> garbage = bytes;
         for (size_t i = bytes.size() / 3; i < bytes.size() * 2 / 3; ++i) garbage[i] ^= 0xA5;
-        write_bytes(dir / ("garbage_" + std::string(name)), garbage);
+        write_file(dir / ("garbage_" + std::string(name)), garbage);
         Result<FloatImage> g = read_image((dir / ("garbage_" + std::string(name))).string());
         if (g.ok()) {
             EXPECT_EQ(g->width, 32) << name;
@@ -854,7 +843,7 @@ TEST(OiioModule, FormatsWithoutNativeCodecGoThroughIt) {
     const fs::path dir = output_dir("module");
     std::string ppm = "P6\n2 1\n255\n";
     ppm += std::string("\x0a\x14\x1e\xff\x80\x00", 6);
-    write_bytes(dir / "two.ppm", std::vector<uint8_t>(ppm.begin(), ppm.end()));
+    write_file(dir / "two.ppm", std::vector<uint8_t>(ppm.begin(), ppm.end()));
     ImageFileInfo info;
     Result<FloatImage> image = read_image((dir / "two.ppm").string(), &info);
     ASSERT_TRUE(image.ok()) << image.error().message;
@@ -864,7 +853,7 @@ TEST(OiioModule, FormatsWithoutNativeCodecGoThroughIt) {
     EXPECT_EQ(std::lround(image->at(0, 0, 2) * 255.0f), 30);
     EXPECT_EQ(std::lround(image->at(1, 0, 1) * 255.0f), 128);
     // An unknown format is an error from the module, naming the file.
-    write_bytes(dir / "junk.bin", {1, 2, 3, 4, 5, 6, 7, 8, 9});
+    write_file(dir / "junk.bin", std::vector<uint8_t>{1, 2, 3, 4, 5, 6, 7, 8, 9});
     Result<FloatImage> junk = read_image((dir / "junk.bin").string());
     ASSERT_FALSE(junk.ok());
     EXPECT_NE(junk.error().message.find("junk.bin"), std::string::npos);

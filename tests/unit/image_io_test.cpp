@@ -16,6 +16,7 @@
 #include <chrono>
 #include <vector>
 
+#include "gltf_fixture.h"
 #include "glint/film.h"
 #include "glint/image_io.h"
 #include "io/image_header.h"
@@ -25,12 +26,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path output_dir(const std::string& sub) {
-    const fs::path dir = fs::path(GLINT_TEST_OUTPUT_DIR) / "image_io" / sub;
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
+using testing::read_file;
+
+fs::path output_dir(const std::string& sub) { return testing::scratch_dir("image_io", sub); }
 
 // Files in `dir` whose name contains ".tmp" (the writers' temporary files).
 int temporary_files(const fs::path& dir) {
@@ -38,11 +36,6 @@ int temporary_files(const fs::path& dir) {
     for (const auto& entry : fs::directory_iterator(dir))
         if (entry.path().filename().string().find(".tmp") != std::string::npos) ++count;
     return count;
-}
-
-std::vector<uint8_t> read_bytes(const fs::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    return std::vector<uint8_t>(std::istreambuf_iterator<char>(in), {});
 }
 
 // --- A minimal PNG writer (PNG spec 2nd ed.): CRC-32 over chunk type + data, zlib
@@ -179,11 +172,11 @@ TEST(ImageWriters, OutputIsBitIdenticalAcrossRuns) {
     ASSERT_TRUE(write_exr((dir / "a.exr").string(), image, meta).ok());
     std::this_thread::sleep_for(std::chrono::milliseconds(1100));
     ASSERT_TRUE(write_exr((dir / "b.exr").string(), image, meta).ok());
-    EXPECT_EQ(read_bytes(dir / "a.exr"), read_bytes(dir / "b.exr"));
+    EXPECT_EQ(read_file(dir / "a.exr"), read_file(dir / "b.exr"));
     const std::vector<uint8_t> rgba(16 * 4, 99);
     ASSERT_TRUE(write_png((dir / "a.png").string(), rgba, 4, 4, meta).ok());
     ASSERT_TRUE(write_png((dir / "b.png").string(), rgba, 4, 4, meta).ok());
-    EXPECT_EQ(read_bytes(dir / "a.png"), read_bytes(dir / "b.png"));
+    EXPECT_EQ(read_file(dir / "a.png"), read_file(dir / "b.png"));
     // GIF: OpenImageIO 2.4 leaves palette slots that no colour uses uninitialised, so
     // the bytes of a frame with fewer than 256 colours can differ between runs; the
     // pixels cannot. With a full palette the bytes are stable too (64x64 of noise).
@@ -196,7 +189,7 @@ TEST(ImageWriters, OutputIsBitIdenticalAcrossRuns) {
         }
     ASSERT_TRUE(write_animated((dir / "a.gif").string(), frames, 64, 64, 10.0).ok());
     ASSERT_TRUE(write_animated((dir / "b.gif").string(), frames, 64, 64, 10.0).ok());
-    EXPECT_EQ(read_bytes(dir / "a.gif"), read_bytes(dir / "b.gif"));
+    EXPECT_EQ(read_file(dir / "a.gif"), read_file(dir / "b.gif"));
 }
 
 TEST(WriteExr, RejectsInconsistentImage) {
@@ -356,7 +349,7 @@ TEST(DecodeImages, SampleAssetPngAndJpeg) {
     const fs::path png = fs::path(GLINT_SHARED_ASSETS) / "BoxTextured" / "glTF" / "CesiumLogoFlat.png";
     const fs::path jpg = fs::path(GLINT_SHARED_ASSETS) / "InterpolationTest" / "glTF" / "l.jpg";
     if (!fs::exists(png) || !fs::exists(jpg)) GTEST_SKIP() << "shared assets not available";
-    Scene scene = scene_with({read_bytes(png), read_bytes(jpg)});
+    Scene scene = scene_with({read_file(png), read_file(jpg)});
     scene.images[0].mime_type = "image/png";
     scene.images[1].mime_type = "image/jpeg";
     Diagnostics diagnostics;
@@ -411,7 +404,7 @@ TEST(DecodeImages, CorruptTruncatedAndUnsupportedBecomeWarnings) {
 TEST(DecodeImages, TruncatedJpegIsAWarning) {
     const fs::path jpg = fs::path(GLINT_SHARED_ASSETS) / "InterpolationTest" / "glTF" / "l.jpg";
     if (!fs::exists(jpg)) GTEST_SKIP() << "shared assets not available";
-    std::vector<uint8_t> bytes = read_bytes(jpg);
+    std::vector<uint8_t> bytes = read_file(jpg);
     bytes.resize(bytes.size() / 3);  // header intact, scan data cut
     Scene scene = scene_with({bytes});
     Diagnostics diagnostics;
