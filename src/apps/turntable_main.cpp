@@ -272,6 +272,7 @@ int turntable_main(int argc, char** argv) {
     std::vector<std::vector<uint8_t>> pixels;
     pixels.reserve(static_cast<size_t>(frames));
     int failed = 0, skipped = 0;
+    bool warned = false;  // a rendered frame's warnings have been shown
     progress.start(static_cast<size_t>(frames));
     for (int i = 0; i < frames; ++i) {
         const auto t0 = Clock::now();
@@ -306,8 +307,10 @@ int turntable_main(int argc, char** argv) {
         Result<RenderResult> result = render_frame(asset->scene, pose, settings, diagnostics);
         for (const std::string& w : diagnostics.warnings) {
             r["warnings"].push_back(w);
-            if (verbose || i == 0) progress.warning(w);
+            if (verbose || !warned) progress.warning(w);
         }
+        // Frames usually repeat the same warnings: shown for the first rendered frame only.
+        warned = true;
         diagnostics.warnings.clear();
         std::vector<uint8_t> rgba;
         if (!result) {
