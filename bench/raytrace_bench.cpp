@@ -270,6 +270,14 @@ void path_loop(benchmark::State& state, const std::string& name, bool cull) {
     BenchScene* scene = scene_for(state, name);
     if (!scene) return;
     const RTCScene native = native_scene(scene->accel);
+    // Embree's Ng is in the hit instance's object space; world space here only when
+    // every instance was copied to world space (AccelOptions::flatten_single_instances:
+    // DamagedHelmet's one placement is).
+    const AccelStats& accel_stats = scene->accel.stats();
+    if (accel_stats.flattened_instances != accel_stats.instances) {
+        state.SkipWithError("the path loop needs a scene without Embree instances");
+        return;
+    }
     const std::vector<Ray>& rays = scene->camera_rays;
     // Offsets the next ray's origin off the surface (the loop has no robust spawning).
     const float epsilon = 1e-4f * glm::length(scene->accel.bounds().extent());
@@ -283,8 +291,11 @@ void path_loop(benchmark::State& state, const std::string& name, bool cull) {
             tbb::blocked_range<size_t>(0, rays.size(), kGrain),
             [&](const tbb::blocked_range<size_t>& range) {
                 uint64_t local_segments = 0, local_shadow = 0;
-                RTCIntersectContext context;
+                RTCIntersectContext context;  // bounces and shadow rays: incoherent
                 rtcInitIntersectContext(&context);
+                RTCIntersectContext coherent;  // camera packets, flagged as glint flags them
+                rtcInitIntersectContext(&coherent);
+                coherent.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
                 for (size_t base = range.begin(); base < range.end(); base += kPacketSize) {
                     // Camera rays in one 16-wide packet (4 x 4 pixels), as glint traces
                     // them: the strongest raw way to trace them.
@@ -309,7 +320,7 @@ void path_loop(benchmark::State& state, const std::string& name, bool cull) {
                         packet.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
                         local_segments += valid[k] != 0;
                     }
-                    rtcIntersect16(valid, native, &context, &packet);
+                    rtcIntersect16(valid, native, &coherent, &packet);
                     for (uint32_t k = 0; k < kPacketSize; ++k) {
                         if (!valid[k] || packet.hit.geomID[k] == RTC_INVALID_GEOMETRY_ID)
                             continue;

@@ -294,30 +294,6 @@ std::vector<std::string> present_channels(const FloatImage& a, const FloatImage&
     return out;
 }
 
-// Straight-alpha RGBA8 of an image as read: display-encoded values are kept, linear
-// ones (EXR, premultiplied) go through the tone mapper.
-Result<std::vector<uint8_t>> image_rgba8(const FloatImage& img, const ImageFileInfo& info,
-                                         const ToneMapOptions& tonemap) {
-    if (!info.display_encoded) return tonemap_to_rgba8(img, tonemap);
-    const int r = img.find_channel("R"), g = img.find_channel("G"), b = img.find_channel("B");
-    const int a = img.find_channel("A");
-    if (r < 0 || g < 0 || b < 0) return Error{"image has no R, G, B channels"};
-    std::vector<uint8_t> out(static_cast<size_t>(img.width) * static_cast<size_t>(img.height) * 4);
-    auto q = [](float v) {
-        return static_cast<uint8_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f));
-    };
-    for (int y = 0; y < img.height; ++y)
-        for (int x = 0; x < img.width; ++x) {
-            const size_t p = (static_cast<size_t>(y) * static_cast<size_t>(img.width) +
-                              static_cast<size_t>(x)) * 4;
-            out[p] = q(img.at(x, y, r));
-            out[p + 1] = q(img.at(x, y, g));
-            out[p + 2] = q(img.at(x, y, b));
-            out[p + 3] = a >= 0 ? q(img.at(x, y, a)) : 255;
-        }
-    return out;
-}
-
 std::string html_escape(const std::string& s) {
     std::string out;
     for (char c : s) {

@@ -168,17 +168,10 @@ json render_one(const ThumbJob& job, const ThumbConfig& cfg) {
     r["sha256"] = *digest;
 
     // Resumability: the PNG's own text chunks say what it was made from.
-    std::error_code ec;
-    if (!cfg.force && fs::exists(job.output, ec)) {
-        ImageFileInfo info;
-        Result<FloatImage> old = read_image(job.output, &info);
-        const std::string* src = info.metadata.find("glint:source_sha256");
-        const std::string* set = info.metadata.find("glint:settings_sha256");
-        if (old && src && set && *src == *digest && *set == job.settings_sha256) {
-            r["status"] = "skipped";
-            r["seconds"] = std::chrono::duration<double>(Clock::now() - t0).count();
-            return r;
-        }
+    if (!cfg.force && read_if_up_to_date(job.output, *digest, job.settings_sha256, nullptr)) {
+        r["status"] = "skipped";
+        r["seconds"] = std::chrono::duration<double>(Clock::now() - t0).count();
+        return r;
     }
 
     PoseArgs pose = cfg.pose;
@@ -237,6 +230,7 @@ json render_one(const ThumbJob& job, const ThumbConfig& cfg) {
         meta.set("Thumb::Size", std::to_string(static_cast<long long>(st.st_size)));
     }
     const fs::path parent = fs::path(job.output).parent_path();
+    std::error_code ec;  // a failure shows when the PNG is written
     if (!parent.empty()) fs::create_directories(parent, ec);
     if (Status s = write_png(job.output, *rgba, cfg.size, cfg.size, meta); !s)
         return fail(r, s.error().message);
@@ -448,12 +442,8 @@ int thumb_main(int argc, char** argv) {
         return usage(t.error().message);
     if (!cfg.render.env.empty() && !cfg.render.env_color.empty())
         return usage("--env and --env-color are exclusive");
-    std::string env_sha;
-    if (!cfg.render.env.empty()) {
-        Result<std::string> e = sha256_file_hex(cfg.render.env);
-        if (!e) return usage("--env: " + e.error().message);
-        env_sha = *e;
-    }
+    Result<std::string> env_sha = environment_sha256(cfg.render);
+    if (!env_sha) return usage("--env: " + env_sha.error().message);
     if (cfg.max_memory_mb > 0) {
         // Budget split: the file and its buffers may use the whole budget; decoded RGBA8
         // textures (4 bytes a pixel) half of it; triangles ~128 bytes each once flattened
@@ -471,7 +461,7 @@ int thumb_main(int argc, char** argv) {
     cfg.worker_threads = cfg.render.threads > 0
                              ? cfg.render.threads
                              : static_cast<int>(std::max(1u, cores / static_cast<unsigned>(jobs_n)));
-    cfg.base_settings = canonical_settings(cfg, env_sha);
+    cfg.base_settings = canonical_settings(cfg, *env_sha);
 
     // Output mode: a single file (-o X.png, or any -o with --freedesktop) or a folder.
     std::error_code ec;

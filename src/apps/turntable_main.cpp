@@ -2,7 +2,6 @@
 // posed geometry, with ONE orbit framing (target and distance) computed over every
 // azimuth and, with --animate, every sampled animation time, so the model never jumps
 // in size. Writes numbered PNG frames, a contact sheet and a looping GIF.
-#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -160,12 +159,8 @@ int turntable_main(int argc, char** argv) {
     if (!tonemap) return usage(tonemap.error().message);
     settings.width = settings.height = size;
 
-    std::string env_sha;
-    if (!render_args.env.empty()) {
-        Result<std::string> e = sha256_file_hex(render_args.env);
-        if (!e) return usage("--env: " + e.error().message);
-        env_sha = *e;
-    }
+    Result<std::string> env_sha = environment_sha256(render_args);
+    if (!env_sha) return usage("--env: " + env_sha.error().message);
 
     Progress progress(kCommand, quiet, verbose);
     Diagnostics diagnostics;
@@ -240,7 +235,7 @@ int turntable_main(int argc, char** argv) {
     const std::string orbit_settings = fmt::format(
         "glint {}|turntable|size {}|{}|frames {}|el {}|fov {}|fill {}|start {}|anim {}|"
         "time {}|loop {}|scene {}|animate {}|duration {}",
-        GLINT_VERSION, size, canonical_render_args(render_args, env_sha), frames,
+        GLINT_VERSION, size, canonical_render_args(render_args, *env_sha), frames,
         camera.elevation_deg, camera.yfov_deg, camera.fill, start_azimuth, pose_args.animation,
         pose_args.time_s, pose_args.loop, pose_args.scene, animate, duration_s);
     auto frame_settings_sha = [&](int i) {
@@ -251,21 +246,16 @@ int turntable_main(int argc, char** argv) {
     // The frame's pixels when `path` is a frame this run would write unchanged.
     auto up_to_date = [&](const std::string& path, const std::string& settings_sha)
         -> std::optional<std::vector<uint8_t>> {
-        std::error_code exists_ec;
-        if (force || asset->sha256.empty() || !fs::exists(path, exists_ec)) return std::nullopt;
+        if (force) return std::nullopt;
         ImageFileInfo info;
-        Result<FloatImage> old = read_image(path, &info);
-        const std::string* src = info.metadata.find("glint:source_sha256");
-        const std::string* set = info.metadata.find("glint:settings_sha256");
-        if (!old || !src || !set || *src != asset->sha256 || *set != settings_sha ||
-            info.format != "png" || info.bits_per_sample != 8 || old->width != size ||
-            old->height != size || old->channel_count() != 4)
+        std::optional<FloatImage> old =
+            read_if_up_to_date(path, asset->sha256, settings_sha, &info);
+        if (!old || info.format != "png" || info.bits_per_sample != 8 || old->width != size ||
+            old->height != size)
             return std::nullopt;
-        std::vector<uint8_t> rgba(old->data.size());
-        for (size_t k = 0; k < rgba.size(); ++k)  // 8-bit values read as v / 255: exact
-            rgba[k] = static_cast<uint8_t>(
-                std::lround(std::clamp(old->data[k], 0.0f, 1.0f) * 255.0f));
-        return rgba;
+        Result<std::vector<uint8_t>> rgba = image_rgba8(*old, info, *tonemap);
+        if (!rgba) return std::nullopt;
+        return std::move(*rgba);
     };
 
     const size_t frame_bytes = static_cast<size_t>(size) * static_cast<size_t>(size) * 4;

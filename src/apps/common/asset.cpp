@@ -126,6 +126,11 @@ std::string canonical_render_args(const RenderArgs& a, const std::string& env_sh
         a.noise_threshold, a.time_budget_s);
 }
 
+Result<std::string> environment_sha256(const RenderArgs& args) {
+    if (args.env.empty()) return std::string();
+    return sha256_file_hex(args.env);
+}
+
 bool parse_vec3(const std::string& text, vec3& out) {
     float x = 0, y = 0, z = 0;
     char tail = 0;

@@ -76,6 +76,8 @@ void add_render_options(CLI::App& app, RenderArgs& args, uint32_t default_spp);
 // are left out: they never change it), for the settings digests that make thumb and
 // turntable resumable. `env_sha` is the environment file's SHA-256 (empty without one).
 std::string canonical_render_args(const RenderArgs& args, const std::string& env_sha);
+// The SHA-256 of args.env, the environment file (empty text without one).
+Result<std::string> environment_sha256(const RenderArgs& args);
 
 // Environment image storage that must outlive the RenderSettings pointing at it.
 struct EnvironmentHolder {

@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -250,6 +251,44 @@ std::string base64_encode(const std::string& bytes) {
         out += '=';
     }
     return out;
+}
+
+Result<std::vector<uint8_t>> image_rgba8(const FloatImage& img, const ImageFileInfo& info,
+                                         const ToneMapOptions& tonemap) {
+    if (!info.display_encoded) return tonemap_to_rgba8(img, tonemap);
+    const int r = img.find_channel("R"), g = img.find_channel("G"), b = img.find_channel("B");
+    const int a = img.find_channel("A");
+    if (r < 0 || g < 0 || b < 0) return Error{"image has no R, G, B channels"};
+    std::vector<uint8_t> out(static_cast<size_t>(img.width) * static_cast<size_t>(img.height) * 4);
+    auto q = [](float v) {
+        return static_cast<uint8_t>(std::lround(std::clamp(v, 0.0f, 1.0f) * 255.0f));
+    };
+    for (int y = 0; y < img.height; ++y)
+        for (int x = 0; x < img.width; ++x) {
+            const size_t p = (static_cast<size_t>(y) * static_cast<size_t>(img.width) +
+                              static_cast<size_t>(x)) * 4;
+            out[p] = q(img.at(x, y, r));
+            out[p + 1] = q(img.at(x, y, g));
+            out[p + 2] = q(img.at(x, y, b));
+            out[p + 3] = a >= 0 ? q(img.at(x, y, a)) : 255;
+        }
+    return out;
+}
+
+std::optional<FloatImage> read_if_up_to_date(const std::string& path,
+                                             const std::string& source_sha256,
+                                             const std::string& settings_sha256,
+                                             ImageFileInfo* info) {
+    std::error_code ec;
+    if (source_sha256.empty() || !std::filesystem::exists(path, ec)) return std::nullopt;
+    ImageFileInfo local;
+    ImageFileInfo& i = info ? *info : local;
+    Result<FloatImage> old = read_image(path, &i);
+    const std::string* src = i.metadata.find("glint:source_sha256");
+    const std::string* set = i.metadata.find("glint:settings_sha256");
+    if (!old || !src || !set || *src != source_sha256 || *set != settings_sha256)
+        return std::nullopt;
+    return std::move(*old);
 }
 
 bool read_file_bytes(const std::string& path, std::string& out) {

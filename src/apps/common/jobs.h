@@ -1,14 +1,21 @@
 // Pieces shared by the batch subcommands (thumb, turntable, diff): terminal progress
 // (one updating line on a TTY, plain lines otherwise, NO_COLOR, --quiet/--verbose),
 // shard selection from the command line or a job scheduler's environment, and small
-// RGBA8 image helpers (compositing, blitting into sheets), plus base64 for HTML reports.
+// RGBA8 image helpers (compositing, blitting into sheets, reading outputs back), the
+// up-to-date test of resumable outputs, plus base64 for HTML reports.
 #pragma once
 
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "glint/film.h"
+#include "glint/image.h"
+#include "glint/image_io.h"
+#include "glint/status.h"
 
 namespace glint::apps {
 
@@ -84,5 +91,18 @@ std::string base64_encode(const std::string& bytes);
 
 // Whole file as bytes; false when it cannot be read.
 bool read_file_bytes(const std::string& path, std::string& out);
+
+// Straight-alpha RGBA8 of an image as read: display-encoded values (8-bit PNG: v / 255)
+// are quantised back exactly, linear ones (EXR, premultiplied) go through the tone mapper.
+Result<std::vector<uint8_t>> image_rgba8(const FloatImage& img, const ImageFileInfo& info,
+                                         const ToneMapOptions& tonemap);
+
+// Resumability of thumb and turntable outputs: the image at `path` when its text chunks
+// glint:source_sha256 and glint:settings_sha256 equal the given digests (an output this
+// run would write again), else nothing (missing, unreadable, or made from other inputs).
+std::optional<FloatImage> read_if_up_to_date(const std::string& path,
+                                             const std::string& source_sha256,
+                                             const std::string& settings_sha256,
+                                             ImageFileInfo* info);
 
 }  // namespace glint::apps
