@@ -28,6 +28,10 @@ struct ImportOptions {
     // Read image bytes (files, data: URIs, bufferViews) into Image::encoded. Decoding
     // into pixels is a separate step: decode_images() in image_io.h.
     bool load_images = true;
+    // Record every file read through a uri, with its SHA-256, in Scene::external_files,
+    // so that a saved output can later tell whether its inputs changed (thumb and
+    // turntable resume). Off by default: hashing costs ~4 ms per MB.
+    bool hash_external_files = false;
 };
 
 // Imports the asset at `path`. On success the Scene is complete and self-consistent:
@@ -38,6 +42,15 @@ struct ImportOptions {
 // invalid JSON, unsupported extensionsRequired, a limit exceeded).
 Result<Scene> import_gltf(const std::string& path, const ImportOptions& options,
                           Diagnostics& diagnostics);
+
+// The SHA-256 (lower-case hex) of the file that `uri`, written in the asset at
+// `asset_path`, refers to, read under the importer's own rules: a relative path that
+// stays inside the asset's folder, a regular file of at most `max_bytes`. The same
+// digest import_gltf records in ExternalFile::sha256. Error: the uri is refused or the
+// file cannot be read (the message names the uri). `bytes_read` (optional) receives the
+// file's size.
+Result<std::string> external_file_sha256(const std::string& asset_path, const std::string& uri,
+                                         uint64_t max_bytes, uint64_t* bytes_read = nullptr);
 
 // Triangles the scene `scene_index` draws at rest: every node instance and GPU instance
 // counted, degenerate triangles included.

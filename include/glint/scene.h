@@ -233,6 +233,15 @@ struct Animation {
     float duration_s = 0.0f;  // latest key time (glTF clips start at time 0)
 };
 
+// A file outside the asset file that the import read through a uri (a buffer or an
+// image; glTF 2.0, 2.8 "URIs"), with the SHA-256 of the bytes read: what a saved output
+// was made from besides the asset file itself. Recorded when
+// ImportOptions::hash_external_files is set.
+struct ExternalFile {
+    std::string uri;     // as written in the asset (percent-encoded, relative)
+    std::string sha256;  // lower-case hex; empty: the file could not be read
+};
+
 // ---------------------------------------------------------------------------------------
 // Extensions
 
@@ -260,6 +269,9 @@ struct Scene {
     std::vector<Skin> skins;
     std::vector<Animation> animations;
     std::vector<ExtensionUse> extensions;  // extensionsUsed, with support status
+    // Each distinct uri read from disk, in the order first read; empty unless
+    // ImportOptions::hash_external_files.
+    std::vector<ExternalFile> external_files;
 
     // The scene index to render when the caller has no preference.
     int32_t render_scene() const {

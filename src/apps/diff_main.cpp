@@ -425,7 +425,7 @@ int diff_main(int argc, char** argv) {
         Diagnostics diagnostics;
         int failure_a = exit_code::kError;
         Result<LoadedAsset> a =
-            load_posed_asset(file_a, pose_args, true, diagnostics, nullptr, &failure_a);
+            load_posed_asset(file_a, pose_args, ImportOptions{}, diagnostics, &failure_a);
         print_warnings(kCommand, diagnostics);
         diagnostics.warnings.clear();
         if (!a) {
@@ -434,7 +434,7 @@ int diff_main(int argc, char** argv) {
         }
         int failure_b = exit_code::kError;
         Result<LoadedAsset> b =
-            load_posed_asset(file_b, pose_args, true, diagnostics, nullptr, &failure_b);
+            load_posed_asset(file_b, pose_args, ImportOptions{}, diagnostics, &failure_b);
         print_warnings(kCommand, diagnostics);
         diagnostics.warnings.clear();
         if (!b) {

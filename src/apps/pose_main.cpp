@@ -36,8 +36,9 @@ int pose_main(int argc, char** argv) {
     // --- Import and pose (geometry only: images are not read) ----------------------------
     Diagnostics diagnostics;
     int failure_exit = exit_code::kError;
-    Result<LoadedAsset> asset =
-        load_posed_asset(file, pose_args, false, diagnostics, nullptr, &failure_exit);
+    ImportOptions import;
+    import.load_images = false;  // posing needs no pixels
+    Result<LoadedAsset> asset = load_posed_asset(file, pose_args, import, diagnostics, &failure_exit);
     print_warnings("glint pose", diagnostics);
     diagnostics.warnings.clear();
     if (!asset) {

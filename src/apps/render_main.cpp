@@ -94,7 +94,7 @@ int render_main(int argc, char** argv) {
     const auto load_start = std::chrono::steady_clock::now();
     int failure_exit = exit_code::kError;
     Result<LoadedAsset> asset =
-        load_posed_asset(file, pose_args, true, diagnostics, nullptr, &failure_exit);
+        load_posed_asset(file, pose_args, ImportOptions{}, diagnostics, &failure_exit);
     const double load_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - load_start).count();
     print_warnings("glint render", diagnostics);

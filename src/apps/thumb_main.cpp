@@ -168,7 +168,11 @@ json render_one(const ThumbJob& job, const ThumbConfig& cfg) {
     r["sha256"] = *digest;
 
     // Resumability: the PNG's own text chunks say what it was made from.
-    if (!cfg.force && read_if_up_to_date(job.output, *digest, job.settings_sha256, nullptr)) {
+    if (!cfg.force &&
+        read_if_up_to_date(job.output, *digest, job.settings_sha256,
+                           ExternalFilesCheck::on_disk(job.input,
+                                                       cfg.limits.max_total_buffer_bytes),
+                           nullptr)) {
         r["status"] = "skipped";
         r["seconds"] = std::chrono::duration<double>(Clock::now() - t0).count();
         return r;
@@ -178,8 +182,10 @@ json render_one(const ThumbJob& job, const ThumbConfig& cfg) {
     if (job.has_time) pose.time_s = job.time_s;
     if (job.has_animation) pose.animation = job.animation;
     Diagnostics diagnostics;
-    Result<LoadedAsset> asset =
-        load_posed_asset(job.input, pose, true, diagnostics, &cfg.limits);
+    ImportOptions import;
+    import.limits = cfg.limits;
+    import.hash_external_files = true;  // for glint:external_files
+    Result<LoadedAsset> asset = load_posed_asset(job.input, pose, import, diagnostics);
     auto keep_warnings = [&]() {
         for (const std::string& w : diagnostics.warnings) r["warnings"].push_back(w);
     };
@@ -220,6 +226,7 @@ json render_one(const ThumbJob& job, const ThumbConfig& cfg) {
 
     ImageMetadata meta = render_metadata(settings, *result, *digest);
     meta.set("glint:settings_sha256", job.settings_sha256);
+    meta.set("glint:external_files", external_files_text(asset->scene.external_files));
     meta.set("Software", std::string("glint ") + GLINT_VERSION);
     if (cfg.freedesktop) {
         // freedesktop Thumbnail Managing Standard: URI and mtime of the original.

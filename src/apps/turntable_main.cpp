@@ -165,8 +165,9 @@ int turntable_main(int argc, char** argv) {
     Progress progress(kCommand, quiet, verbose);
     Diagnostics diagnostics;
     int failure_exit = exit_code::kError;
-    Result<LoadedAsset> asset =
-        load_posed_asset(file, pose_args, true, diagnostics, nullptr, &failure_exit);
+    ImportOptions import;
+    import.hash_external_files = true;  // for glint:external_files
+    Result<LoadedAsset> asset = load_posed_asset(file, pose_args, import, diagnostics, &failure_exit);
     for (const std::string& w : diagnostics.warnings) progress.warning(w);
     diagnostics.warnings.clear();
     if (!asset) {
@@ -243,13 +244,15 @@ int turntable_main(int argc, char** argv) {
                                                        azimuths[static_cast<size_t>(i)],
                                                        times[static_cast<size_t>(i)]));
     };
+    const std::string external_files = external_files_text(asset->scene.external_files);
     // The frame's pixels when `path` is a frame this run would write unchanged.
     auto up_to_date = [&](const std::string& path, const std::string& settings_sha)
         -> std::optional<std::vector<uint8_t>> {
         if (force) return std::nullopt;
         ImageFileInfo info;
         std::optional<FloatImage> old =
-            read_if_up_to_date(path, asset->sha256, settings_sha, &info);
+            read_if_up_to_date(path, asset->sha256, settings_sha,
+                               ExternalFilesCheck::expect(external_files), &info);
         if (!old || info.format != "png" || info.bits_per_sample != 8 || old->width != size ||
             old->height != size)
             return std::nullopt;
@@ -319,6 +322,7 @@ int turntable_main(int argc, char** argv) {
                 ImageMetadata meta = render_metadata(settings, *result, asset->sha256);
                 meta.set("glint:frame", std::to_string(i));
                 meta.set("glint:settings_sha256", settings_sha);
+                meta.set("glint:external_files", external_files);
                 if (Status s = write_png(path, rgba, size, size, meta); !s)
                     error = s.error().message;
             }

@@ -28,6 +28,7 @@
 #include <nlohmann/json.hpp>
 
 #include "glint/gltf_import.h"
+#include "glint/hash.h"
 #include "gltf/accessor.h"
 #include "gltf/draco_decode.h"
 #include "gltf/extensions.h"
@@ -246,6 +247,17 @@ private:
                                                    const std::string& semantic,
                                                    int* components);
 
+    // Reads a buffer's or image's file through the resolver and, when asked, records it
+    // with its digest in Scene::external_files (each uri once; a failed read as "").
+    Result<std::vector<uint8_t>> read_external(const std::string& uri) {
+        Result<std::vector<uint8_t>> bytes =
+            resolver_.read_uri(uri, options_.limits.max_total_buffer_bytes);
+        if (options_.hash_external_files && recorded_uris_.insert(uri).second)
+            scene_.external_files.push_back(
+                {uri, bytes ? sha256_hex(bytes->data(), bytes->size()) : std::string()});
+        return bytes;
+    }
+
     std::string path_;
     std::string asset_;
     const ImportOptions& options_;
@@ -257,6 +269,7 @@ private:
     bool is_glb_ = false;
     json root_;
 
+    std::set<std::string> recorded_uris_;  // of scene_.external_files
     std::vector<std::vector<uint8_t>> buffer_storage_;
     std::vector<BufferViewData> buffers_;  // one per buffer (stride unused)
     std::vector<std::vector<uint8_t>> view_storage_;  // meshopt-decoded views
@@ -417,7 +430,7 @@ Status Importer::read_buffers() {
         if (gltf::is_data_uri(uri)) {
             bytes = gltf::decode_data_uri(uri, nullptr);
         } else {
-            bytes = resolver_.read_uri(uri, options_.limits.max_total_buffer_bytes);
+            bytes = read_external(uri);
         }
         if (!bytes) {
             out.problem = "buffer " + std::to_string(i) + " could not be read";
@@ -612,7 +625,7 @@ void Importer::read_images() {
                 if (out.mime_type.empty()) out.mime_type = mime;
             } else {
                 out.source = uri;
-                bytes = resolver_.read_uri(uri, options_.limits.max_total_buffer_bytes);
+                bytes = read_external(uri);
             }
         } else if (view >= 0) {
             out.source = "bufferView " + std::to_string(view);
@@ -1772,6 +1785,14 @@ Result<Scene> import_gltf(const std::string& path, const ImportOptions& options,
                           Diagnostics& diagnostics) {
     Importer importer(path, options, diagnostics);
     return importer.run();
+}
+
+Result<std::string> external_file_sha256(const std::string& asset_path, const std::string& uri,
+                                         uint64_t max_bytes, uint64_t* bytes_read) {
+    Result<std::vector<uint8_t>> bytes = gltf::Resolver(asset_path).read_uri(uri, max_bytes);
+    if (!bytes) return bytes.error();
+    if (bytes_read) *bytes_read = bytes->size();
+    return sha256_hex(bytes->data(), bytes->size());
 }
 
 }  // namespace glint

@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "glint/gltf_import.h"
+#include "glint/hash.h"
 #include "glint/pose.h"
 #include "gltf/accessor.h"
 #include "gltf_fixture.h"
@@ -114,6 +115,57 @@ TEST(AccessorImport, SameDataAsExternalBinDataUriAndGlb) {
         for (size_t k = 0; k < 9; ++k) EXPECT_EQ(p.positions[k / 3][int(k % 3)], pos[k]);
         EXPECT_EQ(p.indices, (std::vector<uint32_t>{2, 1, 0}));
     }
+}
+
+// With hash_external_files the import lists every file it read through a uri, once, with
+// the SHA-256 of its bytes; a file it could not read is listed with an empty digest, and
+// neither data: URIs nor the GLB's own BIN chunk are listed (the asset's digest covers
+// them). external_file_sha256 reads a uri the same way, so a later check agrees.
+TEST(AccessorImport, ExternalFilesAreListedWithTheirDigests) {
+    const fs::path dir = test_dir();
+    GltfFixture f;
+    const int a = add_triangle_positions(f);
+    f.add_mesh({{"POSITION", a}});
+    const std::string tex = "not really a png";
+    testing::write_file(dir / "tex.png", std::vector<uint8_t>(tex.begin(), tex.end()));
+    f.doc["images"] = json::array({{{"uri", "tex.png"}},
+                                   {{"uri", "tex.png"}},  // the same file twice
+                                   {{"uri", "missing.png"}},
+                                   {{"uri", "data:image/png;base64,AAAA"}}});
+    const std::string path = f.write_gltf(dir, "ext", "geometry.bin");
+    ImportOptions options;
+    options.hash_external_files = true;
+    Imported r = import(path, options);
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    const std::vector<ExternalFile>& files = r.scene->external_files;
+    ASSERT_EQ(files.size(), 3u);
+    EXPECT_EQ(files[0].uri, "geometry.bin");
+    EXPECT_EQ(files[0].sha256, *sha256_file_hex((dir / "geometry.bin").string()));
+    EXPECT_EQ(files[1].uri, "tex.png");
+    EXPECT_EQ(files[1].sha256, sha256_hex(tex));
+    EXPECT_EQ(files[2].uri, "missing.png");
+    EXPECT_EQ(files[2].sha256, "");
+    for (const ExternalFile& file : files) {
+        uint64_t size = 0;
+        Result<std::string> again = external_file_sha256(path, file.uri, 1 << 20, &size);
+        if (file.sha256.empty()) {
+            EXPECT_FALSE(again) << file.uri;
+        } else {
+            ASSERT_TRUE(again) << again.error().message;
+            EXPECT_EQ(*again, file.sha256);
+            EXPECT_EQ(size, fs::file_size(dir / file.uri));
+        }
+    }
+    // Contained like the importer: a uri that leaves the asset's folder is not read.
+    EXPECT_FALSE(external_file_sha256(path, "../ext.gltf", 1 << 20));
+    EXPECT_FALSE(external_file_sha256(path, "tex.png", 4));  // over max_bytes
+
+    // Off by default; a GLB with its own BIN chunk depends on no other file.
+    EXPECT_TRUE(import(path).scene->external_files.empty());
+    f.doc.erase("images");
+    Imported glb = import(f.write_glb(dir, "self_contained"), options);
+    ASSERT_TRUE(glb.scene) << glb.scene.error().message;
+    EXPECT_TRUE(glb.scene->external_files.empty());
 }
 
 // ---------------------------------------------------------------------------------------

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -17,6 +18,7 @@
 
 #include "glint/image.h"
 #include "glint/image_io.h"
+#include "gltf/resolver.h"
 
 namespace glint::jobs_test {
 
@@ -193,6 +195,33 @@ inline json two_cubes_gltf(float gap = 2.0f) {
 
 inline void write_json(const fs::path& path, const json& j) {
     std::ofstream(path) << j.dump();
+}
+
+// Moves buffer 0 of `g` (a data: URI, as two_cubes_gltf makes it) into the file
+// `dir / name` and points the uri at it: the .gltf then depends on a file its own
+// digest does not cover.
+inline void externalize_buffer(json& g, const fs::path& dir, const std::string& name) {
+    Result<std::vector<uint8_t>> bytes =
+        gltf::decode_data_uri(g["buffers"][0]["uri"].get<std::string>(), nullptr);
+    ASSERT_TRUE(bytes) << bytes.error().message;
+    std::ofstream(dir / name, std::ios::binary)
+        .write(reinterpret_cast<const char*>(bytes->data()),
+               static_cast<std::streamsize>(bytes->size()));
+    g["buffers"][0]["uri"] = name;
+}
+
+// Scales the 24 cube corners at the start of an externalized two_cubes_gltf buffer in
+// place (0 < s <= 1 stays inside the accessor's min/max): other geometry, same JSON.
+inline void scale_cube_positions(const fs::path& bin, float s) {
+    std::string bytes = read_text(bin);
+    ASSERT_GE(bytes.size(), 24u * 3u * sizeof(float));
+    for (size_t k = 0; k < 24 * 3; ++k) {
+        float v = 0.0f;
+        std::memcpy(&v, bytes.data() + k * sizeof(float), sizeof(float));
+        v *= s;
+        std::memcpy(bytes.data() + k * sizeof(float), &v, sizeof(float));
+    }
+    std::ofstream(bin, std::ios::binary) << bytes;
 }
 
 inline bool have_assets() { return fs::is_directory(GLINT_SHARED_ASSETS); }

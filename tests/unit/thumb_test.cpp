@@ -146,6 +146,75 @@ TEST(ThumbCli, ResumableForceAndSettingsHash) {
         EXPECT_EQ(e.path().filename().string().find(".tmp"), std::string::npos) << e.path();
 }
 
+// A .gltf's digest covers its JSON only. The thumbnail also records the files the import
+// read (glint:external_files), so a changed, removed or restored .bin or image makes it
+// stale, while an untouched asset stays up to date.
+TEST(ThumbCli, ChangedExternalFilesMakeTheThumbnailStale) {
+    const fs::path dir = scratch("thumb_external");
+    const auto write_texture = [&](uint8_t red) {
+        const std::vector<uint8_t> rgba = {red, 0, 0, 255};
+        ASSERT_TRUE(write_png((dir / "tex.png").string(), rgba, 1, 1, ImageMetadata{}));
+    };
+    json g = two_cubes_gltf();
+    externalize_buffer(g, dir, "cubes.bin");
+    g["images"] = json::array({{{"uri", "tex.png"}}});  // read at import, used by nothing
+    write_json(dir / "cubes.gltf", g);
+    write_texture(10);
+    const std::string args = "thumb cubes.gltf -o out" + kFast;
+    CliRun r = run_glint(dir, args);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("1 rendered, 0 skipped"), std::string::npos) << r.out;
+    ImageFileInfo info;
+    ASSERT_TRUE(read_image((dir / "out/cubes.png").string(), &info));
+    const std::string* recorded = info.metadata.find("glint:external_files");
+    ASSERT_NE(recorded, nullptr);
+    EXPECT_EQ(json::parse(*recorded),
+              json::array({{*sha256_file_hex((dir / "cubes.bin").string()), "cubes.bin"},
+                           {*sha256_file_hex((dir / "tex.png").string()), "tex.png"}}));
+    r = run_glint(dir, args);
+    EXPECT_NE(r.out.find("0 rendered, 1 skipped"), std::string::npos) << r.out;
+
+    // Other geometry in the .bin; the JSON is unchanged.
+    scale_cube_positions(dir / "cubes.bin", 0.8f);
+    r = run_glint(dir, args);
+    EXPECT_NE(r.out.find("1 rendered, 0 skipped"), std::string::npos) << r.out;
+    r = run_glint(dir, args);
+    EXPECT_NE(r.out.find("0 rendered, 1 skipped"), std::string::npos) << r.out;
+    // Another image.
+    write_texture(200);
+    r = run_glint(dir, args);
+    EXPECT_NE(r.out.find("1 rendered, 0 skipped"), std::string::npos) << r.out;
+    // A removed image is rendered without it (a warning), and stays so until it returns.
+    fs::remove(dir / "tex.png");
+    r = run_glint(dir, args + " --report removed.jsonl");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("1 rendered, 0 skipped"), std::string::npos) << r.out;
+    const std::vector<json> removed = read_jsonl(dir / "removed.jsonl");
+    ASSERT_EQ(removed.size(), 1u);
+    EXPECT_NE(removed[0]["warnings"].dump().find("'tex.png' not found"), std::string::npos)
+        << removed[0].dump();
+    r = run_glint(dir, args);
+    EXPECT_NE(r.out.find("0 rendered, 1 skipped"), std::string::npos) << r.out;
+    write_texture(200);
+    r = run_glint(dir, args);
+    EXPECT_NE(r.out.find("1 rendered, 0 skipped"), std::string::npos) << r.out;
+
+    // An output without the record (an older glint's, or edited) cannot vouch for its
+    // files: it is rendered again.
+    Result<FloatImage> img = read_image((dir / "out/cubes.png").string(), &info);
+    ASSERT_TRUE(img);
+    ImageMetadata without;
+    for (const auto& [key, value] : info.metadata.entries)
+        if (key.rfind("glint:", 0) == 0 && key != "glint:external_files") without.set(key, value);
+    std::vector<uint8_t> rgba(img->data.size());
+    for (size_t k = 0; k < rgba.size(); ++k)
+        rgba[k] = static_cast<uint8_t>(std::lround(img->data[k] * 255.0f));
+    ASSERT_TRUE(write_png((dir / "out/cubes.png").string(), rgba, img->width, img->height,
+                          without));
+    r = run_glint(dir, args);
+    EXPECT_NE(r.out.find("1 rendered, 0 skipped"), std::string::npos) << r.out;
+}
+
 TEST(ThumbCli, ShardsAreDisjointAndCoverTheList) {
     const fs::path dir = scratch("thumb_shards");
     make_generated_library(dir, 7);

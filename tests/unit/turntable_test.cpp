@@ -168,5 +168,23 @@ TEST(TurntableCli, ResumesFramesThatAreUpToDate) {
         << r.out;
 }
 
+// The frames record the files the import read besides the .gltf: another .bin (same
+// JSON) renders every frame again.
+TEST(TurntableCli, ChangedExternalBufferRendersEveryFrame) {
+    const fs::path dir = scratch("turntable_external");
+    json g = one_cube();
+    externalize_buffer(g, dir, "cube.bin");
+    write_json(dir / "cube.gltf", g);
+    const std::string args = "turntable cube.gltf -o tt --frames 2 --size 24 --spp 1";
+    CliRun r = run_glint(dir, args);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    r = run_glint(dir, args);
+    EXPECT_NE(r.out.find("0 frame(s) rendered, 2 up to date, 0 failed"), std::string::npos)
+        << r.out;
+    scale_cube_positions(dir / "cube.bin", 0.8f);
+    r = run_glint(dir, args);
+    EXPECT_NE(r.out.find("2 frame(s) rendered, 0 failed"), std::string::npos) << r.out;
+}
+
 }  // namespace
 }  // namespace glint::jobs_test

@@ -27,16 +27,14 @@ void add_pose_options(CLI::App& app, PoseArgs& args) {
 }
 
 Result<LoadedAsset> load_posed_asset(const std::string& file, const PoseArgs& args,
-                                     bool load_images, Diagnostics& diagnostics,
-                                     const ImportLimits* limits, int* failure_exit) {
+                                     const ImportOptions& options, Diagnostics& diagnostics,
+                                     int* failure_exit) {
     int unused = 0;
     int& exit_status = failure_exit ? *failure_exit : unused;
     exit_status = exit_code::kUsage;
     if (!std::isfinite(args.time_s)) return Error{"--time must be a finite number of seconds"};
     exit_status = exit_code::kError;
-    ImportOptions options;
-    options.load_images = load_images;
-    if (limits) options.limits = *limits;
+    const bool load_images = options.load_images;
     using Clock = std::chrono::steady_clock;
     const auto seconds_since = [](Clock::time_point t) {
         return std::chrono::duration<double>(Clock::now() - t).count();

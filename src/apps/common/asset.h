@@ -45,14 +45,13 @@ struct LoadedAsset {
     LoadTimings timings;
 };
 
-// Imports `file` (decoding its images when `load_images`), resolves the animation and
-// poses it. Errors are complete messages ("file: problem"). `limits` (optional) bounds
-// the import and the texture decode (thumb --max-memory); nullptr: the defaults.
-// `failure_exit` (optional) receives the exit status for a failure: kUsage for a --time,
-// --scene or --animation the asset cannot take, kError for everything else.
+// Imports `file` under `import` (its limits also bound the texture decode, e.g. thumb
+// --max-memory; with load_images the images are decoded), resolves the animation and
+// poses it. Errors are complete messages ("file: problem"). `failure_exit` (optional)
+// receives the exit status for a failure: kUsage for a --time, --scene or --animation
+// the asset cannot take, kError for everything else.
 Result<LoadedAsset> load_posed_asset(const std::string& file, const PoseArgs& args,
-                                     bool load_images, Diagnostics& diagnostics,
-                                     const ImportLimits* limits = nullptr,
+                                     const ImportOptions& import, Diagnostics& diagnostics,
                                      int* failure_exit = nullptr);
 
 // Rendering options shared by render, thumb, turntable and diff.

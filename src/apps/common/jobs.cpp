@@ -12,6 +12,9 @@
 #include <sstream>
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "glint/gltf_import.h"
 
 namespace glint::apps {
 
@@ -275,9 +278,56 @@ Result<std::vector<uint8_t>> image_rgba8(const FloatImage& img, const ImageFileI
     return out;
 }
 
+std::string external_files_text(const std::vector<ExternalFile>& files) {
+    nlohmann::json list = nlohmann::json::array();
+    for (const ExternalFile& f : files) list.push_back({f.sha256, f.uri});
+    return list.dump();
+}
+
+ExternalFilesCheck ExternalFilesCheck::expect(std::string text) {
+    ExternalFilesCheck c;
+    c.expected_ = std::move(text);
+    return c;
+}
+
+ExternalFilesCheck ExternalFilesCheck::on_disk(std::string asset_path, uint64_t max_bytes) {
+    ExternalFilesCheck c;
+    c.asset_path_ = std::move(asset_path);
+    c.max_bytes_ = max_bytes;
+    return c;
+}
+
+bool ExternalFilesCheck::accepts(const std::string& recorded) const {
+    if (asset_path_.empty()) return recorded == expected_;
+    // The record comes from a file on disk, so it is parsed as untrusted text; every uri
+    // in it is read under the importer's containment rules.
+    constexpr size_t kMaxRecordBytes = 1u << 20;
+    if (recorded.size() > kMaxRecordBytes) return false;
+    const nlohmann::json list = nlohmann::json::parse(recorded, nullptr, false);
+    if (!list.is_array()) return false;
+    uint64_t budget = max_bytes_;
+    for (const nlohmann::json& entry : list) {
+        if (!entry.is_array() || entry.size() != 2 || !entry[0].is_string() ||
+            !entry[1].is_string())
+            return false;
+        const std::string& sha = entry[0].get_ref<const std::string&>();
+        const std::string& uri = entry[1].get_ref<const std::string&>();
+        uint64_t read = 0;
+        Result<std::string> now = external_file_sha256(asset_path_, uri, budget, &read);
+        if (!now) {
+            if (!sha.empty()) return false;  // read then (or over the budget now)
+            continue;
+        }
+        if (*now != sha) return false;
+        budget -= std::min(budget, read);
+    }
+    return true;
+}
+
 std::optional<FloatImage> read_if_up_to_date(const std::string& path,
                                              const std::string& source_sha256,
                                              const std::string& settings_sha256,
+                                             const ExternalFilesCheck& externals,
                                              ImageFileInfo* info) {
     std::error_code ec;
     if (source_sha256.empty() || !std::filesystem::exists(path, ec)) return std::nullopt;
@@ -286,7 +336,9 @@ std::optional<FloatImage> read_if_up_to_date(const std::string& path,
     Result<FloatImage> old = read_image(path, &i);
     const std::string* src = i.metadata.find("glint:source_sha256");
     const std::string* set = i.metadata.find("glint:settings_sha256");
-    if (!old || !src || !set || *src != source_sha256 || *set != settings_sha256)
+    const std::string* ext = i.metadata.find("glint:external_files");
+    if (!old || !src || !set || !ext || *src != source_sha256 || *set != settings_sha256 ||
+        !externals.accepts(*ext))
         return std::nullopt;
     return std::move(*old);
 }

@@ -15,6 +15,7 @@
 #include "glint/film.h"
 #include "glint/image.h"
 #include "glint/image_io.h"
+#include "glint/scene.h"
 #include "glint/status.h"
 
 namespace glint::apps {
@@ -97,12 +98,40 @@ bool read_file_bytes(const std::string& path, std::string& out);
 Result<std::vector<uint8_t>> image_rgba8(const FloatImage& img, const ImageFileInfo& info,
                                          const ToneMapOptions& tonemap);
 
+// The glint:external_files text of an output made from an asset whose import read
+// `files` (Scene::external_files): a JSON array of [sha256, uri] pairs in import order,
+// "[]" for a self-contained asset.
+std::string external_files_text(const std::vector<ExternalFile>& files);
+
+// What an output's glint:external_files must say for the output to be up to date: the
+// asset file's digest covers a .gltf's JSON, not the .bin and image files it refers to.
+class ExternalFilesCheck {
+public:
+    // The asset is loaded (turntable): the recorded text must equal `text`.
+    static ExternalFilesCheck expect(std::string text);
+    // The asset is not loaded (thumb checks before importing it): each listed file, read
+    // under the importer's rules from the folder of `asset_path`, must still have its
+    // recorded digest, and one recorded as unreadable must still be. At most
+    // `max_bytes` are read in all; beyond that the output counts as out of date.
+    static ExternalFilesCheck on_disk(std::string asset_path, uint64_t max_bytes);
+
+    bool accepts(const std::string& recorded) const;
+
+private:
+    std::string expected_;
+    std::string asset_path_;  // empty: compare with expected_
+    uint64_t max_bytes_ = 0;
+};
+
 // Resumability of thumb and turntable outputs: the image at `path` when its text chunks
-// glint:source_sha256 and glint:settings_sha256 equal the given digests (an output this
-// run would write again), else nothing (missing, unreadable, or made from other inputs).
+// glint:source_sha256 and glint:settings_sha256 equal the given digests and
+// glint:external_files passes `externals` (an output this run would write again), else
+// nothing (missing, unreadable, made from other inputs, or written without a record of
+// its external files).
 std::optional<FloatImage> read_if_up_to_date(const std::string& path,
                                              const std::string& source_sha256,
                                              const std::string& settings_sha256,
+                                             const ExternalFilesCheck& externals,
                                              ImageFileInfo* info);
 
 }  // namespace glint::apps
