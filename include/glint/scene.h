@@ -93,6 +93,16 @@ struct Material {
     vec3 emissive_factor{0.0f};          // linear
     TextureRef emissive_texture;         // sRGB
     float emissive_strength = 1.0f;      // KHR_materials_emissive_strength
+    // KHR_materials_ior: the dielectric's index of refraction (0 or >= 1; 1.5 gives the
+    // core material's f0 = 0.04).
+    float ior = 1.5f;
+    // KHR_materials_specular: strength (factor x texture A, linear) and F0 colour
+    // (factor x sRGB texture RGB; the factor may exceed 1) of the dielectric's specular
+    // reflection.
+    float specular_factor = 1.0f;
+    TextureRef specular_texture;
+    vec3 specular_color_factor{1.0f};
+    TextureRef specular_color_texture;
     AlphaMode alpha_mode = AlphaMode::Opaque;
     float alpha_cutoff = 0.5f;
     bool double_sided = false;

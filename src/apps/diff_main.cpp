@@ -204,6 +204,17 @@ std::vector<std::string> compare_structure(const Scene& a, const Scene& b) {
         if (x.alpha_cutoff != y.alpha_cutoff) w.push_back("alphaCutoff changed");
         if (x.double_sided != y.double_sided) w.push_back("doubleSided changed");
         if (x.unlit != y.unlit) w.push_back("KHR_materials_unlit changed");
+        if (x.ior != y.ior)
+            w.push_back(fmt::format("ior changed {:.4g} -> {:.4g}", x.ior, y.ior));
+        if (x.specular_factor != y.specular_factor)
+            w.push_back(fmt::format("specularFactor changed {:.4g} -> {:.4g}",
+                                    x.specular_factor, y.specular_factor));
+        tex("specularTexture", x.specular_texture, y.specular_texture);
+        if (x.specular_color_factor != y.specular_color_factor)
+            w.push_back("specularColorFactor changed " +
+                        vec_text(&x.specular_color_factor.x, 3) + " -> " +
+                        vec_text(&y.specular_color_factor.x, 3));
+        tex("specularColorTexture", x.specular_color_texture, y.specular_color_texture);
     });
     compare_lists("texture", a.textures, b.textures, out,
                   [&](const Texture& x, const Texture& y, std::vector<std::string>& w) {

@@ -57,8 +57,10 @@ std::map<int32_t, std::set<std::string>> texture_uses(const Scene& scene) {
     for (const Material& m : scene.materials) {
         if (m.base_color_texture.valid()) uses[m.base_color_texture.texture].insert("sRGB");
         if (m.emissive_texture.valid()) uses[m.emissive_texture.texture].insert("sRGB");
+        if (m.specular_color_texture.valid())
+            uses[m.specular_color_texture.texture].insert("sRGB");
         for (const TextureRef* r : {&m.metallic_roughness_texture, &m.normal_texture,
-                                    &m.occlusion_texture})
+                                    &m.occlusion_texture, &m.specular_texture})
             if (r->valid()) uses[r->texture].insert("linear");
     }
     return uses;

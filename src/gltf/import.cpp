@@ -229,6 +229,8 @@ private:
     void read_samplers_textures();
     void read_materials();
     TextureRef read_texture_ref(const json& o, const char* key, const std::string& where);
+    void read_ior(const json& ext, const std::string& where, Material& out);
+    void read_specular(const json& ext, const std::string& where, Material& out);
     Status read_meshes();
     bool read_primitive(const json& p, const std::string& where, Primitive& out);
     void read_cameras_lights();
@@ -727,6 +729,39 @@ TextureRef Importer::read_texture_ref(const json& o, const char* key, const std:
     return out;
 }
 
+// KHR_materials_ior: "ior", default 1.5; the schema allows 0 (f0 = 1, for converted
+// specular-glossiness materials) or values of at least 1.
+void Importer::read_ior(const json& ext, const std::string& where, Material& out) {
+    const float ior = number_f(ext, "ior", 1.5f, where);
+    if (ior == 0.0f || (ior >= 1.0f && std::isfinite(ior))) {
+        out.ior = ior;
+    } else {
+        warn(where + ".ior", fmt::format("{} is neither 0 nor at least 1", ior), "1.5 used");
+    }
+}
+
+// KHR_materials_specular: specularFactor in [0, 1] with specularTexture (A channel), and
+// specularColorFactor (>= 0, may exceed 1) with specularColorTexture (sRGB RGB).
+void Importer::read_specular(const json& ext, const std::string& where, Material& out) {
+    const float strength = number_f(ext, "specularFactor", 1.0f, where);
+    out.specular_factor = std::clamp(std::isfinite(strength) ? strength : 1.0f, 0.0f, 1.0f);
+    if (strength != out.specular_factor)
+        warn(where + ".specularFactor", fmt::format("{} is outside [0, 1]", strength),
+             fmt::format("{} used", out.specular_factor));
+    out.specular_texture = read_texture_ref(ext, "specularTexture", where);
+    floats(ext, "specularColorFactor", &out.specular_color_factor.x, 3, where);
+    if (!is_finite(out.specular_color_factor) ||
+        glm::any(glm::lessThan(out.specular_color_factor, vec3(0.0f)))) {
+        warn(where + ".specularColorFactor", "has negative or non-finite components",
+             "they are read as 0");
+        for (int c = 0; c < 3; ++c)
+            if (!(out.specular_color_factor[c] >= 0.0f) ||
+                !std::isfinite(out.specular_color_factor[c]))
+                out.specular_color_factor[c] = 0.0f;
+    }
+    out.specular_color_texture = read_texture_ref(ext, "specularColorTexture", where);
+}
+
 void Importer::read_materials() {
     const json& materials = array_of(root_, "materials");
     for (size_t i = 0; i < materials.size(); ++i) {
@@ -765,6 +800,10 @@ void Importer::read_materials() {
                                        where + ".extensions." + name));
                 } else if (name == "KHR_materials_unlit") {
                     out.unlit = true;
+                } else if (name == "KHR_materials_ior") {
+                    read_ior(it.value(), where + ".extensions." + name, out);
+                } else if (name == "KHR_materials_specular") {
+                    read_specular(it.value(), where + ".extensions." + name, out);
                 } else {
                     out.unsupported_extensions.push_back(name);
                 }

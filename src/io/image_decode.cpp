@@ -97,6 +97,8 @@ void decode_images(Scene& scene, const ImageDecodeOptions& options,
             mark(m.metallic_roughness_texture);
             mark(m.normal_texture);
             mark(m.emissive_texture);
+            mark(m.specular_texture);
+            mark(m.specular_color_texture);
         }
     }
 

@@ -22,6 +22,13 @@ float pow5(float x) {
     return x2 * x2 * x;
 }
 
+float max_component(const vec3& v) { return std::max(v.x, std::max(v.y, v.z)); }
+
+// The dielectric's Schlick Fresnel for w = (1 - cos)^5.
+vec3 dielectric_fresnel(const MetalRoughBsdf& b, float w) {
+    return b.dielectric_f0 + (vec3(b.dielectric_f90) - b.dielectric_f0) * w;
+}
+
 }  // namespace
 
 MetalRoughBsdf make_metal_rough_bsdf(const vec3& base_color, float metallic,
@@ -33,6 +40,23 @@ MetalRoughBsdf make_metal_rough_bsdf(const vec3& base_color, float metallic,
     b.roughness = clamp01(roughness, 1.0f);
     b.alpha = std::max(b.roughness * b.roughness, kMinGgxAlpha);
     return b;
+}
+
+void set_dielectric_specular(MetalRoughBsdf& b, float ior, const vec3& specular_color,
+                             float specular) {
+    // ((ior - 1) / (ior + 1))^2, written as the constant for the default ior so that the
+    // core material keeps f0 = 0.04 to the bit (0.2f * 0.2f rounds to 0.040000003f).
+    float f0 = kDielectricF0;
+    if (std::isfinite(ior) && ior != 1.5f && ior >= 0.0f) {
+        const float r = (ior - 1.0f) / (ior + 1.0f);
+        f0 = r * r;
+    }
+    vec3 color = specular_color;
+    for (int c = 0; c < 3; ++c)
+        if (!(color[c] >= 0.0f) || !std::isfinite(color[c])) color[c] = 0.0f;
+    const float weight = clamp01(specular, 1.0f);
+    b.dielectric_f0 = glm::min(f0 * color, vec3(1.0f)) * weight;
+    b.dielectric_f90 = weight;
 }
 
 // glTF 2.0, Appendix B.3.2 "Specular BRDF": D = a^2 / (pi ((n.h)^2 (a^2 - 1) + 1)^2).
@@ -120,10 +144,13 @@ vec3 eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi, float
 
     // Appendix B.3.4: metal_brdf = specular * (baseColor + (1 - baseColor) w);
     // dielectric_brdf = mix(diffuse, specular, 0.04 + 0.96 w) with diffuse = c / pi;
-    // material = mix(dielectric_brdf, metal_brdf, metallic).
+    // material = mix(dielectric_brdf, metal_brdf, metallic). With KHR_materials_specular
+    // the dielectric's Fresnel is the RGB F = f0 + (f90 - f0) w, which weights the
+    // specular lobe, and the diffuse keeps 1 - max(F) (its fresnel_mix).
     const vec3 metal = specular * (b.base_color + (vec3(1.0f) - b.base_color) * w);
-    const float fd = kDielectricF0 + (1.0f - kDielectricF0) * w;
-    const vec3 dielectric = (1.0f - fd) * kInvPi * b.base_color + vec3(fd * specular);
+    const vec3 fd = dielectric_fresnel(b, w);
+    const vec3 dielectric =
+        (1.0f - max_component(fd)) * kInvPi * b.base_color + fd * specular;
     if (pdf) {
         // pdf_ggx_reflection's value, D_wo(h) / (4 wo.h), with this D.
         float p = ps * (smith_g1(wo.z, b.alpha) * d / (4.0f * wo.z));
@@ -145,7 +172,7 @@ vec3 eval_bsdf_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi, floa
 
 float specular_lobe_probability(const MetalRoughBsdf& b, const vec3& wo) {
     const float w = pow5(1.0f - std::clamp(wo.z, 0.0f, 1.0f));
-    const float fd = kDielectricF0 + (1.0f - kDielectricF0) * w;
+    const float fd = max_component(dielectric_fresnel(b, w));
     const float spec = (1.0f - b.metallic) * fd +
                        b.metallic * luminance(b.base_color + (vec3(1.0f) - b.base_color) * w);
     const float diff = (1.0f - b.metallic) * (1.0f - fd) * luminance(b.base_color);

@@ -30,12 +30,26 @@ struct MetalRoughBsdf {
     float metallic = 1.0f;   // [0,1]
     float roughness = 1.0f;  // perceptual roughness in [0,1]
     float alpha = 1.0f;      // GGX alpha = max(roughness^2, kMinGgxAlpha)
+    // The dielectric's Schlick Fresnel end points, F = f0 + (f90 - f0) (1 - V.H)^5:
+    // 0.04 and 1 in the core material; KHR_materials_ior and KHR_materials_specular
+    // change them (set_dielectric_specular). The metal's are base_color and 1.
+    vec3 dielectric_f0{kDielectricF0};
+    float dielectric_f90 = 1.0f;
 };
 
 // Clamps the inputs to their valid ranges (non-finite values become the glTF defaults'
 // neutral 0 / 1) and derives alpha.
 MetalRoughBsdf make_metal_rough_bsdf(const vec3& base_color, float metallic,
                                      float roughness);
+
+// KHR_materials_specular ("Implementation", with KHR_materials_ior's f0 in place of
+// 0.04): f0 = min(((ior - 1) / (ior + 1))^2 specular_color, 1) specular and
+// f90 = specular. Its fresnel_mix then weights the specular lobe by F (RGB) and the
+// diffuse base by 1 - max(F). ior 1.5, colour (1, 1, 1) and specular 1 leave the core
+// material's 0.04 and 1 exactly. Non-finite or negative inputs count as the defaults /
+// 0; specular is clamped to [0, 1].
+void set_dielectric_specular(MetalRoughBsdf& bsdf, float ior, const vec3& specular_color,
+                             float specular);
 
 // Conventions for everything below:
 //  - Directions are unit vectors in the local shading frame, z = shading normal.

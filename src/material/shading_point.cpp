@@ -82,10 +82,11 @@ vec3 bend_shading_normal(const vec3& ns, const vec3& ng, const vec3& wo) {
 }
 
 MaterialTextures bind_material_textures(const Scene& scene, const Material& m) {
-    const TextureRef* refs[4] = {&m.base_color_texture, &m.metallic_roughness_texture,
-                                 &m.emissive_texture, &m.normal_texture};
+    const TextureRef* refs[6] = {&m.base_color_texture, &m.metallic_roughness_texture,
+                                 &m.emissive_texture,   &m.normal_texture,
+                                 &m.specular_texture,   &m.specular_color_texture};
     MaterialTextures out;
-    bind_textures(scene, refs, out.bound.data(), 4);
+    bind_textures(scene, refs, out.bound.data(), 6);
     return out;
 }
 
@@ -184,6 +185,16 @@ ShadingPoint compute_shading_point(const Scene& scene, const Material& m,
     sp.metallic = std::clamp(is_finite(metallic) ? metallic : 1.0f, 0.0f, 1.0f);
     sp.roughness = std::clamp(is_finite(roughness) ? roughness : 1.0f, 0.0f, 1.0f);
     sp.bsdf = make_metal_rough_bsdf(sp.base_color, sp.metallic, sp.roughness);
+
+    // KHR_materials_ior and KHR_materials_specular: the dielectric's Fresnel. Strength
+    // is factor x texture A (linear), colour factor x texture RGB (sRGB).
+    float specular = m.specular_factor;
+    if (m.specular_texture.valid())
+        specular *= textures.eval(bound.specular(), ColorSpace::Linear).w;
+    vec3 specular_color = m.specular_color_factor;
+    if (m.specular_color_texture.valid())
+        specular_color *= vec3(textures.eval(bound.specular_color(), ColorSpace::Srgb));
+    set_dielectric_specular(sp.bsdf, m.ior, specular_color, specular);
     return sp;
 }
 

@@ -168,6 +168,57 @@ TEST(AccessorImport, ExternalFilesAreListedWithTheirDigests) {
     EXPECT_TRUE(glb.scene->external_files.empty());
 }
 
+// KHR_materials_ior and KHR_materials_specular are read into the material, with their
+// defaults where absent; out-of-range values get a warning naming the JSON path.
+TEST(AccessorImport, MaterialIorAndSpecularAreRead) {
+    const fs::path dir = test_dir();
+    GltfFixture f;
+    const int a = add_triangle_positions(f);
+    f.add_mesh({{"POSITION", a}});
+    f.doc["textures"] = json::array({json::object(), json::object()});
+    f.doc["materials"] = json::array({
+        {{"extensions",
+          {{"KHR_materials_ior", {{"ior", 1.33}}},
+           {"KHR_materials_specular",
+            {{"specularFactor", 0.25},
+             {"specularTexture", {{"index", 0}}},
+             {"specularColorFactor", {2.0, 0.5, 0.0}},
+             {"specularColorTexture", {{"index", 1}, {"texCoord", 1}}}}}}}},
+        {{"extensions", {{"KHR_materials_ior", {{"ior", 0}}}, {"KHR_materials_specular", json::object()}}}},
+        {{"extensions",
+          {{"KHR_materials_ior", {{"ior", 0.5}}},
+           {"KHR_materials_specular",
+            {{"specularFactor", 1.5}, {"specularColorFactor", {-1.0, 1.0, 1.0}}}}}}},
+        json::object()});
+    f.doc["extensionsUsed"] = {"KHR_materials_ior", "KHR_materials_specular"};
+    Imported r = import(f.write_gltf(dir, "specular"));
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    const std::vector<Material>& m = r.scene->materials;
+    ASSERT_EQ(m.size(), 4u);
+    EXPECT_FLOAT_EQ(m[0].ior, 1.33f);
+    EXPECT_FLOAT_EQ(m[0].specular_factor, 0.25f);
+    EXPECT_EQ(m[0].specular_texture.texture, 0);
+    EXPECT_EQ(m[0].specular_color_factor, vec3(2.0f, 0.5f, 0.0f));
+    EXPECT_EQ(m[0].specular_color_texture.texture, 1);
+    EXPECT_EQ(m[0].specular_color_texture.tex_coord, 1);
+    EXPECT_TRUE(m[0].unsupported_extensions.empty());
+    EXPECT_EQ(m[1].ior, 0.0f);  // allowed: f0 = 1
+    EXPECT_EQ(m[1].specular_factor, 1.0f);
+    EXPECT_EQ(m[1].specular_color_factor, vec3(1.0f));
+    EXPECT_FALSE(m[1].specular_texture.valid());
+    EXPECT_EQ(m[2].ior, 1.5f);
+    EXPECT_WARNING(r.diag, "materials[2].extensions.KHR_materials_ior.ior", "neither 0 nor at least 1",
+                   "1.5 used");
+    EXPECT_EQ(m[2].specular_factor, 1.0f);
+    EXPECT_WARNING(r.diag, "materials[2].extensions.KHR_materials_specular.specularFactor",
+                   "outside [0, 1]", "1 used");
+    EXPECT_EQ(m[2].specular_color_factor, vec3(0.0f, 1.0f, 1.0f));
+    EXPECT_WARNING(r.diag, "materials[2].extensions.KHR_materials_specular.specularColorFactor",
+                   "negative", "read as 0");
+    EXPECT_EQ(m[3].ior, 1.5f);
+    EXPECT_EQ(m[3].specular_factor, 1.0f);
+}
+
 // ---------------------------------------------------------------------------------------
 // Component types and normalization (glTF 2.0, 3.11 "Animations" dequantization table,
 // also KHR_mesh_quantization): signed f = max(c / (2^(n-1) - 1), -1), unsigned

@@ -282,6 +282,118 @@ TEST(Bsdf, MatchesAppendixBTranscription) {
     }
 }
 
+// KHR_materials_ior and KHR_materials_specular, transcribed in double precision from the
+// specular extension's "Implementation" section (with the ior extension's f0):
+// dielectric_f0 = min(f0_ior specularColor, 1) specular, f90 = specular,
+// F = mix(f0, f90, (1 - |V.H|)^5), dielectric = F specular_brdf + (1 - max(F)) c / pi.
+dvec3 reference_specular_brdf(const dvec3& c, double metallic, double roughness,
+                              double ior, const dvec3& specular_color, double specular,
+                              const dvec3& v, const dvec3& l) {
+    const dvec3 h = glm::normalize(v + l);
+    const double a = roughness * roughness;
+    const double nh = h.z, nl = l.z, nv = v.z, vh = glm::dot(v, h);
+    const double d = a * a / (kPi * std::pow(nh * nh * (a * a - 1.0) + 1.0, 2.0));
+    const double vis = 0.5 / (nl * std::sqrt(nv * nv * (1 - a * a) + a * a) +
+                              nv * std::sqrt(nl * nl * (1 - a * a) + a * a));
+    const double spec = vis * d;
+    const double w = std::pow(1.0 - std::abs(vh), 5.0);
+    const dvec3 metal = spec * (c + (dvec3(1.0) - c) * w);
+    const double f0_ior = std::pow((ior - 1.0) / (ior + 1.0), 2.0);
+    const dvec3 f0 = glm::min(f0_ior * specular_color, dvec3(1.0)) * specular;
+    const dvec3 f = glm::mix(f0, dvec3(specular), w);
+    const double f_max = std::max(f.x, std::max(f.y, f.z));
+    const dvec3 dielectric = f * spec + (1.0 - f_max) * c / static_cast<double>(kPi);
+    return glm::mix(dielectric, metal, metallic);
+}
+
+TEST(Bsdf, IorAndSpecularMatchTheExtensionsTranscription) {
+    Pcg32 rng(12);
+    for (int i = 0; i < 5000; ++i) {
+        const vec3 c(rng.next_float(), rng.next_float(), rng.next_float());
+        const float m = rng.next_float();
+        const float r = 0.05f + 0.95f * rng.next_float();
+        // ior 0 (the specular-glossiness conversion: f0 = 1) or in [1, 3].
+        const float ior = i % 7 == 0 ? 0.0f : 1.0f + 2.0f * rng.next_float();
+        const vec3 color(2.0f * rng.next_float(), 2.0f * rng.next_float(),
+                         2.0f * rng.next_float());  // factors may exceed 1
+        const float weight = rng.next_float();
+        const vec3 wo = sample_uniform_hemisphere(vec2(rng.next_float(), rng.next_float()));
+        const vec3 wi = sample_uniform_hemisphere(vec2(rng.next_float(), rng.next_float()));
+        if (wo.z < 1e-3f || wi.z < 1e-3f) continue;
+        MetalRoughBsdf b = make_metal_rough_bsdf(c, m, r);
+        set_dielectric_specular(b, ior, color, weight);
+        const vec3 f = eval_bsdf(b, wo, wi);
+        const dvec3 e = reference_specular_brdf(dvec3(c), m, r, ior, dvec3(color), weight,
+                                                dvec3(wo), dvec3(wi));
+        for (int k = 0; k < 3; ++k)
+            ASSERT_NEAR(f[k], e[k], 2e-4 * e[k] + 1e-7) << i << " ior " << ior;
+    }
+}
+
+// The defaults of both extensions leave the core material unchanged to the bit, so
+// assets without them render exactly as before.
+TEST(Bsdf, DefaultIorAndSpecularAreTheCoreMaterial) {
+    Pcg32 rng(13);
+    for (const Config& c : kConfigs) {
+        const MetalRoughBsdf core = make_metal_rough_bsdf(c.base_color, c.metallic, c.roughness);
+        MetalRoughBsdf b = core;
+        set_dielectric_specular(b, 1.5f, vec3(1.0f), 1.0f);
+        EXPECT_EQ(b.dielectric_f0, vec3(kDielectricF0));
+        EXPECT_EQ(b.dielectric_f90, 1.0f);
+        for (int i = 0; i < 500; ++i) {
+            const vec3 wo = sample_cosine_hemisphere(vec2(rng.next_float(), rng.next_float()));
+            const vec3 wi = sample_cosine_hemisphere(vec2(rng.next_float(), rng.next_float()));
+            float p = 0.0f, p_core = 0.0f;
+            const vec3 f = eval_bsdf_pdf(b, wo, wi, &p);
+            const vec3 f_core = eval_bsdf_pdf(core, wo, wi, &p_core);
+            ASSERT_EQ(f, f_core);
+            ASSERT_EQ(p, p_core);
+        }
+    }
+}
+
+// Closed forms: specular 0 leaves a pure Lambert dielectric; at normal incidence the
+// specular lobe scales with f0 = ((ior - 1) / (ior + 1))^2 x specularColor.
+TEST(Bsdf, SpecularStrengthAndColourClosedForms) {
+    const vec3 z(0.0f, 0.0f, 1.0f);
+    const vec3 c(0.7f, 0.5f, 0.2f);
+    MetalRoughBsdf lambert = make_metal_rough_bsdf(c, 0.0f, 0.4f);
+    set_dielectric_specular(lambert, 1.5f, vec3(1.0f), 0.0f);
+    for (const vec3& wi : {z, glm::normalize(vec3(0.3f, -0.2f, 0.9f))}) {
+        const vec3 f = eval_bsdf(lambert, glm::normalize(vec3(-0.5f, 0.1f, 0.6f)), wi);
+        EXPECT_FLOAT_EQ(f.x, c.x * kInvPi);
+        EXPECT_FLOAT_EQ(f.z, c.z * kInvPi);
+    }
+    const float r = 0.5f, a = r * r, spec = 0.25f / (kPi * a * a);
+    for (float ior : {0.0f, 1.0f, 1.33f, 2.42f}) {
+        MetalRoughBsdf black = make_metal_rough_bsdf(vec3(0.0f), 0.0f, r);
+        set_dielectric_specular(black, ior, vec3(1.0f, 0.5f, 0.0f), 1.0f);
+        const float f0 = std::pow((ior - 1.0f) / (ior + 1.0f), 2.0f);
+        const vec3 f = eval_bsdf(black, z, z);
+        EXPECT_NEAR(f.x, f0 * spec, 1e-5f * spec) << ior;
+        EXPECT_NEAR(f.y, 0.5f * f0 * spec, 1e-5f * spec) << ior;
+        EXPECT_EQ(f.z, 0.0f) << ior;
+    }
+    // The product is clamped to 1 before the strength scales it.
+    MetalRoughBsdf bright = make_metal_rough_bsdf(vec3(0.5f), 0.0f, r);
+    set_dielectric_specular(bright, 0.0f, vec3(3.0f), 0.5f);
+    EXPECT_EQ(bright.dielectric_f0, vec3(0.5f));
+    EXPECT_EQ(bright.dielectric_f90, 0.5f);
+}
+
+TEST(Bsdf, ChiSquareSamplingMatchesPdfWithIorAndSpecular) {
+    uint64_t seed = 40;
+    const vec3 colors[] = {vec3(1.0f, 0.2f, 0.0f), vec3(2.0f), vec3(0.0f)};
+    for (const vec3& color : colors)
+        for (float deg : kViewThetaDeg) {
+            MetalRoughBsdf b = make_metal_rough_bsdf(vec3(0.6f, 0.5f, 0.4f), 0.2f, 0.35f);
+            set_dielectric_specular(b, 1.8f, color, 0.7f);
+            const vec3 wo = spherical(deg * kPi / 180.0f, 0.3f);
+            const ChiSquareResult res = chi_square_bsdf(b, b, wo, 300000, seed++);
+            EXPECT_GT(res.p_value, 1e-3) << "view " << deg << ": chi2 " << res.chi2;
+        }
+}
+
 TEST(Bsdf, GgxDistributionIsNormalised) {
     // Integral of D(h) cos(theta_h) over the hemisphere is 1 (projected microfacet area).
     for (float a : {0.05f, 0.2f, 0.5f, 1.0f}) {

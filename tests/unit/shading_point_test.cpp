@@ -62,6 +62,37 @@ SurfaceAttributes flat_up() {
     return a;
 }
 
+// KHR_materials_specular: strength = factor x texture A (linear), colour = factor x
+// texture RGB (sRGB); with KHR_materials_ior's f0 they set the dielectric's Fresnel.
+TEST(ShadingPoint, IorAndSpecularFactorsAndTextures) {
+    Scene scene = make_scene();
+    Material m;
+    m.ior = 1.33f;
+    m.specular_factor = 0.5f;
+    m.specular_texture.texture = 0;  // alpha 128, linear
+    m.specular_color_factor = vec3(2.0f, 1.0f, 0.5f);
+    m.specular_color_texture.texture = 2;  // sRGB 188
+    scene.materials.push_back(m);
+    const int32_t index = static_cast<int32_t>(scene.materials.size()) - 1;
+    const ShadingPoint sp = compute_shading_point(scene, index, flat_up(), vec3(0, 0, 1));
+    const float tex = 0.5029f;  // sRGB code 188
+    const float weight = 0.5f * 128.0f / 255.0f;
+    const float f0 = std::pow(0.33f / 2.33f, 2.0f);
+    EXPECT_NEAR(sp.bsdf.dielectric_f90, weight, 1e-6f);
+    EXPECT_NEAR(sp.bsdf.dielectric_f0.x, f0 * 2.0f * tex * weight, 1e-5f);
+    EXPECT_NEAR(sp.bsdf.dielectric_f0.y, f0 * 1.0f * tex * weight, 1e-5f);
+    EXPECT_NEAR(sp.bsdf.dielectric_f0.z, f0 * 0.5f * tex * weight, 1e-5f);
+    // The bound-texture path (the renderer's) gives the same point.
+    const std::vector<MaterialTextures> bound = bind_scene_materials(scene);
+    const ShadingPoint fast = compute_shading_point(
+        scene, scene.materials.back(), textures_of(bound, index), flat_up(), vec3(0, 0, 1));
+    EXPECT_EQ(fast.bsdf.dielectric_f0, sp.bsdf.dielectric_f0);
+    // Without the extensions: the core material's 0.04 and 1.
+    const ShadingPoint core = compute_shading_point(scene, 0, flat_up(), vec3(0, 0, 1));
+    EXPECT_EQ(core.bsdf.dielectric_f0, vec3(kDielectricF0));
+    EXPECT_EQ(core.bsdf.dielectric_f90, 1.0f);
+}
+
 TEST(ShadingPoint, FactorsTexturesAndVertexColour) {
     const Scene scene = make_scene();
     SurfaceAttributes a = flat_up();
