@@ -103,6 +103,14 @@ struct Material {
     TextureRef specular_texture;
     vec3 specular_color_factor{1.0f};
     TextureRef specular_color_texture;
+    // KHR_materials_clearcoat: layer strength (factor x texture R), roughness (factor x
+    // texture G), both linear in [0, 1], and the layer's own normal map (scale in .scale;
+    // without it the layer follows the interpolated normal, not the base's normal map).
+    float clearcoat_factor = 0.0f;
+    TextureRef clearcoat_texture;
+    float clearcoat_roughness_factor = 0.0f;
+    TextureRef clearcoat_roughness_texture;
+    TextureRef clearcoat_normal_texture;
     AlphaMode alpha_mode = AlphaMode::Opaque;
     float alpha_cutoff = 0.5f;
     bool double_sided = false;

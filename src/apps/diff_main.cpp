@@ -215,6 +215,16 @@ std::vector<std::string> compare_structure(const Scene& a, const Scene& b) {
                         vec_text(&x.specular_color_factor.x, 3) + " -> " +
                         vec_text(&y.specular_color_factor.x, 3));
         tex("specularColorTexture", x.specular_color_texture, y.specular_color_texture);
+        if (x.clearcoat_factor != y.clearcoat_factor)
+            w.push_back(fmt::format("clearcoatFactor changed {:.4g} -> {:.4g}",
+                                    x.clearcoat_factor, y.clearcoat_factor));
+        tex("clearcoatTexture", x.clearcoat_texture, y.clearcoat_texture);
+        if (x.clearcoat_roughness_factor != y.clearcoat_roughness_factor)
+            w.push_back(fmt::format("clearcoatRoughnessFactor changed {:.4g} -> {:.4g}",
+                                    x.clearcoat_roughness_factor, y.clearcoat_roughness_factor));
+        tex("clearcoatRoughnessTexture", x.clearcoat_roughness_texture,
+            y.clearcoat_roughness_texture);
+        tex("clearcoatNormalTexture", x.clearcoat_normal_texture, y.clearcoat_normal_texture);
     });
     compare_lists("texture", a.textures, b.textures, out,
                   [&](const Texture& x, const Texture& y, std::vector<std::string>& w) {

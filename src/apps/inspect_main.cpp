@@ -60,7 +60,9 @@ std::map<int32_t, std::set<std::string>> texture_uses(const Scene& scene) {
         if (m.specular_color_texture.valid())
             uses[m.specular_color_texture.texture].insert("sRGB");
         for (const TextureRef* r : {&m.metallic_roughness_texture, &m.normal_texture,
-                                    &m.occlusion_texture, &m.specular_texture})
+                                    &m.occlusion_texture, &m.specular_texture,
+                                    &m.clearcoat_texture, &m.clearcoat_roughness_texture,
+                                    &m.clearcoat_normal_texture})
             if (r->valid()) uses[r->texture].insert("linear");
     }
     return uses;

@@ -231,6 +231,7 @@ private:
     TextureRef read_texture_ref(const json& o, const char* key, const std::string& where);
     void read_ior(const json& ext, const std::string& where, Material& out);
     void read_specular(const json& ext, const std::string& where, Material& out);
+    void read_clearcoat(const json& ext, const std::string& where, Material& out);
     Status read_meshes();
     bool read_primitive(const json& p, const std::string& where, Primitive& out);
     void read_cameras_lights();
@@ -712,7 +713,8 @@ TextureRef Importer::read_texture_ref(const json& o, const char* key, const std:
     out.texture = ref(*t, "index", scene_.textures.size(), twhere, "texture",
                       "the factor is used alone");
     out.tex_coord = static_cast<int32_t>(std::min<int64_t>(integer(*t, "texCoord", 0, twhere), 64));
-    if (std::strcmp(key, "normalTexture") == 0) out.scale = number_f(*t, "scale", 1.0f, twhere);
+    if (std::strcmp(key, "normalTexture") == 0 || std::strcmp(key, "clearcoatNormalTexture") == 0)
+        out.scale = number_f(*t, "scale", 1.0f, twhere);
     if (std::strcmp(key, "occlusionTexture") == 0)
         out.scale = number_f(*t, "strength", 1.0f, twhere);
     if (const json* tt = extension(*t, "KHR_texture_transform")) {
@@ -762,6 +764,24 @@ void Importer::read_specular(const json& ext, const std::string& where, Material
     out.specular_color_texture = read_texture_ref(ext, "specularColorTexture", where);
 }
 
+// KHR_materials_clearcoat: clearcoatFactor and clearcoatRoughnessFactor (both default 0,
+// in [0, 1]) with their textures (R and G), and clearcoatNormalTexture (with scale).
+void Importer::read_clearcoat(const json& ext, const std::string& where, Material& out) {
+    const auto unit = [&](const char* key) {
+        const float v = number_f(ext, key, 0.0f, where);
+        const float c = std::clamp(std::isfinite(v) ? v : 0.0f, 0.0f, 1.0f);
+        if (v != c)
+            warn(json_path(where, key), fmt::format("{} is outside [0, 1]", v),
+                 fmt::format("{} used", c));
+        return c;
+    };
+    out.clearcoat_factor = unit("clearcoatFactor");
+    out.clearcoat_texture = read_texture_ref(ext, "clearcoatTexture", where);
+    out.clearcoat_roughness_factor = unit("clearcoatRoughnessFactor");
+    out.clearcoat_roughness_texture = read_texture_ref(ext, "clearcoatRoughnessTexture", where);
+    out.clearcoat_normal_texture = read_texture_ref(ext, "clearcoatNormalTexture", where);
+}
+
 void Importer::read_materials() {
     const json& materials = array_of(root_, "materials");
     for (size_t i = 0; i < materials.size(); ++i) {
@@ -804,6 +824,8 @@ void Importer::read_materials() {
                     read_ior(it.value(), where + ".extensions." + name, out);
                 } else if (name == "KHR_materials_specular") {
                     read_specular(it.value(), where + ".extensions." + name, out);
+                } else if (name == "KHR_materials_clearcoat") {
+                    read_clearcoat(it.value(), where + ".extensions." + name, out);
                 } else {
                     out.unsupported_extensions.push_back(name);
                 }

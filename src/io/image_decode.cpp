@@ -99,6 +99,9 @@ void decode_images(Scene& scene, const ImageDecodeOptions& options,
             mark(m.emissive_texture);
             mark(m.specular_texture);
             mark(m.specular_color_texture);
+            mark(m.clearcoat_texture);
+            mark(m.clearcoat_roughness_texture);
+            mark(m.clearcoat_normal_texture);
         }
     }
 

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "core/color.h"
+#include "core/frame.h"
 #include "core/fast_math.h"
 #include "core/sampling.h"
 
@@ -57,6 +58,20 @@ void set_dielectric_specular(MetalRoughBsdf& b, float ior, const vec3& specular_
     const float weight = clamp01(specular, 1.0f);
     b.dielectric_f0 = glm::min(f0 * color, vec3(1.0f)) * weight;
     b.dielectric_f90 = weight;
+}
+
+void set_clearcoat(MetalRoughBsdf& b, float coat, float roughness, const vec3& coat_normal) {
+    b.coat = clamp01(coat, 0.0f);
+    const float r = clamp01(roughness, 0.0f);
+    b.coat_alpha = std::max(r * r, kMinGgxAlpha);
+    const float len2 = glm::dot(coat_normal, coat_normal);
+    b.coat_normal = is_finite(coat_normal) && len2 > 1e-20f ? coat_normal / std::sqrt(len2)
+                                                            : vec3(0.0f, 0.0f, 1.0f);
+}
+
+float clearcoat_weight(const MetalRoughBsdf& b, const vec3& wo) {
+    const float c = std::min(1.0f, std::fabs(glm::dot(wo, b.coat_normal)));
+    return b.coat * (kDielectricF0 + (1.0f - kDielectricF0) * pow5(1.0f - c));
 }
 
 // glTF 2.0, Appendix B.3.2 "Specular BRDF": D = a^2 / (pi ((n.h)^2 (a^2 - 1) + 1)^2).
@@ -124,8 +139,8 @@ namespace {
 // f(wo, wi) and, when `pdf` is given, pdf_bsdf(wo, wi) for a known lobe probability
 // `ps`: both need the half vector and D, so sampling and light sampling compute them
 // once. The expressions are exactly those of the separate functions, which call this.
-vec3 eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi, float ps,
-                  float* pdf) {
+vec3 base_eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi, float ps,
+                       float* pdf) {
     if (pdf) *pdf = 0.0f;
     if (wo.z <= 0.0f || wi.z <= 0.0f) return vec3(0.0f);
     const vec3 hs = wo + wi;
@@ -160,26 +175,79 @@ vec3 eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi, float
     return (1.0f - b.metallic) * dielectric + b.metallic * metal;
 }
 
+// The clearcoat layer's specular_brdf (D V around the coat normal, no Fresnel) and, when
+// `pdf` is given, the density of its VNDF sample. Like the base, it reflects only into
+// the shading hemisphere (wi.z > 0), so every lobe shares one domain. A tilted coat
+// normal can reflect into wi.z > 0 but below the coat (n.l <= 0): the BRDF is 0 there,
+// the sampling density is not.
+float coat_eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi, float* pdf) {
+    if (pdf) *pdf = 0.0f;
+    const vec3& n = b.coat_normal;
+    const float nv = glm::dot(wo, n), nl = glm::dot(wi, n);
+    if (wo.z <= 0.0f || wi.z <= 0.0f || nv <= 0.0f) return 0.0f;
+    const vec3 hs = wo + wi;
+    const float len2 = glm::dot(hs, hs);
+    if (!(len2 > 0.0f)) return 0.0f;
+    const vec3 h = hs / std::sqrt(len2);
+    const vec3 hn = glm::cross(h, n);  // |h x n|^2 = sin^2 without 1 - cos^2 cancelling
+    const float d = ggx_d(glm::dot(h, n), glm::dot(hn, hn), b.coat_alpha);
+    if (pdf) *pdf = smith_g1(nv, b.coat_alpha) * d / (4.0f * nv);
+    if (nl <= 0.0f) return 0.0f;
+    return d * smith_visibility_height_correlated(nv, nl, b.coat_alpha);
+}
+
+// The whole BRDF (KHR_materials_clearcoat's mix of the base and the coat) and, when
+// `pdf` is given, the one-sample mixture density for lobe probabilities pc (coat) and
+// ps (specular, of the base's share). Without a coat: the base, unchanged.
+vec3 eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi, float pc, float ps,
+                  float* pdf) {
+    if (!(b.coat > 0.0f)) return base_eval_and_pdf(b, wo, wi, ps, pdf);
+    float base_pdf = 0.0f, coat_pdf = 0.0f;
+    const vec3 base = base_eval_and_pdf(b, wo, wi, ps, pdf ? &base_pdf : nullptr);
+    const float coat = coat_eval_and_pdf(b, wo, wi, pdf ? &coat_pdf : nullptr);
+    if (pdf) *pdf = pc * coat_pdf + (1.0f - pc) * base_pdf;
+    const float w = clearcoat_weight(b, wo);
+    return (1.0f - w) * base + vec3(w * coat);
+}
+
+// Reflectance estimates of the base's specular and diffuse lobes for wo, from the
+// Schlick Fresnel weights at the macro-normal.
+void base_lobe_weights(const MetalRoughBsdf& b, const vec3& wo, float* spec, float* diff) {
+    const float w = pow5(1.0f - std::clamp(wo.z, 0.0f, 1.0f));
+    const float fd = max_component(dielectric_fresnel(b, w));
+    *spec = (1.0f - b.metallic) * fd +
+            b.metallic * luminance(b.base_color + (vec3(1.0f) - b.base_color) * w);
+    *diff = (1.0f - b.metallic) * (1.0f - fd) * luminance(b.base_color);
+}
+
 }  // namespace
 
 vec3 eval_bsdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi) {
-    return eval_and_pdf(b, wo, wi, 0.0f, nullptr);
+    return eval_and_pdf(b, wo, wi, 0.0f, 0.0f, nullptr);
 }
 
 vec3 eval_bsdf_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi, float* pdf) {
-    return eval_and_pdf(b, wo, wi, specular_lobe_probability(b, wo), pdf);
+    return eval_and_pdf(b, wo, wi, clearcoat_lobe_probability(b, wo),
+                        specular_lobe_probability(b, wo), pdf);
 }
 
 float specular_lobe_probability(const MetalRoughBsdf& b, const vec3& wo) {
-    const float w = pow5(1.0f - std::clamp(wo.z, 0.0f, 1.0f));
-    const float fd = max_component(dielectric_fresnel(b, w));
-    const float spec = (1.0f - b.metallic) * fd +
-                       b.metallic * luminance(b.base_color + (vec3(1.0f) - b.base_color) * w);
-    const float diff = (1.0f - b.metallic) * (1.0f - fd) * luminance(b.base_color);
+    float spec = 0.0f, diff = 0.0f;
+    base_lobe_weights(b, wo, &spec, &diff);
     if (!(diff > 0.0f)) return 1.0f;
     // 0.1 / 0.9: neither lobe is ever starved, since the macro-normal Fresnel estimate
     // can misjudge the lobe energies at grazing angles and for rough surfaces.
     return std::clamp(spec / (spec + diff), 0.1f, 0.9f);
+}
+
+float clearcoat_lobe_probability(const MetalRoughBsdf& b, const vec3& wo) {
+    if (!(b.coat > 0.0f)) return 0.0f;
+    float spec = 0.0f, diff = 0.0f;
+    base_lobe_weights(b, wo, &spec, &diff);
+    const float w = clearcoat_weight(b, wo);
+    const float base = (1.0f - w) * (spec + diff);
+    if (!(base > 0.0f)) return 1.0f;
+    return std::clamp(w / (w + base), 0.1f, 0.9f);
 }
 
 float pdf_bsdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi) {
@@ -187,6 +255,12 @@ float pdf_bsdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi) {
     const float ps = specular_lobe_probability(b, wo);
     float pdf = ps * pdf_ggx_reflection(wo, wi, b.alpha);
     if (ps < 1.0f) pdf += (1.0f - ps) * wi.z * kInvPi;
+    if (b.coat > 0.0f) {
+        const float pc = clearcoat_lobe_probability(b, wo);
+        float coat_pdf = 0.0f;
+        coat_eval_and_pdf(b, wo, wi, &coat_pdf);
+        pdf = pc * coat_pdf + (1.0f - pc) * pdf;
+    }
     return pdf;
 }
 
@@ -194,18 +268,31 @@ BsdfSample sample_bsdf(const MetalRoughBsdf& b, const vec3& wo, float u_lobe,
                        const vec2& u_dir) {
     BsdfSample s;
     if (!(wo.z > 0.0f)) return s;
+    const float pc = clearcoat_lobe_probability(b, wo);  // 0 without a coat
     const float ps = specular_lobe_probability(b, wo);
     vec3 wi;
-    if (u_lobe < ps) {
-        const vec3 h = sample_ggx_vndf(wo, b.alpha, u_dir);
+    if (u_lobe < pc) {
+        // The coat's visible normals, sampled in a frame around its normal.
+        const Frame coat = Frame::from_normal(b.coat_normal);
+        const vec3 wo_coat = coat.to_local(wo);
+        if (!(wo_coat.z > 0.0f)) return s;
+        const vec3 h = coat.to_world(sample_ggx_vndf(wo_coat, b.coat_alpha, u_dir));
         wi = 2.0f * glm::dot(wo, h) * h - wo;
     } else {
-        wi = sample_cosine_hemisphere(u_dir);
+        // The base's share of u_lobe, rescaled to [0, 1) (unchanged without a coat).
+        const float u = pc > 0.0f ? std::min((u_lobe - pc) / (1.0f - pc), kOneMinusEpsilon)
+                                  : u_lobe;
+        if (u < ps) {
+            const vec3 h = sample_ggx_vndf(wo, b.alpha, u_dir);
+            wi = 2.0f * glm::dot(wo, h) * h - wo;
+        } else {
+            wi = sample_cosine_hemisphere(u_dir);
+        }
     }
     if (!(wi.z > 0.0f)) return s;
     wi = glm::normalize(wi);
     float pdf = 0.0f;
-    const vec3 f = eval_and_pdf(b, wo, wi, ps, &pdf);
+    const vec3 f = eval_and_pdf(b, wo, wi, pc, ps, &pdf);
     s.pdf = pdf;
     if (!(s.pdf > 0.0f) || !is_finite(s.pdf)) return s;
     s.wi = wi;

@@ -35,6 +35,12 @@ struct MetalRoughBsdf {
     // change them (set_dielectric_specular). The metal's are base_color and 1.
     vec3 dielectric_f0{kDielectricF0};
     float dielectric_f90 = 1.0f;
+    // KHR_materials_clearcoat (set_clearcoat): a GGX layer of weight `coat` on top,
+    // around its own unit normal `coat_normal` (local frame; z when the coat follows the
+    // shading normal). coat = 0: no layer, the core material exactly.
+    float coat = 0.0f;
+    float coat_alpha = kMinGgxAlpha;  // max(clearcoatRoughness^2, kMinGgxAlpha)
+    vec3 coat_normal{0.0f, 0.0f, 1.0f};
 };
 
 // Clamps the inputs to their valid ranges (non-finite values become the glTF defaults'
@@ -50,6 +56,17 @@ MetalRoughBsdf make_metal_rough_bsdf(const vec3& base_color, float metallic,
 // 0; specular is clamped to [0, 1].
 void set_dielectric_specular(MetalRoughBsdf& bsdf, float ior, const vec3& specular_color,
                              float specular);
+
+// KHR_materials_clearcoat ("Layering"): the coated BRDF is
+//   mix(material, clearcoat_brdf, coat * Fc),  Fc = 0.04 + 0.96 (1 - |V.Nc|)^5,
+// with clearcoat_brdf Appendix B's specular_brdf (D V, no Fresnel) for the normal Nc
+// (`coat_normal`, unit, local frame) and alpha = roughness^2. `coat` is clamped to [0, 1],
+// roughness to [0, 1]; a non-finite or zero normal keeps z.
+void set_clearcoat(MetalRoughBsdf& bsdf, float coat, float roughness, const vec3& coat_normal);
+
+// The coat's blend weight coat * Fc for the view direction wo (local): what
+// KHR_materials_clearcoat also darkens the emission by.
+float clearcoat_weight(const MetalRoughBsdf& bsdf, const vec3& wo);
 
 // Conventions for everything below:
 //  - Directions are unit vectors in the local shading frame, z = shading normal.
@@ -86,6 +103,10 @@ struct BsdfSample {
 // pdf accounts for both lobes, so pdf_bsdf(wo, s.wi) == s.pdf.
 BsdfSample sample_bsdf(const MetalRoughBsdf& bsdf, const vec3& wo, float u_lobe,
                        const vec2& u_dir);
+
+// Probability of choosing the clearcoat lobe for this wo (0 without a coat), from its
+// weight against the base's estimated reflectance, in [0.1, 0.9] when both are non-zero.
+float clearcoat_lobe_probability(const MetalRoughBsdf& bsdf, const vec3& wo);
 
 // Probability of choosing the specular lobe for this wo, from the Schlick Fresnel
 // weights at the macro-normal: in [0.1, 0.9] when both lobes are non-zero, 1 when the

@@ -82,11 +82,13 @@ vec3 bend_shading_normal(const vec3& ns, const vec3& ng, const vec3& wo) {
 }
 
 MaterialTextures bind_material_textures(const Scene& scene, const Material& m) {
-    const TextureRef* refs[6] = {&m.base_color_texture, &m.metallic_roughness_texture,
-                                 &m.emissive_texture,   &m.normal_texture,
-                                 &m.specular_texture,   &m.specular_color_texture};
+    const TextureRef* refs[9] = {&m.base_color_texture,          &m.metallic_roughness_texture,
+                                 &m.emissive_texture,            &m.normal_texture,
+                                 &m.specular_texture,            &m.specular_color_texture,
+                                 &m.clearcoat_texture,           &m.clearcoat_roughness_texture,
+                                 &m.clearcoat_normal_texture};
     MaterialTextures out;
-    bind_textures(scene, refs, out.bound.data(), 6);
+    bind_textures(scene, refs, out.bound.data(), 9);
     return out;
 }
 
@@ -161,18 +163,26 @@ ShadingPoint compute_shading_point(const Scene& scene, const Material& m,
     Frame tbn = Frame::from_normal_tangent(ns, is_finite(tangent) ? tangent : vec3(0.0f),
                                            a.tangent.w);
     const bool has_tangent = is_finite(tangent) && glm::dot(tangent, tangent) > 1e-20f;
-    if (m.normal_texture.valid() && has_tangent) {
-        const vec4 tex = textures.eval(bound.normal(), ColorSpace::Linear);
+    // `n` through the normal map `ref` (bound as `texture`), or `n` unchanged.
+    const auto normal_mapped = [&](const vec3& n, const TextureRef& ref,
+                                   const BoundTexture& texture) {
+        if (!ref.valid() || !has_tangent) return n;
+        const vec4 tex = textures.eval(texture, ColorSpace::Linear);
         vec3 t = vec3(tex) * 2.0f - vec3(1.0f);
-        t.x *= m.normal_texture.scale;
-        t.y *= m.normal_texture.scale;
+        t.x *= ref.scale;
+        t.y *= ref.scale;
         const float len2 = glm::dot(t, t);
-        if (len2 > 1e-20f && is_finite(t)) {  // 1e-20: a zero vector has no direction
-            const vec3 n_mapped = tbn.to_world(t / std::sqrt(len2));
-            const float l2 = glm::dot(n_mapped, n_mapped);
-            if (l2 > 1e-20f) ns = n_mapped / std::sqrt(l2);
-        }
-    }
+        if (!(len2 > 1e-20f) || !is_finite(t)) return n;  // a zero vector has no direction
+        const vec3 mapped = tbn.to_world(t / std::sqrt(len2));
+        const float l2 = glm::dot(mapped, mapped);
+        return l2 > 1e-20f ? mapped / std::sqrt(l2) : n;
+    };
+    // KHR_materials_clearcoat: the layer has its own normal map; without one it follows
+    // the interpolated normal, not the base's normal map.
+    const bool coated = m.clearcoat_factor > 0.0f;
+    vec3 nc = coated ? normal_mapped(ns, m.clearcoat_normal_texture, bound.clearcoat_normal())
+                     : ns;
+    ns = normal_mapped(ns, m.normal_texture, bound.normal());
     ns *= side;
     ng *= side;
     sp.geometric_normal = ng;
@@ -195,6 +205,19 @@ ShadingPoint compute_shading_point(const Scene& scene, const Material& m,
     if (m.specular_color_texture.valid())
         specular_color *= vec3(textures.eval(bound.specular_color(), ColorSpace::Srgb));
     set_dielectric_specular(sp.bsdf, m.ior, specular_color, specular);
+
+    // KHR_materials_clearcoat: strength factor x texture R, roughness factor x texture G
+    // (linear); the layer's normal, faced and bent like the shading normal, in the frame.
+    if (coated) {
+        float coat = m.clearcoat_factor;
+        if (m.clearcoat_texture.valid())
+            coat *= textures.eval(bound.clearcoat(), ColorSpace::Linear).x;
+        float coat_roughness = m.clearcoat_roughness_factor;
+        if (m.clearcoat_roughness_texture.valid())
+            coat_roughness *= textures.eval(bound.clearcoat_roughness(), ColorSpace::Linear).y;
+        nc = bend_shading_normal(nc * side, ng, wo);
+        set_clearcoat(sp.bsdf, coat, coat_roughness, sp.frame.to_local(nc));
+    }
     return sp;
 }
 

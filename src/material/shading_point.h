@@ -73,14 +73,18 @@ ShadingPoint compute_shading_point(const Scene& scene, int32_t material_index,
 // The textures compute_shading_point reads, bound once per frame (bind_textures)
 // instead of resolved at every hit.
 struct MaterialTextures {
-    // base colour, metallic-roughness, emissive, normal, specular, specular colour
-    std::array<BoundTexture, 6> bound;
+    // base colour, metallic-roughness, emissive, normal, specular, specular colour,
+    // clearcoat, clearcoat roughness, clearcoat normal
+    std::array<BoundTexture, 9> bound;
     const BoundTexture& base_color() const { return bound[0]; }
     const BoundTexture& metallic_roughness() const { return bound[1]; }
     const BoundTexture& emissive() const { return bound[2]; }
     const BoundTexture& normal() const { return bound[3]; }
     const BoundTexture& specular() const { return bound[4]; }
     const BoundTexture& specular_color() const { return bound[5]; }
+    const BoundTexture& clearcoat() const { return bound[6]; }
+    const BoundTexture& clearcoat_roughness() const { return bound[7]; }
+    const BoundTexture& clearcoat_normal() const { return bound[8]; }
 };
 MaterialTextures bind_material_textures(const Scene& scene, const Material& material);
 // One entry per scene material, then one for the default material (index

@@ -219,6 +219,41 @@ TEST(AccessorImport, MaterialIorAndSpecularAreRead) {
     EXPECT_EQ(m[3].specular_factor, 1.0f);
 }
 
+// KHR_materials_clearcoat is read with its defaults (no layer) and range warnings.
+TEST(AccessorImport, MaterialClearcoatIsRead) {
+    const fs::path dir = test_dir();
+    GltfFixture f;
+    const int a = add_triangle_positions(f);
+    f.add_mesh({{"POSITION", a}});
+    f.doc["textures"] = json::array({json::object(), json::object(), json::object()});
+    f.doc["materials"] = json::array({
+        {{"extensions",
+          {{"KHR_materials_clearcoat",
+            {{"clearcoatFactor", 0.75},
+             {"clearcoatTexture", {{"index", 0}}},
+             {"clearcoatRoughnessFactor", 0.2},
+             {"clearcoatRoughnessTexture", {{"index", 1}}},
+             {"clearcoatNormalTexture", {{"index", 2}, {"scale", 0.5}}}}}}}},
+        {{"extensions", {{"KHR_materials_clearcoat", {{"clearcoatFactor", 2.0}}}}}},
+        json::object()});
+    Imported r = import(f.write_gltf(dir, "clearcoat"));
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    const std::vector<Material>& m = r.scene->materials;
+    ASSERT_EQ(m.size(), 3u);
+    EXPECT_FLOAT_EQ(m[0].clearcoat_factor, 0.75f);
+    EXPECT_EQ(m[0].clearcoat_texture.texture, 0);
+    EXPECT_FLOAT_EQ(m[0].clearcoat_roughness_factor, 0.2f);
+    EXPECT_EQ(m[0].clearcoat_roughness_texture.texture, 1);
+    EXPECT_EQ(m[0].clearcoat_normal_texture.texture, 2);
+    EXPECT_FLOAT_EQ(m[0].clearcoat_normal_texture.scale, 0.5f);
+    EXPECT_TRUE(m[0].unsupported_extensions.empty());
+    EXPECT_EQ(m[1].clearcoat_factor, 1.0f);
+    EXPECT_WARNING(r.diag, "materials[1].extensions.KHR_materials_clearcoat.clearcoatFactor",
+                   "outside [0, 1]", "1 used");
+    EXPECT_EQ(m[2].clearcoat_factor, 0.0f);
+    EXPECT_EQ(m[2].clearcoat_roughness_factor, 0.0f);
+}
+
 // ---------------------------------------------------------------------------------------
 // Component types and normalization (glTF 2.0, 3.11 "Animations" dequantization table,
 // also KHR_mesh_quantization): signed f = max(c / (2^(n-1) - 1), -1), unsigned

@@ -394,6 +394,102 @@ TEST(Bsdf, ChiSquareSamplingMatchesPdfWithIorAndSpecular) {
         }
 }
 
+// KHR_materials_clearcoat's "Layering", transcribed in double precision: the coated
+// BRDF is mix(material, clearcoat_brdf, coat Fc) with Fc = 0.04 + 0.96 (1 - |V.Nc|)^5 and
+// clearcoat_brdf = D V of Appendix B around the coat normal Nc.
+dvec3 reference_coated_brdf(const dvec3& base, double coat, double coat_roughness,
+                            const dvec3& nc, const dvec3& v, const dvec3& l) {
+    const double a = coat_roughness * coat_roughness;
+    const dvec3 h = glm::normalize(v + l);
+    const double nh = glm::dot(nc, h), nl = glm::dot(nc, l), nv = glm::dot(nc, v);
+    double brdf = 0.0;
+    if (nl > 0.0 && nv > 0.0) {
+        const double d = a * a / (kPi * std::pow(nh * nh * (a * a - 1.0) + 1.0, 2.0));
+        const double vis = 0.5 / (nl * std::sqrt(nv * nv * (1 - a * a) + a * a) +
+                                  nv * std::sqrt(nl * nl * (1 - a * a) + a * a));
+        brdf = d * vis;
+    }
+    const double fc = 0.04 + 0.96 * std::pow(1.0 - std::abs(nv), 5.0);
+    return glm::mix(base, dvec3(brdf), coat * fc);
+}
+
+TEST(Bsdf, ClearcoatMatchesTheExtensionsTranscription) {
+    Pcg32 rng(21);
+    for (int i = 0; i < 5000; ++i) {
+        const vec3 c(rng.next_float(), rng.next_float(), rng.next_float());
+        const float m = rng.next_float();
+        const float r = 0.05f + 0.95f * rng.next_float();
+        const float coat = rng.next_float();
+        const float coat_r = 0.05f + 0.95f * rng.next_float();
+        // Half the cases with a coat normal tilted away from the shading normal.
+        const vec3 nc = i % 2 ? vec3(0.0f, 0.0f, 1.0f)
+                              : glm::normalize(vec3(0.4f * rng.next_float() - 0.2f,
+                                                    0.4f * rng.next_float() - 0.2f, 1.0f));
+        const vec3 wo = sample_uniform_hemisphere(vec2(rng.next_float(), rng.next_float()));
+        const vec3 wi = sample_uniform_hemisphere(vec2(rng.next_float(), rng.next_float()));
+        if (wo.z < 1e-3f || wi.z < 1e-3f) continue;
+        MetalRoughBsdf b = make_metal_rough_bsdf(c, m, r);
+        set_clearcoat(b, coat, coat_r, nc);
+        const vec3 f = eval_bsdf(b, wo, wi);
+        const dvec3 base = reference_brdf(dvec3(c), m, r, dvec3(wo), dvec3(wi));
+        const dvec3 e = reference_coated_brdf(base, coat, coat_r, dvec3(nc), dvec3(wo), dvec3(wi));
+        for (int k = 0; k < 3; ++k) ASSERT_NEAR(f[k], e[k], 2e-4 * e[k] + 1e-7) << i;
+        EXPECT_NEAR(clearcoat_weight(b, wo),
+                    coat * (0.04 + 0.96 * std::pow(1.0 - std::abs(glm::dot(wo, nc)), 5.0)), 1e-6);
+    }
+}
+
+// clearcoatFactor 0 (the default) is the uncoated material to the bit.
+TEST(Bsdf, ZeroClearcoatIsTheCoreMaterial) {
+    Pcg32 rng(22);
+    for (const Config& c : kConfigs) {
+        const MetalRoughBsdf core = make_metal_rough_bsdf(c.base_color, c.metallic, c.roughness);
+        MetalRoughBsdf b = core;
+        set_clearcoat(b, 0.0f, 0.3f, glm::normalize(vec3(0.1f, 0.0f, 1.0f)));
+        for (int i = 0; i < 500; ++i) {
+            const vec3 wo = sample_cosine_hemisphere(vec2(rng.next_float(), rng.next_float()));
+            const vec3 wi = sample_cosine_hemisphere(vec2(rng.next_float(), rng.next_float()));
+            float p = 0.0f, p_core = 0.0f;
+            ASSERT_EQ(eval_bsdf_pdf(b, wo, wi, &p), eval_bsdf_pdf(core, wo, wi, &p_core));
+            ASSERT_EQ(p, p_core);
+            const float u = rng.next_float();
+            const vec2 ud(rng.next_float(), rng.next_float());
+            const BsdfSample s = sample_bsdf(b, wo, u, ud), t = sample_bsdf(core, wo, u, ud);
+            ASSERT_EQ(s.valid, t.valid);
+            ASSERT_EQ(s.wi, t.wi);
+            ASSERT_EQ(s.pdf, t.pdf);
+        }
+    }
+}
+
+// A tilted coat normal reflects part of its lobe below the coat but above the shading
+// surface: those samples count, so the pdf must too (this test caught it). Roughness
+// from 0.35 up, as kConfigs: the bins' quadrature cannot resolve sharper lobes at grazing
+// views (the uncoated material fails there too).
+TEST(Bsdf, ChiSquareSamplingMatchesPdfWithClearcoat) {
+    uint64_t seed = 60;
+    const vec3 normals[] = {vec3(0.0f, 0.0f, 1.0f), glm::normalize(vec3(0.25f, -0.1f, 1.0f))};
+    for (const vec3& nc : normals)
+        for (float coat_roughness : {0.35f, 0.75f})
+            for (float deg : kViewThetaDeg) {
+                MetalRoughBsdf b = make_metal_rough_bsdf(vec3(0.7f, 0.2f, 0.1f), 0.3f, 0.6f);
+                set_clearcoat(b, 0.8f, coat_roughness, nc);
+                const vec3 wo = spherical(deg * kPi / 180.0f, 0.3f);
+                const ChiSquareResult res = chi_square_bsdf(b, b, wo, 300000, seed++);
+                EXPECT_GT(res.p_value, 1e-3) << "coat roughness " << coat_roughness << " view "
+                                             << deg << ": chi2 " << res.chi2;
+                // Sampling returns what eval and pdf say.
+                Pcg32 rng(seed);
+                for (int i = 0; i < 200; ++i) {
+                    const BsdfSample s = sample_bsdf(
+                        b, wo, rng.next_float(), vec2(rng.next_float(), rng.next_float()));
+                    if (!s.valid) continue;
+                    ASSERT_NEAR(s.pdf, pdf_bsdf(b, wo, s.wi), 1e-4f * s.pdf);
+                    ASSERT_NEAR(s.f.x, eval_bsdf(b, wo, s.wi).x, 1e-5f * s.f.x + 1e-12f);
+                }
+            }
+}
+
 TEST(Bsdf, GgxDistributionIsNormalised) {
     // Integral of D(h) cos(theta_h) over the hemisphere is 1 (projected microfacet area).
     for (float a : {0.05f, 0.2f, 0.5f, 1.0f}) {

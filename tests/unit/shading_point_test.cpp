@@ -93,6 +93,39 @@ TEST(ShadingPoint, IorAndSpecularFactorsAndTextures) {
     EXPECT_EQ(core.bsdf.dielectric_f90, 1.0f);
 }
 
+// KHR_materials_clearcoat: strength = factor x texture R, roughness = factor x texture G;
+// without a clearcoat normal map the layer follows the interpolated normal, not the base
+// material's normal map.
+TEST(ShadingPoint, ClearcoatFactorsTexturesAndNormal) {
+    Scene scene = make_scene();
+    Material m;
+    m.normal_texture.texture = 3;  // tilts the base's shading normal toward +x
+    m.clearcoat_factor = 0.5f;
+    m.clearcoat_texture.texture = 1;            // R 0
+    m.clearcoat_roughness_factor = 0.8f;
+    m.clearcoat_roughness_texture.texture = 1;  // G 51
+    scene.materials.push_back(m);
+    m.clearcoat_texture = TextureRef{};
+    m.clearcoat_normal_texture.texture = 3;  // the same map for the coat
+    scene.materials.push_back(m);
+    const auto n = static_cast<int32_t>(scene.materials.size());
+    const vec3 up(0, 0, 1);
+    const ShadingPoint a = compute_shading_point(scene, n - 2, flat_up(), up);
+    EXPECT_EQ(a.bsdf.coat, 0.0f);  // factor x R = 0.5 x 0
+    const float r = 0.8f * 51.0f / 255.0f;
+    EXPECT_NEAR(a.bsdf.coat_alpha, r * r, 1e-6f);
+    EXPECT_GT(a.frame.n.x, 0.1f);  // the base is normal-mapped ...
+    const vec3 coat_world = a.frame.to_world(a.bsdf.coat_normal);
+    EXPECT_NEAR(coat_world.z, 1.0f, 1e-5f);  // ... the coat is not
+    const ShadingPoint b = compute_shading_point(scene, n - 1, flat_up(), up);
+    EXPECT_FLOAT_EQ(b.bsdf.coat, 0.5f);
+    const vec3 mapped = b.frame.to_world(b.bsdf.coat_normal);
+    EXPECT_NEAR(mapped.x, b.frame.n.x, 1e-5f);  // its own map: the base's normal here
+    EXPECT_NEAR(mapped.z, b.frame.n.z, 1e-5f);
+    // Uncoated materials keep no layer.
+    EXPECT_EQ(compute_shading_point(scene, 0, flat_up(), up).bsdf.coat, 0.0f);
+}
+
 TEST(ShadingPoint, FactorsTexturesAndVertexColour) {
     const Scene scene = make_scene();
     SurfaceAttributes a = flat_up();
