@@ -1,7 +1,9 @@
 # glint: an offline path tracer for glTF 2.0 assets.
 # One static library (glint_lib, alias glint::lib), one executable (glint), tests per layer.
 cmake_minimum_required(VERSION 3.20)
-project(glint VERSION 0.1.0 LANGUAGES CXX)
+# Bump the version whenever rendered pixels change: the settings digests of thumb and
+# turntable outputs include it, so a new renderer re-renders outputs of the old one.
+project(glint VERSION 0.2.0 LANGUAGES CXX)
 
 option(GLINT_BUILD_TESTS "Build the unit, render and CLI tests" ON)
 option(GLINT_BUILD_BENCH "Build the Google Benchmark programs in bench/" ON)

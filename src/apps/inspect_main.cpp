@@ -121,6 +121,13 @@ json describe(const Scene& scene, const GeometrySummary& rest, const Diagnostics
                              {"doubleSided", m.double_sided},
                              {"unlit", m.unlit},
                              {"emissiveStrength", m.emissive_strength},
+                             {"ior", m.ior},
+                             {"specularFactor", m.specular_factor},
+                             {"specularColorFactor", {m.specular_color_factor.x,
+                                                      m.specular_color_factor.y,
+                                                      m.specular_color_factor.z}},
+                             {"clearcoatFactor", m.clearcoat_factor},
+                             {"clearcoatRoughnessFactor", m.clearcoat_roughness_factor},
                              {"unsupported_extensions", m.unsupported_extensions}});
     }
     j["material_list"] = materials;

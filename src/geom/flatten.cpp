@@ -175,8 +175,13 @@ void finish_mesh(const Primitive& prim, const Material& material, bool flip_all,
         }
     } else {
         mesh.tangents.clear();
-        if (options.generate_tangents && material.normal_texture.valid()) {
-            const int32_t set = material.normal_texture.tex_coord;
+        // Tangents for the normal maps that need them: the base's, else the clearcoat's
+        // (KHR_materials_clearcoat: a mesh without TANGENT gets them as the core spec says).
+        const TextureRef& map = material.normal_texture.valid()
+                                    ? material.normal_texture
+                                    : material.clearcoat_normal_texture;
+        if (options.generate_tangents && map.valid()) {
+            const int32_t set = map.tex_coord;
             static const std::vector<vec2> kNoUv;
             const std::vector<vec2>& uv =
                 set >= 0 && set < static_cast<int32_t>(mesh.texcoords.size())

@@ -104,7 +104,13 @@ float smith_g1(float n_dot_v, float alpha) {
 
 // Heitz 2018, "Sampling the GGX Distribution of Visible Normals", JCGT 7(4): stretch the
 // view vector to the alpha = 1 configuration, sample the projected hemisphere, unstretch.
-vec3 sample_ggx_vndf(const vec3& wo, float alpha, const vec2& u) {
+namespace {
+
+// sample_ggx_vndf's body, forced inline into the base lobe's sampling (the coat's
+// sampler calls the out-of-line copy): with two callers GCC would outline it, 3% of a
+// render.
+[[gnu::always_inline]] inline vec3 vndf_sample(const vec3& wo, float alpha,
+                                               const vec2& u) {
     const vec3 vh = glm::normalize(vec3(alpha * wo.x, alpha * wo.y, wo.z));
     const float lensq = vh.x * vh.x + vh.y * vh.y;
     const vec3 t1 = lensq > 0.0f ? vec3(-vh.y, vh.x, 0.0f) / std::sqrt(lensq)
@@ -120,6 +126,12 @@ vec3 sample_ggx_vndf(const vec3& wo, float alpha, const vec2& u) {
     const vec3 nh =
         p1 * t1 + p2 * t2 + std::sqrt(std::max(0.0f, 1.0f - p1 * p1 - p2 * p2)) * vh;
     return glm::normalize(vec3(alpha * nh.x, alpha * nh.y, std::max(0.0f, nh.z)));
+}
+
+}  // namespace
+
+vec3 sample_ggx_vndf(const vec3& wo, float alpha, const vec2& u) {
+    return vndf_sample(wo, alpha, u);
 }
 
 // Density of wi = reflect(wo, h) with h from the VNDF: D_wo(h) / (4 wo.h) with
@@ -199,15 +211,33 @@ float coat_eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi,
 // The whole BRDF (KHR_materials_clearcoat's mix of the base and the coat) and, when
 // `pdf` is given, the one-sample mixture density for lobe probabilities pc (coat) and
 // ps (specular, of the base's share). Without a coat: the base, unchanged.
-vec3 eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi, float pc, float ps,
-                  float* pdf) {
-    if (!(b.coat > 0.0f)) return base_eval_and_pdf(b, wo, wi, ps, pdf);
+// Out of line, like everything of the coat: the uncoated BSDF is the hot path.
+[[gnu::noinline]] vec3 coated_eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo,
+                                           const vec3& wi, float pc, float ps, float* pdf) {
     float base_pdf = 0.0f, coat_pdf = 0.0f;
     const vec3 base = base_eval_and_pdf(b, wo, wi, ps, pdf ? &base_pdf : nullptr);
     const float coat = coat_eval_and_pdf(b, wo, wi, pdf ? &coat_pdf : nullptr);
     if (pdf) *pdf = pc * coat_pdf + (1.0f - pc) * base_pdf;
     const float w = clearcoat_weight(b, wo);
     return (1.0f - w) * base + vec3(w * coat);
+}
+
+vec3 eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi, float pc, float ps,
+                  float* pdf) {
+    if (b.coat > 0.0f) return coated_eval_and_pdf(b, wo, wi, pc, ps, pdf);
+    return base_eval_and_pdf(b, wo, wi, ps, pdf);
+}
+
+// A direction from the coat's visible normals, sampled in a frame around its normal;
+// false when wo is below the coat.
+[[gnu::noinline]] bool sample_coat(const MetalRoughBsdf& b, const vec3& wo, const vec2& u,
+                                   vec3* wi) {
+    const Frame coat = Frame::from_normal(b.coat_normal);
+    const vec3 wo_coat = coat.to_local(wo);
+    if (!(wo_coat.z > 0.0f)) return false;
+    const vec3 h = coat.to_world(sample_ggx_vndf(wo_coat, b.coat_alpha, u));
+    *wi = 2.0f * glm::dot(wo, h) * h - wo;
+    return true;
 }
 
 // Reflectance estimates of the base's specular and diffuse lobes for wo, from the
@@ -241,7 +271,8 @@ float specular_lobe_probability(const MetalRoughBsdf& b, const vec3& wo) {
 }
 
 float clearcoat_lobe_probability(const MetalRoughBsdf& b, const vec3& wo) {
-    if (!(b.coat > 0.0f)) return 0.0f;
+    // Seen from below the coat's normal, the coat reflects nothing: never sample it.
+    if (!(b.coat > 0.0f) || !(glm::dot(wo, b.coat_normal) > 0.0f)) return 0.0f;
     float spec = 0.0f, diff = 0.0f;
     base_lobe_weights(b, wo, &spec, &diff);
     const float w = clearcoat_weight(b, wo);
@@ -253,14 +284,13 @@ float clearcoat_lobe_probability(const MetalRoughBsdf& b, const vec3& wo) {
 float pdf_bsdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi) {
     if (wo.z <= 0.0f || wi.z <= 0.0f) return 0.0f;
     const float ps = specular_lobe_probability(b, wo);
-    float pdf = ps * pdf_ggx_reflection(wo, wi, b.alpha);
-    if (ps < 1.0f) pdf += (1.0f - ps) * wi.z * kInvPi;
+    float pdf = 0.0f;
     if (b.coat > 0.0f) {
-        const float pc = clearcoat_lobe_probability(b, wo);
-        float coat_pdf = 0.0f;
-        coat_eval_and_pdf(b, wo, wi, &coat_pdf);
-        pdf = pc * coat_pdf + (1.0f - pc) * pdf;
+        coated_eval_and_pdf(b, wo, wi, clearcoat_lobe_probability(b, wo), ps, &pdf);
+        return pdf;
     }
+    pdf = ps * pdf_ggx_reflection(wo, wi, b.alpha);
+    if (ps < 1.0f) pdf += (1.0f - ps) * wi.z * kInvPi;
     return pdf;
 }
 
@@ -272,18 +302,13 @@ BsdfSample sample_bsdf(const MetalRoughBsdf& b, const vec3& wo, float u_lobe,
     const float ps = specular_lobe_probability(b, wo);
     vec3 wi;
     if (u_lobe < pc) {
-        // The coat's visible normals, sampled in a frame around its normal.
-        const Frame coat = Frame::from_normal(b.coat_normal);
-        const vec3 wo_coat = coat.to_local(wo);
-        if (!(wo_coat.z > 0.0f)) return s;
-        const vec3 h = coat.to_world(sample_ggx_vndf(wo_coat, b.coat_alpha, u_dir));
-        wi = 2.0f * glm::dot(wo, h) * h - wo;
+        if (!sample_coat(b, wo, u_dir, &wi)) return s;
     } else {
         // The base's share of u_lobe, rescaled to [0, 1) (unchanged without a coat).
         const float u = pc > 0.0f ? std::min((u_lobe - pc) / (1.0f - pc), kOneMinusEpsilon)
                                   : u_lobe;
         if (u < ps) {
-            const vec3 h = sample_ggx_vndf(wo, b.alpha, u_dir);
+            const vec3 h = vndf_sample(wo, b.alpha, u_dir);
             wi = 2.0f * glm::dot(wo, h) * h - wo;
         } else {
             wi = sample_cosine_hemisphere(u_dir);

@@ -64,8 +64,7 @@ void set_dielectric_specular(MetalRoughBsdf& bsdf, float ior, const vec3& specul
 // roughness to [0, 1]; a non-finite or zero normal keeps z.
 void set_clearcoat(MetalRoughBsdf& bsdf, float coat, float roughness, const vec3& coat_normal);
 
-// The coat's blend weight coat * Fc for the view direction wo (local): what
-// KHR_materials_clearcoat also darkens the emission by.
+// The coat's blend weight coat * Fc for the view direction wo (local).
 float clearcoat_weight(const MetalRoughBsdf& bsdf, const vec3& wo);
 
 // Conventions for everything below:
@@ -104,8 +103,9 @@ struct BsdfSample {
 BsdfSample sample_bsdf(const MetalRoughBsdf& bsdf, const vec3& wo, float u_lobe,
                        const vec2& u_dir);
 
-// Probability of choosing the clearcoat lobe for this wo (0 without a coat), from its
-// weight against the base's estimated reflectance, in [0.1, 0.9] when both are non-zero.
+// Probability of choosing the clearcoat lobe for this wo (0 without a coat or with wo
+// below the coat's normal), from its weight against the base's estimated reflectance,
+// in [0.1, 0.9] when both are non-zero.
 float clearcoat_lobe_probability(const MetalRoughBsdf& bsdf, const vec3& wo);
 
 // Probability of choosing the specular lobe for this wo, from the Schlick Fresnel

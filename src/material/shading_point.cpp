@@ -54,7 +54,12 @@ vec3 eval_emission(const Scene& scene, const Material& m, const vec2* uv_sets,
     return emission_at(m, textures, m.emissive_texture);
 }
 
-vec3 bend_shading_normal(const vec3& ns, const vec3& ng, const vec3& wo) {
+namespace {
+
+// bend_shading_normal's body, forced inline into the shading point (the clearcoat's
+// normal calls the out-of-line copy).
+[[gnu::always_inline]] inline vec3 bend_normal(const vec3& ns, const vec3& ng,
+                                               const vec3& wo) {
     // 0.01: the mirror direction is kept at least ~0.6 degrees above the geometric
     // surface, so a glossy lobe around it is not cut in half by the surface.
     constexpr float kMinReflectedCos = 0.01f;
@@ -79,6 +84,12 @@ vec3 bend_shading_normal(const vec3& ns, const vec3& ng, const vec3& wo) {
     // the geometric normal is the safe answer anyway.
     if (!(len2 > 0.0f)) return ng;
     return h / std::sqrt(len2);
+}
+
+}  // namespace
+
+vec3 bend_shading_normal(const vec3& ns, const vec3& ng, const vec3& wo) {
+    return bend_normal(ns, ng, wo);
 }
 
 MaterialTextures bind_material_textures(const Scene& scene, const Material& m) {
@@ -106,6 +117,48 @@ const MaterialTextures& textures_of(const std::vector<MaterialTextures>& bound,
         return bound[static_cast<size_t>(material_index)];
     return bound.back();
 }
+
+namespace {
+
+// glTF 2.0, 3.9.3: the unit normal that the normal-map texel `texel` (RGB in [0, 1],
+// XY scaled by `scale`) gives in the TBN frame, or `n` when the texel has no direction.
+[[gnu::always_inline]] inline vec3 normal_mapped(const vec3& n, const Frame& tbn,
+                                                 const vec4& texel, float scale) {
+    vec3 t = vec3(texel) * 2.0f - vec3(1.0f);
+    t.x *= scale;
+    t.y *= scale;
+    const float len2 = glm::dot(t, t);
+    if (!(len2 > 1e-20f) || !is_finite(t)) return n;  // 1e-20: a zero vector
+    const vec3 mapped = tbn.to_world(t / std::sqrt(len2));
+    const float l2 = glm::dot(mapped, mapped);
+    return l2 > 1e-20f ? mapped / std::sqrt(l2) : n;
+}
+
+// KHR_materials_clearcoat: strength factor x texture R, roughness factor x texture G
+// (linear), and the layer's normal: the interpolated normal `interpolated` through the
+// layer's own normal map when it has one (and a tangent frame), else unmapped; turned
+// toward wo (`side`) and bent like the shading normal, then given to the BSDF in the
+// shading frame. Out of line: coated materials are rare, and the uncoated shading point
+// should not carry this code (it cost 7% of a DamagedHelmet render inlined).
+[[gnu::noinline]] void add_clearcoat(const Material& m, const MaterialTextures& bound,
+                                     TextureLookup& textures, const Frame& tbn,
+                                     bool has_tangent, const vec3& interpolated, float side,
+                                     const vec3& wo, ShadingPoint& sp) {
+    float coat = m.clearcoat_factor;
+    if (m.clearcoat_texture.valid())
+        coat *= textures.eval(bound.clearcoat(), ColorSpace::Linear).x;
+    float roughness = m.clearcoat_roughness_factor;
+    if (m.clearcoat_roughness_texture.valid())
+        roughness *= textures.eval(bound.clearcoat_roughness(), ColorSpace::Linear).y;
+    vec3 nc = interpolated;
+    if (m.clearcoat_normal_texture.valid() && has_tangent)
+        nc = normal_mapped(nc, tbn, textures.eval(bound.clearcoat_normal(), ColorSpace::Linear),
+                           m.clearcoat_normal_texture.scale);
+    nc = bend_shading_normal(nc * side, sp.geometric_normal, wo);
+    set_clearcoat(sp.bsdf, coat, roughness, sp.frame.to_local(nc));
+}
+
+}  // namespace
 
 ShadingPoint compute_shading_point(const Scene& scene, int32_t material_index,
                                    const SurfaceAttributes& a, const vec3& wo) {
@@ -163,30 +216,14 @@ ShadingPoint compute_shading_point(const Scene& scene, const Material& m,
     Frame tbn = Frame::from_normal_tangent(ns, is_finite(tangent) ? tangent : vec3(0.0f),
                                            a.tangent.w);
     const bool has_tangent = is_finite(tangent) && glm::dot(tangent, tangent) > 1e-20f;
-    // `n` through the normal map `ref` (bound as `texture`), or `n` unchanged.
-    const auto normal_mapped = [&](const vec3& n, const TextureRef& ref,
-                                   const BoundTexture& texture) {
-        if (!ref.valid() || !has_tangent) return n;
-        const vec4 tex = textures.eval(texture, ColorSpace::Linear);
-        vec3 t = vec3(tex) * 2.0f - vec3(1.0f);
-        t.x *= ref.scale;
-        t.y *= ref.scale;
-        const float len2 = glm::dot(t, t);
-        if (!(len2 > 1e-20f) || !is_finite(t)) return n;  // a zero vector has no direction
-        const vec3 mapped = tbn.to_world(t / std::sqrt(len2));
-        const float l2 = glm::dot(mapped, mapped);
-        return l2 > 1e-20f ? mapped / std::sqrt(l2) : n;
-    };
-    // KHR_materials_clearcoat: the layer has its own normal map; without one it follows
-    // the interpolated normal, not the base's normal map.
-    const bool coated = m.clearcoat_factor > 0.0f;
-    vec3 nc = coated ? normal_mapped(ns, m.clearcoat_normal_texture, bound.clearcoat_normal())
-                     : ns;
-    ns = normal_mapped(ns, m.normal_texture, bound.normal());
+    const vec3 interpolated = ns;  // the clearcoat's normal without its own map
+    if (m.normal_texture.valid() && has_tangent)
+        ns = normal_mapped(ns, tbn, textures.eval(bound.normal(), ColorSpace::Linear),
+                           m.normal_texture.scale);
     ns *= side;
     ng *= side;
     sp.geometric_normal = ng;
-    ns = bend_shading_normal(ns, ng, wo);
+    ns = bend_normal(ns, ng, wo);
 
     // The shading frame keeps the tangent direction when there is one (for later
     // anisotropic lobes); the isotropic BRDF does not depend on it.
@@ -206,18 +243,8 @@ ShadingPoint compute_shading_point(const Scene& scene, const Material& m,
         specular_color *= vec3(textures.eval(bound.specular_color(), ColorSpace::Srgb));
     set_dielectric_specular(sp.bsdf, m.ior, specular_color, specular);
 
-    // KHR_materials_clearcoat: strength factor x texture R, roughness factor x texture G
-    // (linear); the layer's normal, faced and bent like the shading normal, in the frame.
-    if (coated) {
-        float coat = m.clearcoat_factor;
-        if (m.clearcoat_texture.valid())
-            coat *= textures.eval(bound.clearcoat(), ColorSpace::Linear).x;
-        float coat_roughness = m.clearcoat_roughness_factor;
-        if (m.clearcoat_roughness_texture.valid())
-            coat_roughness *= textures.eval(bound.clearcoat_roughness(), ColorSpace::Linear).y;
-        nc = bend_shading_normal(nc * side, ng, wo);
-        set_clearcoat(sp.bsdf, coat, coat_roughness, sp.frame.to_local(nc));
-    }
+    if (m.clearcoat_factor > 0.0f)
+        add_clearcoat(m, bound, textures, tbn, has_tangent, interpolated, side, wo, sp);
     return sp;
 }
 

@@ -106,7 +106,12 @@ TEST(ShadingPoint, ClearcoatFactorsTexturesAndNormal) {
     m.clearcoat_roughness_texture.texture = 1;  // G 51
     scene.materials.push_back(m);
     m.clearcoat_texture = TextureRef{};
-    m.clearcoat_normal_texture.texture = 3;  // the same map for the coat
+    // The coat's own map, tilted toward +y (the base's tilts toward +x).
+    scene.images.push_back(solid(128, 218, 221, 255));
+    Texture coat_map;
+    coat_map.image = static_cast<int32_t>(scene.images.size()) - 1;
+    scene.textures.push_back(coat_map);
+    m.clearcoat_normal_texture.texture = static_cast<int32_t>(scene.textures.size()) - 1;
     scene.materials.push_back(m);
     const auto n = static_cast<int32_t>(scene.materials.size());
     const vec3 up(0, 0, 1);
@@ -120,8 +125,10 @@ TEST(ShadingPoint, ClearcoatFactorsTexturesAndNormal) {
     const ShadingPoint b = compute_shading_point(scene, n - 1, flat_up(), up);
     EXPECT_FLOAT_EQ(b.bsdf.coat, 0.5f);
     const vec3 mapped = b.frame.to_world(b.bsdf.coat_normal);
-    EXPECT_NEAR(mapped.x, b.frame.n.x, 1e-5f);  // its own map: the base's normal here
-    EXPECT_NEAR(mapped.z, b.frame.n.z, 1e-5f);
+    EXPECT_GT(b.frame.n.x, 0.1f);           // the base follows its map (+x) ...
+    EXPECT_GT(mapped.y, 0.1f);              // ... the coat its own (+y)
+    EXPECT_NEAR(mapped.x, 0.0f, 0.01f);  // R 128 encodes 2 x 128 / 255 - 1 = 0.004
+    EXPECT_NEAR(glm::length(mapped), 1.0f, 1e-5f);
     // Uncoated materials keep no layer.
     EXPECT_EQ(compute_shading_point(scene, 0, flat_up(), up).bsdf.coat, 0.0f);
 }

@@ -97,8 +97,11 @@ TEST(Tangents, DegenerateUvsFallBackToAPerpendicular) {
 
 TEST(Tangents, FlattenGeneratesThemOnlyForNormalMappedMaterials) {
     Scene s;
-    s.materials.resize(2);
+    s.materials.resize(3);
     s.materials[1].normal_texture.texture = 0;
+    // A clearcoat normal map needs them as well, on a material with no base normal map.
+    s.materials[2].clearcoat_factor = 1.0f;
+    s.materials[2].clearcoat_normal_texture.texture = 0;
     Mesh m;
     Primitive p;
     p.positions = kQuad;
@@ -108,6 +111,8 @@ TEST(Tangents, FlattenGeneratesThemOnlyForNormalMappedMaterials) {
     p.material = 0;
     m.primitives.push_back(p);
     p.material = 1;
+    m.primitives.push_back(p);
+    p.material = 2;
     m.primitives.push_back(p);
     s.meshes.push_back(m);
     s.nodes.resize(1);
@@ -120,6 +125,8 @@ TEST(Tangents, FlattenGeneratesThemOnlyForNormalMappedMaterials) {
     EXPECT_TRUE(f.prototypes[0].primitives[0].tangents.empty());
     ASSERT_EQ(f.prototypes[0].primitives[1].tangents.size(), 4u);
     expect_vec_near(vec3(f.prototypes[0].primitives[1].tangents[0]), vec3(1, 0, 0));
+    ASSERT_EQ(f.prototypes[0].primitives[2].tangents.size(), 4u);
+    expect_vec_near(vec3(f.prototypes[0].primitives[2].tangents[0]), vec3(1, 0, 0));
 }
 
 // NormalTangentMirrorTest ships MikkTSpace tangents (with mirrored UVs, so both signs of

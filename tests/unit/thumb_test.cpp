@@ -199,20 +199,46 @@ TEST(ThumbCli, ChangedExternalFilesMakeTheThumbnailStale) {
     r = run_glint(dir, args);
     EXPECT_NE(r.out.find("1 rendered, 0 skipped"), std::string::npos) << r.out;
 
-    // An output without the record (an older glint's, or edited) cannot vouch for its
-    // files: it is rendered again.
-    Result<FloatImage> img = read_image((dir / "out/cubes.png").string(), &info);
-    ASSERT_TRUE(img);
-    ImageMetadata without;
-    for (const auto& [key, value] : info.metadata.entries)
-        if (key.rfind("glint:", 0) == 0 && key != "glint:external_files") without.set(key, value);
-    std::vector<uint8_t> rgba(img->data.size());
-    for (size_t k = 0; k < rgba.size(); ++k)
-        rgba[k] = static_cast<uint8_t>(std::lround(img->data[k] * 255.0f));
-    ASSERT_TRUE(write_png((dir / "out/cubes.png").string(), rgba, img->width, img->height,
-                          without));
+    // The record is read back from a file that anyone may have edited: rewrite it (or
+    // drop it, as an older glint's output lacks it) and the output must be rendered
+    // again unless the record is true.
+    const auto rewrite_record = [&](const std::string* record) {
+        ImageFileInfo old;
+        Result<FloatImage> img = read_image((dir / "out/cubes.png").string(), &old);
+        ASSERT_TRUE(img);
+        ImageMetadata meta;
+        for (const auto& [key, value] : old.metadata.entries)
+            if (key.rfind("glint:", 0) == 0 && key != "glint:external_files") meta.set(key, value);
+        if (record) meta.set("glint:external_files", *record);
+        std::vector<uint8_t> rgba(img->data.size());
+        for (size_t k = 0; k < rgba.size(); ++k)
+            rgba[k] = static_cast<uint8_t>(std::lround(img->data[k] * 255.0f));
+        ASSERT_TRUE(write_png((dir / "out/cubes.png").string(), rgba, img->width, img->height,
+                              meta));
+    };
+    const json truth = json::array({{*sha256_file_hex((dir / "cubes.bin").string()), "cubes.bin"},
+                                    {*sha256_file_hex((dir / "tex.png").string()), "tex.png"}});
+    const std::string true_record = truth.dump();
+    rewrite_record(&true_record);
+    r = run_glint(dir, args);
+    EXPECT_NE(r.out.find("0 rendered, 1 skipped"), std::string::npos) << r.out;
+    rewrite_record(nullptr);
     r = run_glint(dir, args);
     EXPECT_NE(r.out.find("1 rendered, 0 skipped"), std::string::npos) << r.out;
+    // A file outside the asset's folder, with its true digest: the check reads under the
+    // importer's containment rules, so it cannot vouch for it.
+    write_json(dir.parent_path() / "outside.json", json::array({1, 2, 3}));
+    json escaping = truth;
+    escaping.push_back({*sha256_file_hex((dir.parent_path() / "outside.json").string()),
+                        "../outside.json"});
+    for (const std::string& record :
+         {escaping.dump(), std::string("not json"), std::string("{\"a\": 1}"),
+          std::string(100000, '[')}) {
+        rewrite_record(&record);
+        r = run_glint(dir, args);
+        EXPECT_NE(r.out.find("1 rendered, 0 skipped"), std::string::npos)
+            << record.substr(0, 40) << ": " << r.out;
+    }
 }
 
 TEST(ThumbCli, ShardsAreDisjointAndCoverTheList) {

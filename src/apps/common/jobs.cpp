@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include <fmt/format.h>
@@ -299,27 +300,28 @@ ExternalFilesCheck ExternalFilesCheck::on_disk(std::string asset_path, uint64_t 
 
 bool ExternalFilesCheck::accepts(const std::string& recorded) const {
     if (asset_path_.empty()) return recorded == expected_;
-    // The record comes from a file on disk, so it is parsed as untrusted text; every uri
-    // in it is read under the importer's containment rules.
+    // The record comes from a file on disk, so it is parsed as untrusted text: at most
+    // 1 MiB, values nested deeper than [[sha, uri]] discarded while parsing (bounded
+    // memory), and every uri read under the importer's containment rules with the
+    // importer's own per-file limit, so a file comes out unreadable here exactly when
+    // the import could not read it either (recorded as ""). Each distinct uri is read
+    // once.
     constexpr size_t kMaxRecordBytes = 1u << 20;
     if (recorded.size() > kMaxRecordBytes) return false;
-    const nlohmann::json list = nlohmann::json::parse(recorded, nullptr, false);
+    const nlohmann::json::parser_callback_t shallow =
+        [](int depth, nlohmann::json::parse_event_t, nlohmann::json&) { return depth <= 2; };
+    const nlohmann::json list = nlohmann::json::parse(recorded, shallow, false);
     if (!list.is_array()) return false;
-    uint64_t budget = max_bytes_;
+    std::set<std::string> seen;
     for (const nlohmann::json& entry : list) {
         if (!entry.is_array() || entry.size() != 2 || !entry[0].is_string() ||
             !entry[1].is_string())
             return false;
         const std::string& sha = entry[0].get_ref<const std::string&>();
         const std::string& uri = entry[1].get_ref<const std::string&>();
-        uint64_t read = 0;
-        Result<std::string> now = external_file_sha256(asset_path_, uri, budget, &read);
-        if (!now) {
-            if (!sha.empty()) return false;  // read then (or over the budget now)
-            continue;
-        }
-        if (*now != sha) return false;
-        budget -= std::min(budget, read);
+        if (!seen.insert(uri).second) continue;
+        Result<std::string> now = external_file_sha256(asset_path_, uri, max_bytes_);
+        if (now ? *now != sha : !sha.empty()) return false;
     }
     return true;
 }

@@ -110,9 +110,9 @@ public:
     // The asset is loaded (turntable): the recorded text must equal `text`.
     static ExternalFilesCheck expect(std::string text);
     // The asset is not loaded (thumb checks before importing it): each listed file, read
-    // under the importer's rules from the folder of `asset_path`, must still have its
-    // recorded digest, and one recorded as unreadable must still be. At most
-    // `max_bytes` are read in all; beyond that the output counts as out of date.
+    // under the importer's rules from the folder of `asset_path` and with its per-file
+    // limit `max_bytes` (ImportLimits::max_total_buffer_bytes), must still have its
+    // recorded digest, and one recorded as unreadable must still be.
     static ExternalFilesCheck on_disk(std::string asset_path, uint64_t max_bytes);
 
     bool accepts(const std::string& recorded) const;
