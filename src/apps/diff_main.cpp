@@ -3,6 +3,7 @@
 // union of both posed bounds), compared per view with a noise-aware changed-pixel test
 // (per-pixel variance from the render), mean/max error, PSNR and LDR-FLIP, and
 // summarised structurally (nodes, meshes, materials, textures, animations).
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -181,47 +182,38 @@ std::vector<std::string> compare_structure(const Scene& a, const Scene& b) {
                 p.transform.rotation != q.transform.rotation)
                 w.push_back(std::string(name) + " changed");
         };
-        if (x.base_color_factor != y.base_color_factor)
-            w.push_back("baseColorFactor changed " + vec_text(&x.base_color_factor.x, 4) +
-                        " -> " + vec_text(&y.base_color_factor.x, 4));
+        auto factor = [&](const char* name, float p, float q) {
+            if (p != q) w.push_back(fmt::format("{} changed {:.4g} -> {:.4g}", name, p, q));
+        };
+        auto color = [&](const char* name, const float* p, const float* q, int n) {
+            if (!std::equal(p, p + n, q))
+                w.push_back(std::string(name) + " changed " + vec_text(p, n) + " -> " +
+                            vec_text(q, n));
+        };
+        color("baseColorFactor", &x.base_color_factor.x, &y.base_color_factor.x, 4);
         tex("baseColorTexture", x.base_color_texture, y.base_color_texture);
-        if (x.metallic_factor != y.metallic_factor)
-            w.push_back(fmt::format("metallicFactor changed {:.4g} -> {:.4g}", x.metallic_factor,
-                                    y.metallic_factor));
-        if (x.roughness_factor != y.roughness_factor)
-            w.push_back(fmt::format("roughnessFactor changed {:.4g} -> {:.4g}",
-                                    x.roughness_factor, y.roughness_factor));
+        factor("metallicFactor", x.metallic_factor, y.metallic_factor);
+        factor("roughnessFactor", x.roughness_factor, y.roughness_factor);
         tex("metallicRoughnessTexture", x.metallic_roughness_texture,
             y.metallic_roughness_texture);
         tex("normalTexture", x.normal_texture, y.normal_texture);
         tex("occlusionTexture", x.occlusion_texture, y.occlusion_texture);
-        if (x.emissive_factor != y.emissive_factor)
-            w.push_back("emissiveFactor changed " + vec_text(&x.emissive_factor.x, 3) + " -> " +
-                        vec_text(&y.emissive_factor.x, 3));
+        color("emissiveFactor", &x.emissive_factor.x, &y.emissive_factor.x, 3);
         tex("emissiveTexture", x.emissive_texture, y.emissive_texture);
         if (x.emissive_strength != y.emissive_strength) w.push_back("emissiveStrength changed");
         if (x.alpha_mode != y.alpha_mode) w.push_back("alphaMode changed");
         if (x.alpha_cutoff != y.alpha_cutoff) w.push_back("alphaCutoff changed");
         if (x.double_sided != y.double_sided) w.push_back("doubleSided changed");
         if (x.unlit != y.unlit) w.push_back("KHR_materials_unlit changed");
-        if (x.ior != y.ior)
-            w.push_back(fmt::format("ior changed {:.4g} -> {:.4g}", x.ior, y.ior));
-        if (x.specular_factor != y.specular_factor)
-            w.push_back(fmt::format("specularFactor changed {:.4g} -> {:.4g}",
-                                    x.specular_factor, y.specular_factor));
+        factor("ior", x.ior, y.ior);
+        factor("specularFactor", x.specular_factor, y.specular_factor);
         tex("specularTexture", x.specular_texture, y.specular_texture);
-        if (x.specular_color_factor != y.specular_color_factor)
-            w.push_back("specularColorFactor changed " +
-                        vec_text(&x.specular_color_factor.x, 3) + " -> " +
-                        vec_text(&y.specular_color_factor.x, 3));
+        color("specularColorFactor", &x.specular_color_factor.x, &y.specular_color_factor.x, 3);
         tex("specularColorTexture", x.specular_color_texture, y.specular_color_texture);
-        if (x.clearcoat_factor != y.clearcoat_factor)
-            w.push_back(fmt::format("clearcoatFactor changed {:.4g} -> {:.4g}",
-                                    x.clearcoat_factor, y.clearcoat_factor));
+        factor("clearcoatFactor", x.clearcoat_factor, y.clearcoat_factor);
         tex("clearcoatTexture", x.clearcoat_texture, y.clearcoat_texture);
-        if (x.clearcoat_roughness_factor != y.clearcoat_roughness_factor)
-            w.push_back(fmt::format("clearcoatRoughnessFactor changed {:.4g} -> {:.4g}",
-                                    x.clearcoat_roughness_factor, y.clearcoat_roughness_factor));
+        factor("clearcoatRoughnessFactor", x.clearcoat_roughness_factor,
+               y.clearcoat_roughness_factor);
         tex("clearcoatRoughnessTexture", x.clearcoat_roughness_texture,
             y.clearcoat_roughness_texture);
         tex("clearcoatNormalTexture", x.clearcoat_normal_texture, y.clearcoat_normal_texture);

@@ -250,16 +250,24 @@ TEST(Bsdf, ClosedFormsAtNormalIncidence) {
     EXPECT_FLOAT_EQ(cosine_hemisphere_pdf(0.5f), 0.5f / kPi);
 }
 
+// Appendix B.3.2's specular_brdf D V for the normal n (unit), in double precision.
+double reference_specular_term(const dvec3& n, double roughness, const dvec3& v,
+                               const dvec3& l) {
+    const dvec3 h = glm::normalize(v + l);
+    const double a = roughness * roughness;
+    const double nh = glm::dot(n, h), nl = glm::dot(n, l), nv = glm::dot(n, v);
+    const double d = a * a / (kPi * std::pow(nh * nh * (a * a - 1.0) + 1.0, 2.0));
+    const double vis = 0.5 / (nl * std::sqrt(nv * nv * (1 - a * a) + a * a) +
+                              nv * std::sqrt(nl * nl * (1 - a * a) + a * a));
+    return vis * d;
+}
+
 // glTF 2.0, Appendix B, transcribed in double precision straight from the text.
 dvec3 reference_brdf(const dvec3& c, double metallic, double roughness, const dvec3& v,
                      const dvec3& l) {
     const dvec3 h = glm::normalize(v + l);
-    const double a = roughness * roughness;
-    const double nh = h.z, nl = l.z, nv = v.z, vh = glm::dot(v, h);
-    const double d = a * a / (kPi * std::pow(nh * nh * (a * a - 1.0) + 1.0, 2.0));
-    const double vis = 0.5 / (nl * std::sqrt(nv * nv * (1 - a * a) + a * a) +
-                              nv * std::sqrt(nl * nl * (1 - a * a) + a * a));
-    const double spec = vis * d;
+    const double vh = glm::dot(v, h);
+    const double spec = reference_specular_term(dvec3(0.0, 0.0, 1.0), roughness, v, l);
     const dvec3 metal = spec * (c + (dvec3(1.0) - c) * std::pow(1.0 - std::abs(vh), 5.0));
     const double f = 0.04 + 0.96 * std::pow(1.0 - std::abs(vh), 5.0);
     const dvec3 dielectric = glm::mix(c / static_cast<double>(kPi), dvec3(spec), f);
@@ -290,12 +298,8 @@ dvec3 reference_specular_brdf(const dvec3& c, double metallic, double roughness,
                               double ior, const dvec3& specular_color, double specular,
                               const dvec3& v, const dvec3& l) {
     const dvec3 h = glm::normalize(v + l);
-    const double a = roughness * roughness;
-    const double nh = h.z, nl = l.z, nv = v.z, vh = glm::dot(v, h);
-    const double d = a * a / (kPi * std::pow(nh * nh * (a * a - 1.0) + 1.0, 2.0));
-    const double vis = 0.5 / (nl * std::sqrt(nv * nv * (1 - a * a) + a * a) +
-                              nv * std::sqrt(nl * nl * (1 - a * a) + a * a));
-    const double spec = vis * d;
+    const double vh = glm::dot(v, h);
+    const double spec = reference_specular_term(dvec3(0.0, 0.0, 1.0), roughness, v, l);
     const double w = std::pow(1.0 - std::abs(vh), 5.0);
     const dvec3 metal = spec * (c + (dvec3(1.0) - c) * w);
     const double f0_ior = std::pow((ior - 1.0) / (ior + 1.0), 2.0);
@@ -399,16 +403,9 @@ TEST(Bsdf, ChiSquareSamplingMatchesPdfWithIorAndSpecular) {
 // clearcoat_brdf = D V of Appendix B around the coat normal Nc.
 dvec3 reference_coated_brdf(const dvec3& base, double coat, double coat_roughness,
                             const dvec3& nc, const dvec3& v, const dvec3& l) {
-    const double a = coat_roughness * coat_roughness;
-    const dvec3 h = glm::normalize(v + l);
-    const double nh = glm::dot(nc, h), nl = glm::dot(nc, l), nv = glm::dot(nc, v);
-    double brdf = 0.0;
-    if (nl > 0.0 && nv > 0.0) {
-        const double d = a * a / (kPi * std::pow(nh * nh * (a * a - 1.0) + 1.0, 2.0));
-        const double vis = 0.5 / (nl * std::sqrt(nv * nv * (1 - a * a) + a * a) +
-                                  nv * std::sqrt(nl * nl * (1 - a * a) + a * a));
-        brdf = d * vis;
-    }
+    const double nl = glm::dot(nc, l), nv = glm::dot(nc, v);
+    const double brdf =
+        nl > 0.0 && nv > 0.0 ? reference_specular_term(nc, coat_roughness, v, l) : 0.0;
     const double fc = 0.04 + 0.96 * std::pow(1.0 - std::abs(nv), 5.0);
     return glm::mix(base, dvec3(brdf), coat * fc);
 }
