@@ -208,10 +208,10 @@ float coat_eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi,
     return d * smith_visibility_height_correlated(nv, nl, b.coat_alpha);
 }
 
-// The whole BRDF (KHR_materials_clearcoat's mix of the base and the coat) and, when
-// `pdf` is given, the one-sample mixture density for lobe probabilities pc (coat) and
-// ps (specular, of the base's share). Without a coat: the base, unchanged.
-// Out of line, like everything of the coat: the uncoated BSDF is the hot path.
+// KHR_materials_clearcoat's mix of the base and the coat and, when `pdf` is given, the
+// one-sample mixture density for lobe probabilities pc (coat) and ps (specular, of the
+// base's share). Out of line, like everything of the coat: the uncoated BSDF is the hot
+// path.
 [[gnu::noinline]] vec3 coated_eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo,
                                            const vec3& wi, float pc, float ps, float* pdf) {
     float base_pdf = 0.0f, coat_pdf = 0.0f;
@@ -222,6 +222,8 @@ float coat_eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi,
     return (1.0f - w) * base + vec3(w * coat);
 }
 
+// The whole BRDF and, when asked, its density (see coated_eval_and_pdf); without a coat,
+// the base unchanged.
 vec3 eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi, float pc, float ps,
                   float* pdf) {
     if (b.coat > 0.0f) return coated_eval_and_pdf(b, wo, wi, pc, ps, pdf);
