@@ -111,6 +111,11 @@ struct Material {
     float clearcoat_roughness_factor = 0.0f;
     TextureRef clearcoat_roughness_texture;
     TextureRef clearcoat_normal_texture;
+    // KHR_materials_transmission: the share of the light entering the dielectric that
+    // passes through the (infinitely thin) surface instead of being diffusely
+    // re-emitted (factor x texture R, linear, in [0, 1]).
+    float transmission_factor = 0.0f;
+    TextureRef transmission_texture;
     AlphaMode alpha_mode = AlphaMode::Opaque;
     float alpha_cutoff = 0.5f;
     bool double_sided = false;

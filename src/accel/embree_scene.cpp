@@ -642,14 +642,5 @@ const mat3& normal_world_from_object(const AccelScene& scene, const Hit& hit) {
     return instance ? instance->normal_world_from_object : kIdentity3;
 }
 
-vec3 hit_position(const AccelScene& scene, const Hit& hit) {
-    const RenderMesh& mesh = *hit.mesh;
-    const uint32_t* tri = &mesh.indices[3 * static_cast<size_t>(hit.triangle)];
-    const vec3 p = (1.0f - hit.u - hit.v) * mesh.positions[tri[0]] +
-                   hit.u * mesh.positions[tri[1]] + hit.v * mesh.positions[tri[2]];
-    return hit.instance == kInvalidIndex
-               ? p
-               : transform_point(world_from_object(scene, hit), p);
-}
 
 }  // namespace glint

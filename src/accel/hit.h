@@ -50,7 +50,16 @@ const mat4& world_from_object(const AccelScene& scene, const Hit& hit);
 const mat3& normal_world_from_object(const AccelScene& scene, const Hit& hit);
 
 // Interpolated object-space position of the hit on its triangle, carried to world
-// space. More precise than ray_point() for offsetting secondary rays.
-vec3 hit_position(const AccelScene& scene, const Hit& hit);
+// space. More precise than ray_point() for offsetting secondary rays. Inline: the path
+// loop and the shadow rays' transmissive layers both need it, and GCC outlined the
+// out-of-line version once it had two callers.
+inline vec3 hit_position(const AccelScene& scene, const Hit& hit) {
+    const RenderMesh& mesh = *hit.mesh;
+    const uint32_t* tri = &mesh.indices[3 * static_cast<size_t>(hit.triangle)];
+    const vec3 p = (1.0f - hit.u - hit.v) * mesh.positions[tri[0]] +
+                   hit.u * mesh.positions[tri[1]] + hit.v * mesh.positions[tri[2]];
+    return hit.instance == kInvalidIndex ? p
+                                         : transform_point(world_from_object(scene, hit), p);
+}
 
 }  // namespace glint

@@ -217,6 +217,8 @@ std::vector<std::string> compare_structure(const Scene& a, const Scene& b) {
         tex("clearcoatRoughnessTexture", x.clearcoat_roughness_texture,
             y.clearcoat_roughness_texture);
         tex("clearcoatNormalTexture", x.clearcoat_normal_texture, y.clearcoat_normal_texture);
+        factor("transmissionFactor", x.transmission_factor, y.transmission_factor);
+        tex("transmissionTexture", x.transmission_texture, y.transmission_texture);
     });
     compare_lists("texture", a.textures, b.textures, out,
                   [&](const Texture& x, const Texture& y, std::vector<std::string>& w) {

@@ -62,7 +62,7 @@ std::map<int32_t, std::set<std::string>> texture_uses(const Scene& scene) {
         for (const TextureRef* r : {&m.metallic_roughness_texture, &m.normal_texture,
                                     &m.occlusion_texture, &m.specular_texture,
                                     &m.clearcoat_texture, &m.clearcoat_roughness_texture,
-                                    &m.clearcoat_normal_texture})
+                                    &m.clearcoat_normal_texture, &m.transmission_texture})
             if (r->valid()) uses[r->texture].insert("linear");
     }
     return uses;
@@ -128,6 +128,7 @@ json describe(const Scene& scene, const GeometrySummary& rest, const Diagnostics
                                                       m.specular_color_factor.z}},
                              {"clearcoatFactor", m.clearcoat_factor},
                              {"clearcoatRoughnessFactor", m.clearcoat_roughness_factor},
+                             {"transmissionFactor", m.transmission_factor},
                              {"unsupported_extensions", m.unsupported_extensions}});
     }
     j["material_list"] = materials;

@@ -232,6 +232,8 @@ private:
     void read_ior(const json& ext, const std::string& where, Material& out);
     void read_specular(const json& ext, const std::string& where, Material& out);
     void read_clearcoat(const json& ext, const std::string& where, Material& out);
+    void read_transmission(const json& ext, const std::string& where, Material& out);
+    float unit_factor(const json& ext, const char* key, float fallback, const std::string& where);
     Status read_meshes();
     bool read_primitive(const json& p, const std::string& where, Primitive& out);
     void read_cameras_lights();
@@ -742,14 +744,22 @@ void Importer::read_ior(const json& ext, const std::string& where, Material& out
     }
 }
 
+// A material extension's factor in [0, 1] (`fallback` when absent or non-finite),
+// clamped with a warning naming its JSON path.
+float Importer::unit_factor(const json& ext, const char* key, float fallback,
+                            const std::string& where) {
+    const float v = number_f(ext, key, fallback, where);
+    const float c = std::clamp(std::isfinite(v) ? v : fallback, 0.0f, 1.0f);
+    if (v != c)
+        warn(json_path(where, key), fmt::format("{} is outside [0, 1]", v),
+             fmt::format("{} used", c));
+    return c;
+}
+
 // KHR_materials_specular: specularFactor in [0, 1] with specularTexture (A channel), and
 // specularColorFactor (>= 0, may exceed 1) with specularColorTexture (sRGB RGB).
 void Importer::read_specular(const json& ext, const std::string& where, Material& out) {
-    const float strength = number_f(ext, "specularFactor", 1.0f, where);
-    out.specular_factor = std::clamp(std::isfinite(strength) ? strength : 1.0f, 0.0f, 1.0f);
-    if (strength != out.specular_factor)
-        warn(where + ".specularFactor", fmt::format("{} is outside [0, 1]", strength),
-             fmt::format("{} used", out.specular_factor));
+    out.specular_factor = unit_factor(ext, "specularFactor", 1.0f, where);
     out.specular_texture = read_texture_ref(ext, "specularTexture", where);
     floats(ext, "specularColorFactor", &out.specular_color_factor.x, 3, where);
     if (!is_finite(out.specular_color_factor) ||
@@ -767,19 +777,18 @@ void Importer::read_specular(const json& ext, const std::string& where, Material
 // KHR_materials_clearcoat: clearcoatFactor and clearcoatRoughnessFactor (both default 0,
 // in [0, 1]) with their textures (R and G), and clearcoatNormalTexture (with scale).
 void Importer::read_clearcoat(const json& ext, const std::string& where, Material& out) {
-    const auto unit = [&](const char* key) {
-        const float v = number_f(ext, key, 0.0f, where);
-        const float c = std::clamp(std::isfinite(v) ? v : 0.0f, 0.0f, 1.0f);
-        if (v != c)
-            warn(json_path(where, key), fmt::format("{} is outside [0, 1]", v),
-                 fmt::format("{} used", c));
-        return c;
-    };
-    out.clearcoat_factor = unit("clearcoatFactor");
+    out.clearcoat_factor = unit_factor(ext, "clearcoatFactor", 0.0f, where);
     out.clearcoat_texture = read_texture_ref(ext, "clearcoatTexture", where);
-    out.clearcoat_roughness_factor = unit("clearcoatRoughnessFactor");
+    out.clearcoat_roughness_factor = unit_factor(ext, "clearcoatRoughnessFactor", 0.0f, where);
     out.clearcoat_roughness_texture = read_texture_ref(ext, "clearcoatRoughnessTexture", where);
     out.clearcoat_normal_texture = read_texture_ref(ext, "clearcoatNormalTexture", where);
+}
+
+// KHR_materials_transmission: transmissionFactor (default 0, in [0, 1]) with
+// transmissionTexture (R channel, linear).
+void Importer::read_transmission(const json& ext, const std::string& where, Material& out) {
+    out.transmission_factor = unit_factor(ext, "transmissionFactor", 0.0f, where);
+    out.transmission_texture = read_texture_ref(ext, "transmissionTexture", where);
 }
 
 void Importer::read_materials() {
@@ -826,6 +835,8 @@ void Importer::read_materials() {
                     read_specular(it.value(), where + ".extensions." + name, out);
                 } else if (name == "KHR_materials_clearcoat") {
                     read_clearcoat(it.value(), where + ".extensions." + name, out);
+                } else if (name == "KHR_materials_transmission") {
+                    read_transmission(it.value(), where + ".extensions." + name, out);
                 } else {
                     out.unsupported_extensions.push_back(name);
                 }

@@ -102,6 +102,7 @@ void decode_images(Scene& scene, const ImageDecodeOptions& options,
             mark(m.clearcoat_texture);
             mark(m.clearcoat_roughness_texture);
             mark(m.clearcoat_normal_texture);
+            mark(m.transmission_texture);
         }
     }
 

@@ -69,6 +69,19 @@ void set_clearcoat(MetalRoughBsdf& b, float coat, float roughness, const vec3& c
                                                             : vec3(0.0f, 0.0f, 1.0f);
 }
 
+void set_transmission(MetalRoughBsdf& b, float transmission, bool lobe) {
+    const float t = clamp01(transmission, 0.0f);
+    b.diffuse_weight = 1.0f - t;
+    b.transmission = lobe ? t : 0.0f;
+}
+
+vec3 smooth_transmittance(const MetalRoughBsdf& b, float transmission, const vec3& wo) {
+    const float t = clamp01(transmission, 0.0f);
+    const float w = pow5(1.0f - std::clamp(wo.z, 0.0f, 1.0f));
+    return (1.0f - b.metallic) * t * (1.0f - max_component(dielectric_fresnel(b, w))) *
+           b.base_color;
+}
+
 float clearcoat_weight(const MetalRoughBsdf& b, const vec3& wo) {
     const float c = std::min(1.0f, std::fabs(glm::dot(wo, b.coat_normal)));
     return b.coat * (kDielectricF0 + (1.0f - kDielectricF0) * pow5(1.0f - c));
@@ -148,17 +161,54 @@ float pdf_ggx_reflection(const vec3& wo, const vec3& wi, float alpha) {
 
 namespace {
 
+// The light mirrored through the surface plane, L' = L - 2 (N.L) N: the thin-walled
+// BTDF's reflection-side partner of a transmitted direction (and back).
+vec3 mirror_z(const vec3& w) { return vec3(w.x, w.y, -w.z); }
+
+// KHR_materials_transmission's thin-walled BTDF for wi below the surface (wi.z < 0, wo
+// above), weighted like the diffuse base: (1 - metallic) (1 - max(F(V.H_T)))
+// transmission baseColor V_T D_T, and, when `pdf` is given, its share of the one-sample
+// mixture: (1 - ps) transmission times the VNDF density of mirror(wi). The extension's
+// chi+ terms (the micro-surface visible from each direction) are read for V and for the
+// mirrored light L' that H_T is built from: both hold wherever H_T exists, so the lobe
+// is the specular lobe's mirror image. Read for L itself, chi+(H_T.L / N.L) would zero
+// the lobe wherever H_T is more than 30 degrees from N at normal view (H_T.L =
+// H.z (3 - 4 H.z^2) there), removing three quarters of a rough pane's transmission.
+// Out of line, like the coat.
+[[gnu::noinline]] vec3 transmitted_eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo,
+                                                const vec3& wi, float ps, float* pdf) {
+    const vec3 wr = mirror_z(wi);
+    const vec3 hs = wo + wr;
+    const float len2 = glm::dot(hs, hs);
+    if (!(len2 > 0.0f)) return vec3(0.0f);
+    const vec3 h = hs / std::sqrt(len2);
+    const float d = ggx_d(h.z, h.x * h.x + h.y * h.y, b.alpha);
+    if (pdf) *pdf = (1.0f - ps) * b.transmission * (smith_g1(wo.z, b.alpha) * d / (4.0f * wo.z));
+    const float a2 = b.alpha * b.alpha;
+    const float nl = -wi.z, nv = wo.z;
+    const float vt = 1.0f / ((nl + std::sqrt(a2 + (1.0f - a2) * nl * nl)) *
+                             (nv + std::sqrt(a2 + (1.0f - a2) * nv * nv)));
+    const float v_dot_h = std::clamp(glm::dot(wo, h), 0.0f, 1.0f);
+    const vec3 fd = dielectric_fresnel(b, pow5(1.0f - v_dot_h));
+    return (1.0f - b.metallic) * (1.0f - max_component(fd)) * b.transmission * vt * d *
+           b.base_color;
+}
+
 // f(wo, wi) and, when `pdf` is given, pdf_bsdf(wo, wi) for a known lobe probability
 // `ps`: both need the half vector and D, so sampling and light sampling compute them
 // once. The expressions are exactly those of the separate functions, which call this.
 vec3 base_eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi, float ps,
                        float* pdf) {
     if (pdf) *pdf = 0.0f;
-    if (wo.z <= 0.0f || wi.z <= 0.0f) return vec3(0.0f);
+    if (wo.z <= 0.0f) return vec3(0.0f);
+    if (wi.z <= 0.0f) {
+        if (wi.z < 0.0f && b.transmission > 0.0f) return transmitted_eval_and_pdf(b, wo, wi, ps, pdf);
+        return vec3(0.0f);
+    }
     const vec3 hs = wo + wi;
     const float len2 = glm::dot(hs, hs);
     if (!(len2 > 0.0f)) {  // wi = -wo: no half vector, only the diffuse lobe's density
-        if (pdf && ps < 1.0f) *pdf = (1.0f - ps) * wi.z * kInvPi;
+        if (pdf && ps < 1.0f) *pdf = (1.0f - ps) * (1.0f - b.transmission) * wi.z * kInvPi;
         return vec3(0.0f);
     }
     const vec3 h = hs / std::sqrt(len2);
@@ -176,12 +226,14 @@ vec3 base_eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi, 
     // specular lobe, and the diffuse keeps 1 - max(F) (its fresnel_mix).
     const vec3 metal = specular * (b.base_color + (vec3(1.0f) - b.base_color) * w);
     const vec3 fd = dielectric_fresnel(b, w);
+    // KHR_materials_transmission keeps the diffuse share 1 - transmission
+    // (diffuse_weight, exactly 1 without the extension).
     const vec3 dielectric =
-        (1.0f - max_component(fd)) * kInvPi * b.base_color + fd * specular;
+        (1.0f - max_component(fd)) * b.diffuse_weight * kInvPi * b.base_color + fd * specular;
     if (pdf) {
         // pdf_ggx_reflection's value, D_wo(h) / (4 wo.h), with this D.
         float p = ps * (smith_g1(wo.z, b.alpha) * d / (4.0f * wo.z));
-        if (ps < 1.0f) p += (1.0f - ps) * wi.z * kInvPi;
+        if (ps < 1.0f) p += (1.0f - ps) * (1.0f - b.transmission) * wi.z * kInvPi;
         *pdf = p;
     }
     return (1.0f - b.metallic) * dielectric + b.metallic * metal;
@@ -242,28 +294,31 @@ vec3 eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi, float
     return true;
 }
 
+// A transmitted direction: the VNDF reflection of wo mirrored through the surface.
+[[gnu::noinline]] vec3 sample_transmitted(const MetalRoughBsdf& b, const vec3& wo,
+                                          const vec2& u) {
+    const vec3 h = sample_ggx_vndf(wo, b.alpha, u);
+    return mirror_z(2.0f * glm::dot(wo, h) * h - wo);
+}
+
 // Reflectance estimates of the base's specular and diffuse lobes for wo, from the
 // Schlick Fresnel weights at the macro-normal.
-void base_lobe_weights(const MetalRoughBsdf& b, const vec3& wo, float* spec, float* diff) {
+[[gnu::always_inline]] inline void base_lobe_weights(const MetalRoughBsdf& b, const vec3& wo,
+                                                     float* spec, float* diff) {
     const float w = pow5(1.0f - std::clamp(wo.z, 0.0f, 1.0f));
     const float fd = max_component(dielectric_fresnel(b, w));
     *spec = (1.0f - b.metallic) * fd +
             b.metallic * luminance(b.base_color + (vec3(1.0f) - b.base_color) * w);
-    *diff = (1.0f - b.metallic) * (1.0f - fd) * luminance(b.base_color);
+    // The non-specular share that is sampled: the diffuse lobe and the BTDF (a smooth
+    // surface's straight transmission is not a lobe).
+    *diff = (1.0f - b.metallic) * (1.0f - fd) * luminance(b.base_color) *
+            (b.diffuse_weight + b.transmission);
 }
 
-}  // namespace
-
-vec3 eval_bsdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi) {
-    return eval_and_pdf(b, wo, wi, 0.0f, 0.0f, nullptr);
-}
-
-vec3 eval_bsdf_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi, float* pdf) {
-    return eval_and_pdf(b, wo, wi, clearcoat_lobe_probability(b, wo),
-                        specular_lobe_probability(b, wo), pdf);
-}
-
-float specular_lobe_probability(const MetalRoughBsdf& b, const vec3& wo) {
+// specular_lobe_probability's body, forced inline into the hot callers (eval_bsdf_pdf,
+// sample_bsdf): base_lobe_weights has cold callers too (the coat's probability,
+// reflectance_estimate), and GCC outlined what they share (2% of a render).
+[[gnu::always_inline]] inline float spec_probability(const MetalRoughBsdf& b, const vec3& wo) {
     float spec = 0.0f, diff = 0.0f;
     base_lobe_weights(b, wo, &spec, &diff);
     if (!(diff > 0.0f)) return 1.0f;
@@ -272,7 +327,38 @@ float specular_lobe_probability(const MetalRoughBsdf& b, const vec3& wo) {
     return std::clamp(spec / (spec + diff), 0.1f, 0.9f);
 }
 
-float clearcoat_lobe_probability(const MetalRoughBsdf& b, const vec3& wo) {
+// clearcoat_lobe_probability for the hot callers: 0 without a coat, inline.
+[[gnu::always_inline]] inline float coat_probability(const MetalRoughBsdf& b, const vec3& wo) {
+    return b.coat > 0.0f ? clearcoat_lobe_probability(b, wo) : 0.0f;
+}
+
+}  // namespace
+
+float reflectance_estimate(const MetalRoughBsdf& b, const vec3& wo) {
+    float spec = 0.0f, diff = 0.0f;
+    base_lobe_weights(b, wo, &spec, &diff);
+    float r = spec + diff;
+    if (b.coat > 0.0f) {
+        const float w = clearcoat_weight(b, wo);
+        r = (1.0f - w) * r + w;
+    }
+    return r;
+}
+
+
+vec3 eval_bsdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi) {
+    return eval_and_pdf(b, wo, wi, 0.0f, 0.0f, nullptr);
+}
+
+vec3 eval_bsdf_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi, float* pdf) {
+    return eval_and_pdf(b, wo, wi, coat_probability(b, wo), spec_probability(b, wo), pdf);
+}
+
+float specular_lobe_probability(const MetalRoughBsdf& b, const vec3& wo) {
+    return spec_probability(b, wo);
+}
+
+[[gnu::noinline]] float clearcoat_lobe_probability(const MetalRoughBsdf& b, const vec3& wo) {
     // Seen from below the coat's normal, the coat reflects nothing: never sample it.
     if (!(b.coat > 0.0f) || !(glm::dot(wo, b.coat_normal) > 0.0f)) return 0.0f;
     float spec = 0.0f, diff = 0.0f;
@@ -284,15 +370,20 @@ float clearcoat_lobe_probability(const MetalRoughBsdf& b, const vec3& wo) {
 }
 
 float pdf_bsdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi) {
+    if (b.transmission > 0.0f) {
+        float pdf = 0.0f;
+        eval_bsdf_pdf(b, wo, wi, &pdf);
+        return pdf;
+    }
     if (wo.z <= 0.0f || wi.z <= 0.0f) return 0.0f;
-    const float ps = specular_lobe_probability(b, wo);
+    const float ps = spec_probability(b, wo);
     float pdf = 0.0f;
     if (b.coat > 0.0f) {
         coated_eval_and_pdf(b, wo, wi, clearcoat_lobe_probability(b, wo), ps, &pdf);
         return pdf;
     }
     pdf = ps * pdf_ggx_reflection(wo, wi, b.alpha);
-    if (ps < 1.0f) pdf += (1.0f - ps) * wi.z * kInvPi;
+    if (ps < 1.0f) pdf += (1.0f - ps) * (1.0f - b.transmission) * wi.z * kInvPi;
     return pdf;
 }
 
@@ -300,9 +391,10 @@ BsdfSample sample_bsdf(const MetalRoughBsdf& b, const vec3& wo, float u_lobe,
                        const vec2& u_dir) {
     BsdfSample s;
     if (!(wo.z > 0.0f)) return s;
-    const float pc = clearcoat_lobe_probability(b, wo);  // 0 without a coat
-    const float ps = specular_lobe_probability(b, wo);
+    const float pc = coat_probability(b, wo);  // 0 without a coat
+    const float ps = spec_probability(b, wo);
     vec3 wi;
+    bool transmitted = false;  // the BTDF's sample: it must land below the surface
     if (u_lobe < pc) {
         if (!sample_coat(b, wo, u_dir, &wi)) return s;
     } else {
@@ -312,11 +404,15 @@ BsdfSample sample_bsdf(const MetalRoughBsdf& b, const vec3& wo, float u_lobe,
         if (u < ps) {
             const vec3 h = vndf_sample(wo, b.alpha, u_dir);
             wi = 2.0f * glm::dot(wo, h) * h - wo;
+        } else if (b.transmission > 0.0f &&
+                   std::min((u - ps) / (1.0f - ps), kOneMinusEpsilon) < b.transmission) {
+            wi = sample_transmitted(b, wo, u_dir);
+            transmitted = true;
         } else {
             wi = sample_cosine_hemisphere(u_dir);
         }
     }
-    if (!(wi.z > 0.0f)) return s;
+    if (transmitted ? !(wi.z < 0.0f) : !(wi.z > 0.0f)) return s;
     wi = glm::normalize(wi);
     float pdf = 0.0f;
     const vec3 f = eval_and_pdf(b, wo, wi, pc, ps, &pdf);
@@ -324,7 +420,7 @@ BsdfSample sample_bsdf(const MetalRoughBsdf& b, const vec3& wo, float u_lobe,
     if (!(s.pdf > 0.0f) || !is_finite(s.pdf)) return s;
     s.wi = wi;
     s.f = f;
-    s.weight = s.f * (wi.z / s.pdf);
+    s.weight = s.f * (std::fabs(wi.z) / s.pdf);
     s.valid = is_finite(s.weight);
     return s;
 }

@@ -41,6 +41,13 @@ struct MetalRoughBsdf {
     float coat = 0.0f;
     float coat_alpha = kMinGgxAlpha;  // max(clearcoatRoughness^2, kMinGgxAlpha)
     vec3 coat_normal{0.0f, 0.0f, 1.0f};
+    // KHR_materials_transmission (set_transmission): the dielectric's base is
+    // mix(diffuse, specular_btdf x base_color, transmission). diffuse_weight is the
+    // diffuse share 1 - transmission; `transmission` is the weight of the rough BTDF
+    // lobe, which the shading point sets to 0 (keeping diffuse_weight) when it takes a
+    // smooth surface's transmission out of the BSDF as a straight pass-through.
+    float transmission = 0.0f;
+    float diffuse_weight = 1.0f;
 };
 
 // Clamps the inputs to their valid ranges (non-finite values become the glTF defaults'
@@ -64,6 +71,27 @@ void set_dielectric_specular(MetalRoughBsdf& bsdf, float ior, const vec3& specul
 // roughness to [0, 1]; a non-finite or zero normal keeps z.
 void set_clearcoat(MetalRoughBsdf& bsdf, float coat, float roughness, const vec3& coat_normal);
 
+// KHR_materials_transmission ("Transmission BTDF"): the dielectric's base becomes
+// mix(diffuse_brdf(baseColor), specular_btdf(alpha) * baseColor, transmission). The
+// surface is thin-walled (no KHR_materials_volume): specular_btdf is the extension's
+// V_T D_T around the half vector H_T = normalize(V + L') of the view and the light
+// mirrored through the surface, L' = L - 2 (N.L) N, with the separable Smith
+// V_T = 1 / ((|N.L| + sqrt(a^2 + (1 - a^2) (N.L)^2)) (|N.V| + sqrt(...(N.V)^2))).
+// Like the specular lobe's diffuse base, the transmitted light is weighted by
+// 1 - max(F(V.H_T)) (KHR_materials_specular's fresnel_mix). `transmission` is clamped
+// to [0, 1]; `lobe` false keeps only the diffuse share 1 - transmission (the caller
+// handles the transmitted light itself, see ShadingPoint::transmittance).
+void set_transmission(MetalRoughBsdf& bsdf, float transmission, bool lobe);
+
+// Straight-through transmittance of a smooth thin transmissive surface seen from wo
+// (local): (1 - metallic) transmission baseColor (1 - max(F(wo.z))), the limit of the
+// BTDF lobe's albedo for roughness 0 (its Smith terms tend to 1).
+vec3 smooth_transmittance(const MetalRoughBsdf& bsdf, float transmission, const vec3& wo);
+
+// Estimated reflectance of the whole BRDF for wo (the lobe-selection weights: specular
+// plus diffuse), for choosing between reflection and a straight pass-through.
+float reflectance_estimate(const MetalRoughBsdf& bsdf, const vec3& wo);
+
 // The coat's blend weight coat * Fc for the view direction wo (local).
 float clearcoat_weight(const MetalRoughBsdf& bsdf, const vec3& wo);
 
@@ -71,17 +99,20 @@ float clearcoat_weight(const MetalRoughBsdf& bsdf, const vec3& wo);
 //  - Directions are unit vectors in the local shading frame, z = shading normal.
 //  - wo points from the surface toward the viewer (the previous path vertex), wi from
 //    the surface toward the light (the next vertex). Both leave the surface.
-//  - The BRDF reflects only: when wo.z <= 0 or wi.z <= 0 the value and pdf are 0. The
-//    shading point bends the shading normal so that the integrator's wo is always above
-//    it (see shading_point.h); the integrator must still reject wi below the geometric
-//    surface (light leaks).
+//  - The BRDF reflects only, unless `transmission` > 0: when wo.z <= 0, or wi.z <= 0
+//    without transmission, the value and pdf are 0. The shading point bends the
+//    shading normal so that the integrator's wo is always above it (see
+//    shading_point.h); the integrator must still reject a wi whose side of the
+//    geometric surface differs from its side of the shading one (light leaks).
 //  - pdfs are with respect to solid angle around wi.
 
 // BRDF value f(wo, wi) in 1/sr, WITHOUT the cosine factor.
 vec3 eval_bsdf(const MetalRoughBsdf& bsdf, const vec3& wo, const vec3& wi);
 
 // Density with which sample_bsdf() returns wi: the one-sample MIS mixture
-// p_spec(wo) * pdf_ggx_vndf(wo, wi) + (1 - p_spec(wo)) * cos(wi) / pi.
+// p_spec(wo) * pdf_ggx_vndf(wo, wi) + (1 - p_spec(wo)) * cos(wi) / pi (with
+// transmission: the cosine share times 1 - transmission, and below the surface
+// (1 - p_spec) transmission pdf_ggx_vndf(wo, mirror(wi))).
 float pdf_bsdf(const MetalRoughBsdf& bsdf, const vec3& wo, const vec3& wi);
 
 // eval_bsdf(wo, wi), and pdf_bsdf(wo, wi) in *pdf, the same values for less work than
@@ -89,16 +120,18 @@ float pdf_bsdf(const MetalRoughBsdf& bsdf, const vec3& wo, const vec3& wi);
 vec3 eval_bsdf_pdf(const MetalRoughBsdf& bsdf, const vec3& wo, const vec3& wi, float* pdf);
 
 struct BsdfSample {
-    vec3 wi{0.0f};      // sampled direction (local frame), unit, wi.z > 0 when valid
+    vec3 wi{0.0f};      // sampled direction (local frame), unit; wi.z < 0: transmitted
     vec3 f{0.0f};       // eval_bsdf(wo, wi), no cosine
     float pdf = 0.0f;   // pdf_bsdf(wo, wi), solid angle
-    vec3 weight{0.0f};  // f * wi.z / pdf: the path throughput multiplier
+    vec3 weight{0.0f};  // f * |wi.z| / pdf: the path throughput multiplier
     bool valid = false; // false: no direction (wo below the surface, or the sample fell
                         // below the hemisphere); the path should stop
 };
 
-// Draws wi: u_lobe picks the lobe (specular with probability p_spec(wo)), u_dir the
-// direction within it (GGX visible normals, Heitz 2018, or cosine-weighted). The returned
+// Draws wi: u_lobe picks the lobe (specular with probability p_spec(wo), else diffuse or,
+// with probability `transmission` of the rest, the BTDF), u_dir the direction within
+// it (GGX visible normals, Heitz 2018, mirrored through the surface for the BTDF, or
+// cosine-weighted). The returned
 // pdf accounts for both lobes, so pdf_bsdf(wo, s.wi) == s.pdf.
 BsdfSample sample_bsdf(const MetalRoughBsdf& bsdf, const vec3& wo, float u_lobe,
                        const vec2& u_dir);

@@ -93,13 +93,14 @@ vec3 bend_shading_normal(const vec3& ns, const vec3& ng, const vec3& wo) {
 }
 
 MaterialTextures bind_material_textures(const Scene& scene, const Material& m) {
-    const TextureRef* refs[9] = {&m.base_color_texture,          &m.metallic_roughness_texture,
-                                 &m.emissive_texture,            &m.normal_texture,
-                                 &m.specular_texture,            &m.specular_color_texture,
-                                 &m.clearcoat_texture,           &m.clearcoat_roughness_texture,
-                                 &m.clearcoat_normal_texture};
+    const TextureRef* refs[10] = {&m.base_color_texture,       &m.metallic_roughness_texture,
+                                  &m.emissive_texture,         &m.normal_texture,
+                                  &m.specular_texture,         &m.specular_color_texture,
+                                  &m.clearcoat_texture,        &m.clearcoat_roughness_texture,
+                                  &m.clearcoat_normal_texture, &m.transmission_texture};
     MaterialTextures out;
-    bind_textures(scene, refs, out.bound.data(), 9);
+    static_assert(std::tuple_size<decltype(out.bound)>::value == 10);
+    bind_textures(scene, refs, out.bound.data(), 10);
     return out;
 }
 
@@ -156,6 +157,21 @@ namespace {
                            m.clearcoat_normal_texture.scale);
     nc = bend_shading_normal(nc * side, sp.geometric_normal, wo);
     set_clearcoat(sp.bsdf, coat, roughness, sp.frame.to_local(nc));
+}
+
+// KHR_materials_transmission: factor x texture R (linear). A smooth surface (GGX alpha
+// at its floor: the BTDF lobe is a beam straight through) keeps its transmitted light
+// out of the BSDF as `transmittance`, which the integrator follows without scattering;
+// a rough one gets the BTDF lobe. Out of line, like the coat.
+[[gnu::noinline]] void add_transmission(const Material& m, const MaterialTextures& bound,
+                                        TextureLookup& textures, const vec3& wo,
+                                        ShadingPoint& sp) {
+    float t = m.transmission_factor;
+    if (m.transmission_texture.valid())
+        t *= textures.eval(bound.transmission(), ColorSpace::Linear).x;
+    const bool smooth = !(sp.bsdf.alpha > kMinGgxAlpha);
+    set_transmission(sp.bsdf, t, !smooth);
+    if (smooth) sp.transmittance = smooth_transmittance(sp.bsdf, t, sp.frame.to_local(wo));
 }
 
 }  // namespace
@@ -245,6 +261,9 @@ ShadingPoint compute_shading_point(const Scene& scene, const Material& m,
 
     if (m.clearcoat_factor > 0.0f)
         add_clearcoat(m, bound, textures, tbn, has_tangent, interpolated, side, wo, sp);
+    // KHR_materials_transmission must not be used with KHR_materials_unlit (the
+    // extension's exclusions); an unlit surface stays unlit.
+    if (m.transmission_factor > 0.0f && !m.unlit) add_transmission(m, bound, textures, wo, sp);
     return sp;
 }
 

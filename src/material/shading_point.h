@@ -48,6 +48,12 @@ struct ShadingPoint {
     Frame frame;          // world <-> local shading frame; frame.n is the final shading
                           // normal (normal-mapped, flipped, bent), dot(frame.n, wo) > 0
     MetalRoughBsdf bsdf;  // built from base_color, metallic, roughness
+    // KHR_materials_transmission on a smooth surface (GGX alpha at its floor, so the
+    // BTDF lobe is a ~0.06 degree beam straight through): the light passing straight
+    // through, which the integrator follows as a pass-through event (continuing the
+    // ray, and letting shadow rays through with this weight) instead of a BSDF lobe.
+    // Zero: the surface blocks (or its transmission is in the BSDF, when rough).
+    vec3 transmittance{0.0f};
 };
 
 // Evaluates material `material_index` of `scene` (kInvalidIndex or out of range: the
@@ -74,8 +80,8 @@ ShadingPoint compute_shading_point(const Scene& scene, int32_t material_index,
 // instead of resolved at every hit.
 struct MaterialTextures {
     // base colour, metallic-roughness, emissive, normal, specular, specular colour,
-    // clearcoat, clearcoat roughness, clearcoat normal
-    std::array<BoundTexture, 9> bound;
+    // clearcoat, clearcoat roughness, clearcoat normal, transmission
+    std::array<BoundTexture, 10> bound;
     const BoundTexture& base_color() const { return bound[0]; }
     const BoundTexture& metallic_roughness() const { return bound[1]; }
     const BoundTexture& emissive() const { return bound[2]; }
@@ -85,6 +91,7 @@ struct MaterialTextures {
     const BoundTexture& clearcoat() const { return bound[6]; }
     const BoundTexture& clearcoat_roughness() const { return bound[7]; }
     const BoundTexture& clearcoat_normal() const { return bound[8]; }
+    const BoundTexture& transmission() const { return bound[9]; }
 };
 MaterialTextures bind_material_textures(const Scene& scene, const Material& material);
 // One entry per scene material, then one for the default material (index

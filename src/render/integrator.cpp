@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "core/check.h"
+#include "core/color.h"
 #include "core/rng.h"
 #include "core/sampling.h"
 #include "material/bsdf.h"
@@ -49,7 +50,12 @@ T barycentric(const T& a, const T& b, const T& c, float u, float v) {
 
 }  // namespace
 
-SurfaceAttributes interpolate_hit(const AccelScene& accel, const Hit& hit) {
+namespace {
+
+// interpolate_hit's body, forced inline into the path loop: with the shadow rays'
+// transmissive layers as a second caller GCC would outline it (3% of a render).
+[[gnu::always_inline]] inline SurfaceAttributes interpolate(const AccelScene& accel,
+                                                           const Hit& hit) {
     SurfaceAttributes a;
     const RenderMesh& mesh = *hit.mesh;
     const uint32_t i0 = mesh.indices[3 * hit.triangle + 0];
@@ -83,7 +89,73 @@ SurfaceAttributes interpolate_hit(const AccelScene& accel, const Hit& hit) {
     return a;
 }
 
+}  // namespace
+
+SurfaceAttributes interpolate_hit(const AccelScene& accel, const Hit& hit) {
+    return interpolate(accel, hit);
+}
+
 namespace {
+
+// shadow_transmittance's search through transmissive layers, out of line: scenes
+// without transmission never run it.
+[[gnu::noinline]] vec3 transmissive_shadow(const IntegratorContext& ctx, Ray shadow,
+                                           PathCounters& counters) {
+    const AccelScene& accel = *ctx.accel;
+    vec3 throughput(1.0f);
+    for (int layer = 0; layer <= kMaxPassThrough; ++layer) {
+        Hit hit;
+        if (!intersect(accel, shadow, hit)) return throughput;
+        const Material& material = material_or_default(*ctx.scene, hit.mesh->material);
+        if (!(material.transmission_factor > 0.0f) || material.unlit) return vec3(0.0f);
+        const SurfaceAttributes attributes = interpolate_hit(accel, hit);
+        const vec3 wo = -glm::normalize(shadow.direction);
+        const ShadingPoint sp =
+            ctx.material_textures
+                ? compute_shading_point(*ctx.scene, material,
+                                        textures_of(*ctx.material_textures, hit.mesh->material),
+                                        attributes, wo)
+                : compute_shading_point(*ctx.scene, hit.mesh->material, attributes, wo);
+        throughput *= sp.transmittance;
+        if (!(max_component(throughput) > 0.0f)) return vec3(0.0f);
+        shadow.origin = offset_origin(hit_position(accel, hit), attributes.geometric_normal,
+                                      shadow.direction);
+        if (std::isfinite(shadow.t_max)) shadow.t_max = std::max(0.0f, shadow.t_max - hit.t);
+        shadow.t_min = 0.0f;
+        ++counters.shadow_rays;
+    }
+    return vec3(0.0f);
+}
+
+// What arrives along `shadow` (its t_max stops short of the light point) per unit of
+// light: 0 when something opaque blocks it, else the product of the straight
+// transmittances of the smooth KHR_materials_transmission surfaces it crosses (each
+// shaded where it is crossed, seen from the shadow ray's origin side). Without
+// transmissive materials this is Embree's any-hit query alone.
+vec3 shadow_transmittance(const IntegratorContext& ctx, const Ray& shadow,
+                          PathCounters& counters) {
+    if (!ctx.transmissive_materials)
+        return occluded(*ctx.accel, shadow) ? vec3(0.0f) : vec3(1.0f);
+    return transmissive_shadow(ctx, shadow, counters);
+}
+
+// At a smooth transmissive surface: whether the path passes straight through
+// (probability p_pass from the transmittance against the BSDF's reflectance, drawn
+// from the hash `bits`), with beta weighted for the choice either way. Out of line: the
+// path loop without transmission should not carry it.
+[[gnu::noinline]] bool choose_pass_through(const ShadingPoint& sp, const vec3& wo,
+                                           uint32_t bits, vec3& beta) {
+    const float through = luminance(sp.transmittance);
+    const float reflect = reflectance_estimate(sp.bsdf, sp.frame.to_local(wo));
+    const float p_pass =
+        reflect > 0.0f ? std::clamp(through / (through + reflect), 0.05f, 0.95f) : 1.0f;
+    if (bits_to_unit_float(bits) < p_pass) {
+        beta *= sp.transmittance / p_pass;
+        return true;
+    }
+    beta /= 1.0f - p_pass;
+    return false;
+}
 
 // The camera ray of one sample; consumes the sampler's first (pixel jitter) dimension.
 Ray camera_ray(const IntegratorContext& ctx, uint32_t px, uint32_t py, uint32_t sample_index,
@@ -114,6 +186,10 @@ FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
     float prev_bsdf_pdf = 0.0f;
     vec3 prev_point(0.0f);
     bool camera_ray = true;
+    // A scattering vertex (BSDF sample) precedes this ray, so emitters and the
+    // environment it reaches are MIS-weighted against light sampling. Differs from
+    // !camera_ray only after a camera ray passed straight through transmissive surfaces.
+    bool scattered = false;
     int passes = 0;
     // The environment texel of the current bounce ray's direction, located (and its
     // record prefetched) when the ray was set up, so that an escape does not wait for
@@ -143,8 +219,9 @@ FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
                     float env_pdf = 0.0f;
                     const vec3 le = ctx.environment->eval(escape_texel, &env_pdf);
                     // lights.pdf_environment(dir), without a second lookup.
-                    const float light_pdf =
-                        ctx.next_event_estimation ? lights.environment_pmf() * env_pdf : 0.0f;
+                    const float light_pdf = ctx.next_event_estimation && scattered
+                                                ? lights.environment_pmf() * env_pdf
+                                                : 0.0f;
                     const float w = light_pdf > 0.0f
                                         ? power_heuristic(1.0f, prev_bsdf_pdf, 1.0f, light_pdf)
                                         : 1.0f;
@@ -154,7 +231,7 @@ FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
             break;
         }
 
-        const SurfaceAttributes attributes = interpolate_hit(accel, hit);
+        const SurfaceAttributes attributes = interpolate(accel, hit);
         const vec3 wo = -glm::normalize(ray.direction);
         const Material& material = material_or_default(scene, hit.mesh->material);
         const vec3 p = hit_position(accel, hit);
@@ -198,7 +275,7 @@ FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
         // Emission, MIS-weighted against next-event estimation of the same triangle.
         if (sp.emission.x > 0.0f || sp.emission.y > 0.0f || sp.emission.z > 0.0f) {
             float w = 1.0f;
-            if (!camera_ray && !sp.unlit && ctx.next_event_estimation) {
+            if (scattered && !sp.unlit && ctx.next_event_estimation) {
                 const int32_t light = ctx.emitters->lookup(hit);
                 if (light >= 0) {
                     const float light_pdf =
@@ -211,18 +288,50 @@ FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
         }
         // KHR_materials_unlit: the surface shows its colour and scatters nothing.
         if (sp.unlit) break;
+
+        // A smooth transmissive surface (KHR_materials_transmission) lets part of the
+        // light through unchanged in direction: the path either passes straight through
+        // (probability p_pass, weight transmittance / p_pass; no bounce is spent and no
+        // light is sampled here, since shadow rays cross such surfaces with the same
+        // weight) or scatters off the rest of the BSDF (weight 1 / (1 - p_pass)). The
+        // choice uses a hash of the sample and the crossing, not a sampler dimension,
+        // so that any number of layers gets independent numbers.
+        if (sp.transmittance.x > 0.0f || sp.transmittance.y > 0.0f ||
+            sp.transmittance.z > 0.0f) {
+            const uint32_t crossing = static_cast<uint32_t>(bounce) * 1024u +
+                                      static_cast<uint32_t>(passes) + 1u;
+            if (choose_pass_through(sp, wo, hash_u32(px, py, sample_index,
+                                                          ctx.seed ^ (0x7feb352du * crossing)),
+                                    beta)) {
+                if (++passes > kMaxPassThrough) break;
+                ray.origin = offset_origin(p, attributes.geometric_normal, ray.direction);
+                if (std::isfinite(ray.t_max)) ray.t_max = std::max(0.0f, ray.t_max - hit.t);
+                ray.t_min = 0.0f;
+                // What lies behind is seen through the surface: part of the image, not
+                // the background.
+                camera_ray = false;
+                if (ctx.environment && ctx.environment->kind() == Environment::Kind::Map)
+                    escape_texel = ctx.environment->locate(glm::normalize(ray.direction));
+                continue;
+            }
+        }
         if (bounce >= ctx.max_bounces) break;
 
         const vec3& ng = sp.geometric_normal;  // on wo's side
         const vec3 wo_local = sp.frame.to_local(wo);
 
-        // Next-event estimation: one light sample, one shadow ray.
+        // Next-event estimation: one light sample, one shadow ray. The light must be on
+        // the same side of the geometric and the shading surface: above both, or below
+        // both for a transmitting BSDF.
         const LightSample ls = lights.sample(p, light_choice);
+        const float light_side = glm::dot(ls.wi, ng);
         if (ctx.next_event_estimation && ls.valid && ls.pdf > 0.0f &&
-            glm::dot(ls.wi, ng) > 0.0f) {
+            (light_side > 0.0f || (light_side < 0.0f && sp.bsdf.transmission > 0.0f))) {
             const vec3 wi_local = sp.frame.to_local(ls.wi);
             float bsdf_pdf = 0.0f;
-            const vec3 f = eval_bsdf_pdf(sp.bsdf, wo_local, wi_local, &bsdf_pdf);
+            const vec3 f = (wi_local.z > 0.0f) == (light_side > 0.0f)
+                               ? eval_bsdf_pdf(sp.bsdf, wo_local, wi_local, &bsdf_pdf)
+                               : vec3(0.0f);
             if (f.x > 0.0f || f.y > 0.0f || f.z > 0.0f) {
                 Ray shadow;
                 shadow.origin = offset_origin(p, ng, ls.wi);
@@ -236,10 +345,12 @@ FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
                         hash_u32(px, py, sample_index,
                                  ctx.seed ^ (0x9e3779b9u + static_cast<uint32_t>(bounce)));
                 ++counters.shadow_rays;
-                if (!occluded(accel, shadow)) {
+                const vec3 arriving = shadow_transmittance(ctx, shadow, counters);
+                if (arriving.x > 0.0f || arriving.y > 0.0f || arriving.z > 0.0f) {
                     const float w =
                         ls.delta ? 1.0f : power_heuristic(1.0f, ls.pdf, 1.0f, bsdf_pdf);
-                    radiance += beta * f * ls.li * std::fabs(wi_local.z) * (w / ls.pdf);
+                    radiance += beta * f * ls.li * arriving * std::fabs(wi_local.z) *
+                                (w / ls.pdf);
                 }
             }
         }
@@ -250,8 +361,10 @@ FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
         const BsdfSample bs = sample_bsdf(sp.bsdf, wo_local, u_lobe, u_dir);
         if (!bs.valid || !(bs.pdf > 0.0f)) break;
         const vec3 wi = sp.frame.to_world(bs.wi);
-        // A direction below the geometric surface would leak light through it.
-        if (glm::dot(wi, ng) <= 0.0f) break;
+        // A direction on the other side of the geometric surface than of the shading one
+        // would leak light through it (or block transmitted light).
+        const float wi_side = glm::dot(wi, ng);
+        if (bs.wi.z > 0.0f ? !(wi_side > 0.0f) : !(wi_side < 0.0f)) break;
         beta *= bs.weight;
         prev_bsdf_pdf = bs.pdf;
         prev_point = p;
@@ -276,6 +389,7 @@ FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
             ray.seed = hash_u32(px, py, sample_index,
                                 ctx.seed + 0x632be5abu * static_cast<uint32_t>(bounce));
         camera_ray = false;
+        scattered = true;
         passes = 0;
     }
     out.radiance = radiance;

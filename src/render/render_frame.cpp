@@ -340,6 +340,10 @@ Result<RenderResult> render_frame(const Scene& scene, const Pose& pose,
     ctx.seed = settings.seed;
     ctx.next_event_estimation = settings.next_event_estimation;
     ctx.ray_seeds = accel->stats().alpha_tested_geometries > 0;
+    ctx.transmissive_materials =
+        std::any_of(scene.materials.begin(), scene.materials.end(), [](const Material& m) {
+            return m.transmission_factor > 0.0f && !m.unlit;
+        });
 
     const int w = settings.width, h = settings.height;
     Film film(w, h);

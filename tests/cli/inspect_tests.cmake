@@ -68,13 +68,13 @@ glint_cli_test(NAME inspect_cameras_text NEEDS_ASSETS
   ARGS inspect ${_assets}/Cameras/glTF-Embedded/Cameras.gltf
   REGEX "cameras     2\n" "\\[0\\] \"\": perspective" "\\[1\\] \"\": orthographic")
 
-# LightsPunctualLamp: five point lights (1.5 .. 180), transmission reported unsupported.
+# LightsPunctualLamp: five point lights (1.5 .. 180); KHR_materials_transmission is
+# rendered (its factor is shown), so no warning calls it unsupported.
 glint_cli_test(NAME inspect_lights_punctual_lamp_json NEEDS_ASSETS
   ARGS inspect ${_assets}/LightsPunctualLamp/glTF/LightsPunctualLamp.gltf --json
   REGEX "\"lights\": 5," "\"intensity\": 180\\.0" "\"intensity\": 1\\.5"
-        "\"type\": \"point\"" "\"textures\": 7,"
-        "extensionsUsed: unsupported or partly supported extension\\(s\\) KHR_materials_transmission"
-  FAIL_REGEX "\"type\": \"(spot|directional)\"")
+        "\"type\": \"point\"" "\"textures\": 7," "\"transmissionFactor\": 1\\.0"
+  FAIL_REGEX "\"type\": \"(spot|directional)\"" "unsupported.*KHR_materials_transmission")
 
 # MultiUVTest: the emissive texture reads TEXCOORD_1.
 glint_cli_test(NAME inspect_multi_uv_json NEEDS_ASSETS

@@ -114,14 +114,16 @@ double pixel_luminance(const FloatImage& im, const Channels& c, int x, int y) {
 // convex surface cannot see itself), so one bounce carries all of it. eval_bsdf itself is
 // checked against an independent transcription of glTF 2.0 Appendix B in bsdf_test; here
 // it only supplies the target for the integrator, environment sampling and MIS.
-double directional_albedo(const MetalRoughBsdf& b, double mu) {
+// With `sphere`, over the whole sphere with |cos(theta_i)| (reflected plus transmitted).
+double directional_albedo(const MetalRoughBsdf& b, double mu, bool sphere = false) {
     const double sin_o = std::sqrt(std::max(0.0, 1.0 - mu * mu));
     const vec3 wo(static_cast<float>(sin_o), 0.0f, static_cast<float>(mu));
-    // 400 x 400 cells: the narrowest lobe used (roughness 0.5, GGX alpha 0.25) spans tens
-    // of cells, so the midpoint rule is accurate to well below 1e-4 (doubling the grid
-    // changes the result by less than that).
-    constexpr int kTheta = 400, kPhi = 400;
-    const double dt = 0.5 * kPi / kTheta, dp = 2.0 * kPi / kPhi;
+    // 400 x 400 cells per hemisphere: the narrowest lobe used (roughness 0.5, GGX alpha
+    // 0.25) spans tens of cells, so the midpoint rule is accurate to well below 1e-4
+    // (doubling the grid changes the result by less than that).
+    const int kTheta = sphere ? 800 : 400;
+    constexpr int kPhi = 400;
+    const double dt = (sphere ? kPi : 0.5 * kPi) / kTheta, dp = 2.0 * kPi / kPhi;
     double sum = 0.0;
     for (int i = 0; i < kTheta; ++i) {
         const double t = (i + 0.5) * dt;
@@ -130,7 +132,8 @@ double directional_albedo(const MetalRoughBsdf& b, double mu) {
             const vec3 wi(static_cast<float>(std::sin(t) * std::cos(p)),
                           static_cast<float>(std::sin(t) * std::sin(p)),
                           static_cast<float>(std::cos(t)));
-            sum += static_cast<double>(eval_bsdf(b, wo, wi).x) * std::cos(t) * std::sin(t);
+            sum += static_cast<double>(eval_bsdf(b, wo, wi).x) * std::fabs(std::cos(t)) *
+                   std::sin(t);
         }
     }
     return sum * dt * dp;
@@ -633,6 +636,174 @@ TEST(Determinism, DifferentSeedsGiveIndependentShadowNoise) {
     // Independent: the sample correlation of n pairs has standard deviation 1/sqrt(n)
     // (about 0.11 for ~80 pixels); 4 of those.
     EXPECT_LT(std::fabs(corr), 4.0 / std::sqrt(n));
+}
+
+// ---------------------------------------------------------------------------------------
+// KHR_materials_transmission
+
+Material glass_material(const vec3& color, float roughness, float transmission = 1.0f) {
+    Material m = make_material(vec4(color, 1.0f), 0.0f, roughness);
+    m.transmission_factor = transmission;
+    m.double_sided = true;
+    return m;
+}
+
+// A glass quad filling the view under a uniform white environment: whatever it
+// reflects or transmits escapes (a plane cannot see itself), so each pixel shows the
+// BSDF's albedo over the whole sphere. A smooth white pane passes 1 - F straight
+// through and mirrors F: the pixels are 1. A rough one loses only GGX's
+// single-scattering deficit, and the integrator must find both lobes (light samples
+// below the surface, transmitted BSDF samples, their MIS) to match the quadrature.
+TEST(Transmission, GlassPaneInAWhiteFurnace) {
+    for (float roughness : {0.0f, 0.5f}) {
+        SceneBuilder b;
+        b.add_mesh(make_quad(vec3(0.0f), vec3(4, 0, 0), vec3(0, 4, 0),
+                             b.add_material(glass_material(vec3(1.0f), roughness))));
+        RenderSettings s = look_at(24, 64, vec3(0.0f, 0.0f, 3.0f), vec3(0.0f), 8.0f);
+        s.environment.mode = EnvironmentMode::Uniform;
+        s.environment.color = vec3(1.0f);
+        const RenderResult r = render_or_die(b.scene, s);
+        ASSERT_FALSE(r.image.empty());
+        const Channels c(r.image);
+        const Estimate e = region_mean(r.image, [&](int x, int y) { return r.image.at(x, y, c.a) == 1.0f; },
+                                       [&](int x, int y) { return pixel_luminance(r.image, c, x, y); });
+        ASSERT_EQ(e.pixels, 24u * 24u);
+        MetalRoughBsdf bsdf = make_metal_rough_bsdf(vec3(1.0f), 0.0f, roughness);
+        set_transmission(bsdf, 1.0f, roughness > 0.0f);
+        // The view is within 4 degrees of the normal: E varies by < 1e-4 there.
+        const double expected = roughness > 0.0f ? directional_albedo(bsdf, 1.0, true) : 1.0;
+        std::printf("glass pane roughness %.1f: %.5f +- %.5f, expected %.5f\n", roughness,
+                    e.mean, e.stderr_, expected);
+        EXPECT_NEAR(e.mean, expected, 4.0 * e.stderr_ + 2e-3) << roughness;
+        if (roughness > 0.0f) {
+            EXPECT_GT(expected, 0.9);
+        }
+    }
+}
+
+// Glass between the sun and the floor: a smooth pane lets the sun through with its
+// straight transmittance (1 - f0 = 0.96 at normal incidence, tinted by the base colour,
+// scaled by transmissionFactor), instead of casting the opaque pane's shadow. Measured
+// in the full umbra of the opaque pane (pixels it darkens below 10%). A pane's
+// underside also bounces floor light back: at most what the same pane without
+// transmission bounces (its diffuse share 1 - t is smaller, its mirror the same), and
+// for a clear pane only its mirror, which a black pane (no transmittance, no diffuse)
+// shows alone.
+TEST(Transmission, SmoothGlassTintsTheShadowInsteadOfBlockingIt) {
+    const RenderResult open = render_shadow_scene(nullptr);
+    const Material solid = make_material(vec4(1.0f), 0.0f, 1.0f);
+    const RenderResult shadowed = render_shadow_scene(&solid);
+    const vec3 tint(1.0f, 0.5f, 0.25f);
+    const Material clear = glass_material(vec3(1.0f), 0.0f), black = glass_material(vec3(0.0f), 0.0f),
+                   tinted = glass_material(tint, 0.0f, 0.5f), tinted0 = glass_material(tint, 0.0f, 0.0f);
+    const RenderResult r_clear = render_shadow_scene(&clear), r_black = render_shadow_scene(&black),
+                       r_tinted = render_shadow_scene(&tinted), r_tinted0 = render_shadow_scene(&tinted0);
+    ASSERT_FALSE(open.image.empty());
+    const Channels c(open.image);
+    auto in_umbra = [&](int x, int y) {
+        return open.image.at(x, y, c.a) == 1.0f &&
+               pixel_luminance(shadowed.image, c, x, y) < 0.1 * pixel_luminance(open.image, c, x, y);
+    };
+    // A channel's mean over the umbra relative to the open floor, and its 4-sigma
+    // uncertainty.
+    auto ratio = [&](const RenderResult& r, int ch, double* tol) {
+        const auto value = [&](const RenderResult& q) {
+            return region_mean(q.image, in_umbra, [&](int x, int y) { return q.image.at(x, y, ch); });
+        };
+        const Estimate e = value(r), o = value(open);
+        *tol = 4.0 * e.stderr_ / o.mean;
+        return e.mean / o.mean;
+    };
+    double tol_clear = 0.0, tol_black = 0.0;
+    const double clear_g = ratio(r_clear, c.g, &tol_clear), black_g = ratio(r_black, c.g, &tol_black);
+    ASSERT_GT(region_mean(open.image, in_umbra, [](int, int) { return 0.0; }).pixels, 30u);
+    std::printf("umbra: clear glass %.4f, black pane %.4f\n", clear_g, black_g);
+    EXPECT_LT(black_g, 0.1);
+    EXPECT_GT(clear_g, 0.96 - tol_clear);
+    EXPECT_LT(clear_g, 0.96 + black_g + tol_clear + tol_black);
+    // Tint (1, 0.5, 0.25) at transmission 0.5: each channel passes 0.48 x its colour.
+    const int chans[] = {c.r, c.g, c.b};
+    for (int k = 0; k < 3; ++k) {
+        double tol = 0.0, tol0 = 0.0;
+        const double through = ratio(r_tinted, chans[k], &tol);
+        const double bounce = ratio(r_tinted0, chans[k], &tol0);
+        const double sun = 0.48 * tint[k];
+        std::printf("channel %d: tinted pane %.4f, sun alone %.4f, bounce bound %.4f\n", k,
+                    through, sun, bounce);
+        EXPECT_GT(through, sun - tol) << "channel " << k;
+        EXPECT_LT(through, sun + bounce + tol + tol0) << "channel " << k;
+    }
+}
+
+// KHR_lights_punctual's point light inside a closed smooth glass bulb (the
+// LightsPunctualLamp case): the floor right below receives the light through the bulb's
+// (thin) wall, 1 - f0 = 0.96 of the bare light, where an opaque bulb would leave it
+// dark. What the wall reflects inside the bulb and lets out elsewhere (a path from a
+// point light off a mirror-like surface) is not found by a path tracer: it is a small
+// known loss, not counted here.
+TEST(Transmission, PointLightInsideAGlassBulbLightsTheFloor) {
+    auto render = [](bool bulb) {
+        SceneBuilder b;
+        b.add_mesh(make_quad(vec3(0.0f), vec3(3, 0, 0), vec3(0, 0, -3),
+                             b.add_material(make_material(vec4(1.0f), 0.0f, 1.0f))));
+        if (bulb)
+            b.add_mesh(make_uv_sphere(0.3f, 64, 32, b.add_material(glass_material(vec3(1.0f), 0.0f))),
+                       vec3(0.0f, 1.0f, 0.0f));
+        Light light;
+        light.type = LightType::Point;
+        light.intensity = 10.0f;
+        b.scene.lights.push_back(light);
+        Node node;
+        node.light = 0;
+        node.translation = vec3(0.0f, 1.0f, 0.0f);
+        b.add_node(std::move(node));
+        // Looking down at the floor below the bulb from beside it, past the bulb.
+        RenderSettings s = look_at(32, 32, vec3(0.0f, 2.5f, 2.5f), vec3(0.0f), 12.0f);
+        s.environment.mode = EnvironmentMode::None;
+        return render_or_die(b.scene, s);
+    };
+    const RenderResult bare = render(false), glass = render(true);
+    ASSERT_FALSE(bare.image.empty());
+    const Channels c(bare.image);
+    // Floor pixels near the point below the light (the view centre): the bulb is out of
+    // view (it subtends less than the 6 degrees above the target, seen from the camera).
+    auto centre = [&](int x, int y) {
+        return std::abs(x - 16) <= 3 && std::abs(y - 16) <= 3 && glass.image.at(x, y, c.a) == 1.0f;
+    };
+    auto lum = [&](const RenderResult& r) {
+        return region_mean(r.image, centre, [&](int x, int y) { return pixel_luminance(r.image, c, x, y); });
+    };
+    const Estimate e_bare = lum(bare), e_glass = lum(glass);
+    ASSERT_EQ(e_bare.pixels, 49u);
+    std::printf("floor under the bulb: bare %.5f, through glass %.5f (ratio %.4f)\n", e_bare.mean,
+                e_glass.mean, e_glass.mean / e_bare.mean);
+    // Rays to the light cross the wall within ~5 degrees of its normal there (Fresnel
+    // within 0.1% of normal incidence); the floor's own light reflected back by the bulb
+    // changes the rest by well under 1%.
+    EXPECT_NEAR(e_glass.mean / e_bare.mean, 0.96, 0.01 + 4.0 * e_glass.stderr_ / e_bare.mean);
+}
+
+TEST(Transmission, GlassRendersBitIdenticallyOnAnyThreadCount) {
+    SceneBuilder b;
+    b.add_mesh(make_quad(vec3(0.0f), vec3(3, 0, 0), vec3(0, 0, -3),
+                         b.add_material(make_material(vec4(1.0f), 0.0f, 1.0f))));
+    b.add_mesh(make_uv_sphere(0.5f, 32, 16, b.add_material(glass_material(vec3(0.9f, 0.7f, 0.5f), 0.0f))),
+               vec3(0.0f, 0.6f, 0.0f));
+    b.add_mesh(make_uv_sphere(0.3f, 32, 16, b.add_material(glass_material(vec3(1.0f), 0.4f, 0.8f))),
+               vec3(0.9f, 0.4f, 0.0f));
+    b.add_sun_down(3.0f);
+    RenderSettings s = look_at(32, 16, vec3(0.0f, 2.0f, 4.0f), vec3(0.0f, 0.4f, 0.0f), 35.0f);
+    s.environment.mode = EnvironmentMode::Uniform;
+    s.environment.color = vec3(0.3f);
+    s.threads = 1;
+    const RenderResult one = render_or_die(b.scene, s);
+    s.threads = 2;
+    const RenderResult two = render_or_die(b.scene, s);
+    ASSERT_FALSE(one.image.empty());
+    ASSERT_EQ(one.image.data.size(), two.image.data.size());
+    EXPECT_EQ(std::memcmp(one.image.data.data(), two.image.data.data(),
+                          one.image.data.size() * sizeof(float)),
+              0);
 }
 
 // ---------------------------------------------------------------------------------------

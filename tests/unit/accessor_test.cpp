@@ -254,6 +254,37 @@ TEST(AccessorImport, MaterialClearcoatIsRead) {
     EXPECT_EQ(m[2].clearcoat_roughness_factor, 0.0f);
 }
 
+// KHR_materials_transmission is read with its default (none) and a range warning, and
+// is no longer listed among the unrendered extensions.
+TEST(AccessorImport, MaterialTransmissionIsRead) {
+    const fs::path dir = test_dir();
+    GltfFixture f;
+    const int a = add_triangle_positions(f);
+    f.add_mesh({{"POSITION", a}});
+    f.doc["textures"] = json::array({json::object()});
+    f.doc["materials"] = json::array({
+        {{"extensions",
+          {{"KHR_materials_transmission",
+            {{"transmissionFactor", 0.8}, {"transmissionTexture", {{"index", 0}}}}}}}},
+        {{"extensions", {{"KHR_materials_transmission", {{"transmissionFactor", -0.5}}}}}},
+        {{"extensions", {{"KHR_materials_transmission", json::object()}}}},
+        json::object()});
+    Imported r = import(f.write_gltf(dir, "transmission"));
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    const std::vector<Material>& m = r.scene->materials;
+    ASSERT_EQ(m.size(), 4u);
+    EXPECT_FLOAT_EQ(m[0].transmission_factor, 0.8f);
+    EXPECT_EQ(m[0].transmission_texture.texture, 0);
+    EXPECT_TRUE(m[0].unsupported_extensions.empty());
+    EXPECT_EQ(m[1].transmission_factor, 0.0f);
+    EXPECT_WARNING(r.diag,
+                   "materials[1].extensions.KHR_materials_transmission.transmissionFactor",
+                   "outside [0, 1]", "0 used");
+    EXPECT_EQ(m[2].transmission_factor, 0.0f);  // the extension's default
+    EXPECT_EQ(m[3].transmission_factor, 0.0f);
+    EXPECT_FALSE(m[3].transmission_texture.valid());
+}
+
 // ---------------------------------------------------------------------------------------
 // Component types and normalization (glTF 2.0, 3.11 "Animations" dequantization table,
 // also KHR_mesh_quantization): signed f = max(c / (2^(n-1) - 1), -1), unsigned

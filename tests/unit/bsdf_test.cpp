@@ -74,12 +74,16 @@ struct ChiSquareResult {
     int dof = 0;
 };
 
-// Histogram of sample() over (theta, phi) bins of the upper hemisphere plus one bin for
+// Histogram of sample() over (theta, phi) bins of the upper hemisphere (the whole
+// sphere with `sphere`, for transmission: twice the theta bins) plus one bin for
 // "no sample", against the pdf integrated over each bin with 2D Simpson quadrature.
 // `b` is sampled, `judge` provides the pdf (the same BSDF except in the self-test).
 ChiSquareResult chi_square_bsdf(const MetalRoughBsdf& b, const MetalRoughBsdf& judge,
-                                const vec3& wo, int n_samples, uint64_t seed) {
-    const int bins = kThetaBins * kPhiBins;
+                                const vec3& wo, int n_samples, uint64_t seed,
+                                bool sphere = false) {
+    const int theta_bins = sphere ? 2 * kThetaBins : kThetaBins;
+    const double theta_range = sphere ? kPi : 0.5 * kPi;
+    const int bins = theta_bins * kPhiBins;
     std::vector<double> observed(static_cast<size_t>(bins) + 1, 0.0);
     Pcg32 rng(seed);
     for (int i = 0; i < n_samples; ++i) {
@@ -93,8 +97,9 @@ ChiSquareResult chi_square_bsdf(const MetalRoughBsdf& b, const MetalRoughBsdf& j
         const float theta = std::acos(std::clamp(s.wi.z, -1.0f, 1.0f));
         float phi = std::atan2(s.wi.y, s.wi.x);
         if (phi < 0.0f) phi += 2.0f * kPi;
-        const int it = std::min(static_cast<int>(theta / (0.5f * kPi) * kThetaBins),
-                                kThetaBins - 1);
+        const int it = std::min(
+            static_cast<int>(theta / static_cast<float>(theta_range) * static_cast<float>(theta_bins)),
+            theta_bins - 1);
         const int ip = std::min(static_cast<int>(phi / (2.0f * kPi) * kPhiBins), kPhiBins - 1);
         observed[static_cast<size_t>(it * kPhiBins + ip)] += 1.0;
     }
@@ -102,9 +107,9 @@ ChiSquareResult chi_square_bsdf(const MetalRoughBsdf& b, const MetalRoughBsdf& j
     // Midpoint rule with 16 x 16 points per bin: unlike Simpson it never evaluates the
     // pdf exactly on the horizon, where it drops to 0 discontinuously.
     constexpr int kSub = 16;
-    const double dtheta = 0.5 * kPi / kThetaBins, dphi = 2.0 * kPi / kPhiBins;
+    const double dtheta = theta_range / theta_bins, dphi = 2.0 * kPi / kPhiBins;
     double total = 0.0;
-    for (int it = 0; it < kThetaBins; ++it)
+    for (int it = 0; it < theta_bins; ++it)
         for (int ip = 0; ip < kPhiBins; ++ip) {
             double sum = 0.0;
             for (int i = 0; i < kSub; ++i) {
@@ -436,27 +441,40 @@ TEST(Bsdf, ClearcoatMatchesTheExtensionsTranscription) {
     }
 }
 
-// clearcoatFactor 0 (the default) is the uncoated material to the bit.
-TEST(Bsdf, ZeroClearcoatIsTheCoreMaterial) {
-    Pcg32 rng(22);
+// For every kConfigs material, `extend` (an extension set to its neutral value) must
+// leave the core material's values, pdfs and samples bit for bit, for light directions
+// in the hemisphere (the whole sphere with `sphere`, for transmission).
+void expect_core_material_bits(uint64_t seed, const std::function<void(MetalRoughBsdf&)>& extend,
+                               bool sphere) {
+    Pcg32 rng(seed);
     for (const Config& c : kConfigs) {
         const MetalRoughBsdf core = make_metal_rough_bsdf(c.base_color, c.metallic, c.roughness);
         MetalRoughBsdf b = core;
-        set_clearcoat(b, 0.0f, 0.3f, glm::normalize(vec3(0.1f, 0.0f, 1.0f)));
+        extend(b);
         for (int i = 0; i < 500; ++i) {
             const vec3 wo = sample_cosine_hemisphere(vec2(rng.next_float(), rng.next_float()));
-            const vec3 wi = sample_cosine_hemisphere(vec2(rng.next_float(), rng.next_float()));
+            const vec2 uw(rng.next_float(), rng.next_float());
+            const vec3 wi = sphere ? sample_uniform_sphere(uw) : sample_cosine_hemisphere(uw);
             float p = 0.0f, p_core = 0.0f;
             ASSERT_EQ(eval_bsdf_pdf(b, wo, wi, &p), eval_bsdf_pdf(core, wo, wi, &p_core));
             ASSERT_EQ(p, p_core);
+            ASSERT_EQ(pdf_bsdf(b, wo, wi), pdf_bsdf(core, wo, wi));
             const float u = rng.next_float();
             const vec2 ud(rng.next_float(), rng.next_float());
             const BsdfSample s = sample_bsdf(b, wo, u, ud), t = sample_bsdf(core, wo, u, ud);
             ASSERT_EQ(s.valid, t.valid);
             ASSERT_EQ(s.wi, t.wi);
             ASSERT_EQ(s.pdf, t.pdf);
+            ASSERT_EQ(s.weight, t.weight);
         }
     }
+}
+
+// clearcoatFactor 0 (the default) is the uncoated material to the bit.
+TEST(Bsdf, ZeroClearcoatIsTheCoreMaterial) {
+    expect_core_material_bits(
+        22, [](MetalRoughBsdf& b) { set_clearcoat(b, 0.0f, 0.3f, glm::normalize(vec3(0.1f, 0.0f, 1.0f))); },
+        false);
 }
 
 // A tilted coat normal reflects part of its lobe below the coat but above the shading
@@ -708,6 +726,174 @@ TEST(Bsdf, InputsAreClamped) {
     EXPECT_EQ(b.metallic, 1.0f);
     EXPECT_EQ(b.roughness, 1.0f);
     EXPECT_EQ(b.alpha, 1.0f);
+}
+
+// KHR_materials_transmission, transcribed in double precision from the extension's
+// "Transmission BTDF" and "Implementation Notes": base = mix(diffuse, specular_btdf x c,
+// t) inside fresnel_mix(ior 1.5, base, specular_brdf), with
+// H_T = normalize(V - 2 (N.L) N + L), D_T the GGX D of N.H_T, and the separable
+// V_T = chi(H.L / N.L) chi(H.V / N.V) / ((|N.L| + sqrt(a^2 + (1 - a^2) N.L^2))
+// (|N.V| + sqrt(a^2 + (1 - a^2) N.V^2))), its chi+ terms read for V and the mirrored
+// light L' = L - 2 (N.L) N (see bsdf.cpp). The Fresnel of the transmitted light is
+// taken at V.H_T (the micro-surface it passes through), the diffuse's at V.H.
+dvec3 reference_transmissive_bsdf(const dvec3& c, double metallic, double roughness,
+                                  double t, const dvec3& v, const dvec3& l) {
+    const dvec3 n(0.0, 0.0, 1.0);
+    const double a = roughness * roughness, a2 = a * a;
+    const double nl = glm::dot(n, l), nv = glm::dot(n, v);
+    if (nl > 0.0) {
+        const dvec3 h = glm::normalize(v + l);
+        const double f = 0.04 + 0.96 * std::pow(1.0 - std::abs(glm::dot(v, h)), 5.0);
+        const double spec = reference_specular_term(n, roughness, v, l);
+        const dvec3 dielectric = (1.0 - f) * (1.0 - t) * c / static_cast<double>(kPi) + f * spec;
+        const dvec3 metal = spec * (c + (dvec3(1.0) - c) * std::pow(1.0 - std::abs(glm::dot(v, h)), 5.0));
+        return glm::mix(dielectric, metal, metallic);
+    }
+    const dvec3 ht = glm::normalize(v - 2.0 * nl * n + l);
+    const double nh = glm::dot(n, ht);
+    if (nh <= 0.0) return dvec3(0.0);
+    const double dd = nh * nh * (a2 - 1.0) + 1.0;
+    const double d = a2 / (kPi * dd * dd);
+    const dvec3 l_mirror = l - 2.0 * nl * n;
+    const bool visible = glm::dot(ht, l_mirror) / -nl > 0.0 && glm::dot(ht, v) / nv > 0.0;
+    const double vt = visible ? 1.0 / ((std::abs(nl) + std::sqrt(a2 + (1.0 - a2) * nl * nl)) *
+                                       (std::abs(nv) + std::sqrt(a2 + (1.0 - a2) * nv * nv)))
+                              : 0.0;
+    const double f = 0.04 + 0.96 * std::pow(1.0 - std::abs(glm::dot(v, ht)), 5.0);
+    return (1.0 - metallic) * (1.0 - f) * t * vt * d * c;
+}
+
+TEST(Bsdf, TransmissionMatchesTheExtensionsTranscription) {
+    Pcg32 rng(31);
+    int below = 0;
+    for (int i = 0; i < 5000; ++i) {
+        const vec3 c(rng.next_float(), rng.next_float(), rng.next_float());
+        const float m = rng.next_float();
+        const float r = 0.05f + 0.95f * rng.next_float();  // alpha above the clamp
+        const float t = rng.next_float();
+        const vec3 wo = sample_uniform_hemisphere(vec2(rng.next_float(), rng.next_float()));
+        const vec3 wi = sample_uniform_sphere(vec2(rng.next_float(), rng.next_float()));
+        if (wo.z < 1e-3f || std::fabs(wi.z) < 1e-3f) continue;
+        below += wi.z < 0.0f;
+        MetalRoughBsdf b = make_metal_rough_bsdf(c, m, r);
+        set_transmission(b, t, true);
+        const vec3 f = eval_bsdf(b, wo, wi);
+        const dvec3 e = reference_transmissive_bsdf(dvec3(c), m, r, t, dvec3(wo), dvec3(wi));
+        for (int k = 0; k < 3; ++k) ASSERT_NEAR(f[k], e[k], 2e-4 * e[k] + 1e-7) << i;
+        // Without the lobe (a smooth surface's transmission is the integrator's), the
+        // light below gets nothing and the diffuse keeps its share 1 - t.
+        set_transmission(b, t, false);
+        const vec3 g = eval_bsdf(b, wo, wi);
+        for (int k = 0; k < 3; ++k)
+            ASSERT_NEAR(g[k], wi.z < 0.0f ? 0.0 : e[k], 2e-4 * e[k] + 1e-7) << i;
+    }
+    EXPECT_GT(below, 2000);
+}
+
+// transmissionFactor 0 (the default) is the core material to the bit, on the whole
+// sphere.
+TEST(Bsdf, ZeroTransmissionIsTheCoreMaterial) {
+    expect_core_material_bits(32, [](MetalRoughBsdf& b) { set_transmission(b, 0.0f, true); }, true);
+}
+
+// Samples below the surface follow the pdf as well as those above (whole-sphere bins),
+// and sampling returns what eval and pdf say. Roughness from 0.35 up, as kConfigs.
+TEST(Bsdf, ChiSquareSamplingMatchesPdfWithTransmission) {
+    uint64_t seed = 80;
+    struct TransmissionConfig {
+        vec3 c;
+        float metallic, roughness, transmission;
+    };
+    const TransmissionConfig configs[] = {{vec3(1.0f), 0.0f, 0.35f, 1.0f},
+                                          {vec3(0.9f, 0.6f, 0.2f), 0.0f, 0.6f, 0.5f},
+                                          {vec3(0.5f), 0.3f, 1.0f, 0.8f}};
+    for (const TransmissionConfig& tc : configs)
+        for (float deg : kViewThetaDeg) {
+            MetalRoughBsdf b = make_metal_rough_bsdf(tc.c, tc.metallic, tc.roughness);
+            set_transmission(b, tc.transmission, true);
+            const vec3 wo = spherical(deg * kPi / 180.0f, 0.3f);
+            const ChiSquareResult res = chi_square_bsdf(b, b, wo, 300000, seed++, true);
+            EXPECT_GT(res.p_value, 1e-3) << "roughness " << tc.roughness << " view " << deg
+                                         << ": chi2 " << res.chi2 << " dof " << res.dof;
+            Pcg32 rng(seed);
+            int transmitted = 0;
+            for (int i = 0; i < 400; ++i) {
+                const BsdfSample s = sample_bsdf(b, wo, rng.next_float(),
+                                                 vec2(rng.next_float(), rng.next_float()));
+                if (!s.valid) continue;
+                transmitted += s.wi.z < 0.0f;
+                ASSERT_NEAR(s.pdf, pdf_bsdf(b, wo, s.wi), 1e-4f * s.pdf);
+                ASSERT_NEAR(s.f.x, eval_bsdf(b, wo, s.wi).x, 1e-5f * s.f.x + 1e-12f);
+                ASSERT_NEAR(s.weight.x, s.f.x * std::fabs(s.wi.z) / s.pdf, 1e-4f * s.weight.x + 1e-9f);
+            }
+            EXPECT_GT(transmitted, 40);
+        }
+}
+
+// A white transmissive dielectric reflects plus transmits at most what it receives; the
+// sampler's estimate equals a quadrature of f |cos| over the whole sphere (unbiased
+// below the surface too); lobes up to roughness 0.3 lose little (> 0.9), while rougher
+// ones lose what single-scattering GGX loses (like the white metal's, about half at
+// roughness 1). The transmitted part tends to the smooth surface's straight
+// transmittance as roughness goes to 0.
+TEST(Bsdf, TransmissionEnergy) {
+    uint64_t seed = 120;
+    for (float roughness : {0.05f, 0.3f, 0.6f, 1.0f})
+        for (float deg : {0.0f, 30.0f, 60.0f}) {
+            MetalRoughBsdf b = make_metal_rough_bsdf(vec3(1.0f), 0.0f, roughness);
+            set_transmission(b, 1.0f, true);
+            const vec3 wo = spherical(deg * kPi / 180.0f, 0.0f);
+            const auto [mean, err] = albedo(b, wo, 100000, seed++, 1);
+            EXPECT_LE(mean, 1.0 + 5.0 * err + 1e-3) << roughness << " " << deg;
+            if (roughness <= 0.3f) {
+                EXPECT_GT(mean, 0.9) << roughness << " " << deg;
+            }
+            if (roughness >= 0.3f) {  // lobes the quadrature resolves
+                const double q = integrate_hemisphere(
+                    [&](const vec3& wi) {
+                        const vec3 below(wi.x, wi.y, -wi.z);
+                        return (eval_bsdf(b, wo, wi).y + eval_bsdf(b, wo, below).y) * wi.z;
+                    },
+                    1000, 400);
+                EXPECT_NEAR(mean, q, 5.0 * err + 5e-3 * q) << roughness << " " << deg;
+            }
+        }
+    // The transmitted share at roughness 0.05 against smooth_transmittance (its limit).
+    for (float deg : {0.0f, 40.0f}) {
+        MetalRoughBsdf b = make_metal_rough_bsdf(vec3(0.8f, 0.5f, 0.2f), 0.2f, 0.05f);
+        set_transmission(b, 0.7f, true);
+        const vec3 wo = spherical(deg * kPi / 180.0f, 0.0f);
+        Pcg32 rng(7);
+        double sum = 0.0;
+        const int n = 200000;
+        for (int i = 0; i < n; ++i) {
+            const BsdfSample s =
+                sample_bsdf(b, wo, rng.next_float(), vec2(rng.next_float(), rng.next_float()));
+            if (s.valid && s.wi.z < 0.0f) sum += s.weight.x;
+        }
+        const vec3 straight = smooth_transmittance(b, 0.7f, wo);
+        EXPECT_NEAR(sum / n, straight.x, 0.02 * straight.x) << deg;
+    }
+}
+
+TEST(Bsdf, SmoothTransmittanceClosedForms) {
+    const vec3 up(0.0f, 0.0f, 1.0f);
+    MetalRoughBsdf glass = make_metal_rough_bsdf(vec3(1.0f), 0.0f, 0.0f);
+    EXPECT_NEAR(smooth_transmittance(glass, 1.0f, up).x, 0.96f, 1e-6f);  // 1 - f0
+    EXPECT_NEAR(smooth_transmittance(glass, 0.5f, up).y, 0.48f, 1e-6f);
+    // Tinted by the base colour; metals transmit nothing; grazing views reflect more.
+    const MetalRoughBsdf tinted = make_metal_rough_bsdf(vec3(1.0f, 0.5f, 0.0f), 0.0f, 0.0f);
+    EXPECT_NEAR(smooth_transmittance(tinted, 1.0f, up).y, 0.48f, 1e-6f);
+    EXPECT_EQ(smooth_transmittance(tinted, 1.0f, up).z, 0.0f);
+    const MetalRoughBsdf metal = make_metal_rough_bsdf(vec3(1.0f), 1.0f, 0.0f);
+    EXPECT_EQ(smooth_transmittance(metal, 1.0f, up), vec3(0.0f));
+    const vec3 grazing = spherical(80.0f * kPi / 180.0f, 0.0f);
+    EXPECT_LT(smooth_transmittance(glass, 1.0f, grazing).x, 0.8f);
+    // A higher ior (KHR_materials_ior) reflects more and transmits less.
+    set_dielectric_specular(glass, 2.0f, vec3(1.0f), 1.0f);
+    EXPECT_NEAR(smooth_transmittance(glass, 1.0f, up).x, 1.0f - 1.0f / 9.0f, 1e-6f);
+    // Out-of-range factors are clamped.
+    EXPECT_EQ(smooth_transmittance(tinted, -1.0f, up), vec3(0.0f));
 }
 
 }  // namespace

@@ -1062,8 +1062,14 @@ MANIFEST_TEST(LightsPunctualLamp) {
     EXPECT_TRUE(extension_used(s, "KHR_lights_punctual"));
     bool transmission = false, blend = false, two_sided = false;
     for (const Material& m : s.materials) {
+        // Read, not listed as unsupported: material 2's factor 1 x texture 6.
         for (const std::string& e : m.unsupported_extensions)
-            transmission |= e == "KHR_materials_transmission";
+            EXPECT_NE(e, "KHR_materials_transmission");
+        if (m.transmission_factor > 0.0f) {
+            transmission = true;
+            EXPECT_EQ(m.transmission_factor, 1.0f);
+            EXPECT_EQ(m.transmission_texture.texture, 6);
+        }
         blend |= m.alpha_mode == AlphaMode::Blend;
         two_sided |= m.double_sided;
     }

@@ -133,6 +133,47 @@ TEST(ShadingPoint, ClearcoatFactorsTexturesAndNormal) {
     EXPECT_EQ(compute_shading_point(scene, 0, flat_up(), up).bsdf.coat, 0.0f);
 }
 
+// KHR_materials_transmission: factor x texture R (linear). A smooth surface keeps the
+// transmitted light out of the BSDF as its straight transmittance; a rough one gets the
+// BTDF lobe; both keep the diffuse share 1 - transmission. Unlit stays unlit.
+TEST(ShadingPoint, TransmissionFactorTextureAndSmoothPassThrough) {
+    Scene scene = make_scene();
+    Material m;
+    m.metallic_factor = 0.0f;
+    m.roughness_factor = 0.0f;
+    m.transmission_factor = 0.5f;
+    m.transmission_texture.texture = 0;  // R 188, linear
+    scene.materials.push_back(m);
+    m.roughness_factor = 0.5f;
+    scene.materials.push_back(m);
+    m.unlit = true;
+    scene.materials.push_back(m);
+    const auto n = static_cast<int32_t>(scene.materials.size());
+    const vec3 up(0, 0, 1);
+    const float t = 0.5f * 188.0f / 255.0f;
+    const ShadingPoint smooth = compute_shading_point(scene, n - 3, flat_up(), up);
+    EXPECT_EQ(smooth.bsdf.transmission, 0.0f);
+    EXPECT_NEAR(smooth.bsdf.diffuse_weight, 1.0f - t, 1e-6f);
+    EXPECT_NEAR(smooth.transmittance.x, t * (1.0f - kDielectricF0), 1e-5f);
+    EXPECT_EQ(smooth.transmittance.x, smooth.transmittance.z);
+    const ShadingPoint rough = compute_shading_point(scene, n - 2, flat_up(), up);
+    EXPECT_NEAR(rough.bsdf.transmission, t, 1e-6f);
+    EXPECT_NEAR(rough.bsdf.diffuse_weight, 1.0f - t, 1e-6f);
+    EXPECT_EQ(rough.transmittance, vec3(0.0f));
+    const ShadingPoint unlit = compute_shading_point(scene, n - 1, flat_up(), up);
+    EXPECT_TRUE(unlit.unlit);
+    EXPECT_EQ(unlit.transmittance, vec3(0.0f));
+    // The bound-texture path gives the same values.
+    const std::vector<MaterialTextures> bound = bind_scene_materials(scene);
+    const ShadingPoint fast = compute_shading_point(scene, scene.materials[n - 3],
+                                                    textures_of(bound, n - 3), flat_up(), up);
+    EXPECT_EQ(fast.transmittance, smooth.transmittance);
+    // Materials without the extension transmit nothing.
+    const ShadingPoint core = compute_shading_point(scene, 0, flat_up(), up);
+    EXPECT_EQ(core.transmittance, vec3(0.0f));
+    EXPECT_EQ(core.bsdf.diffuse_weight, 1.0f);
+}
+
 TEST(ShadingPoint, FactorsTexturesAndVertexColour) {
     const Scene scene = make_scene();
     SurfaceAttributes a = flat_up();
