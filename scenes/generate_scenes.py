@@ -11,6 +11,8 @@ Scenes (named by feature, yocto-gl style):
   morph_basic   a quad with one POSITION morph target, weights animated 0 -> 1 -> 0
   alpha_modes   four quads: OPAQUE, MASK below and above cutoff, BLEND 50 %
   emissive_quad an emissive panel (KHR_materials_emissive_strength) above a sphere
+  glass         KHR_materials_transmission: a clear and a frosted sphere and a tinted
+                pane in the sun, in front of a red sphere, on a grey floor
 """
 import base64
 import json
@@ -252,6 +254,40 @@ def emissive_quad():
     b.write("emissive_quad")
 
 
+def glass():
+    b = Builder()
+    b.gltf["extensionsUsed"] = ["KHR_materials_transmission", "KHR_lights_punctual"]
+    down = math.sin(math.radians(-90) / 2), math.cos(math.radians(-90) / 2)
+    fpos, fnrm, fuv, fidx = quad(3.0, 2.6)
+    floor = b.material(name="floor", pbrMetallicRoughness={"baseColorFactor": [0.6, 0.6, 0.6, 1],
+                                                           "metallicFactor": 0.0, "roughnessFactor": 0.9})
+    # The quad faces +Z; -90 degrees about X turns it to face up (+Y).
+    b.node(name="floor", mesh=b.mesh(fpos, fnrm, fidx, floor, fuv), translation=[0.0, 0.0, -0.4],
+           rotation=[r(down[0]), 0.0, 0.0, r(down[1])])
+    pos, nrm, uv, idx = sphere(0.4, 32, 64)
+    red = b.material(name="red", pbrMetallicRoughness={"baseColorFactor": [0.8, 0.1, 0.08, 1],
+                                                       "metallicFactor": 0.0, "roughnessFactor": 0.6})
+    b.node(name="red_sphere", mesh=b.mesh(pos, nrm, idx, red, uv), translation=[0.0, 0.4, -1.2])
+    for name, x, rough in (("clear_glass", -0.9, 0.0), ("frosted_glass", 0.9, 0.35)):
+        m = b.material(name=name, doubleSided=True,
+                       extensions={"KHR_materials_transmission": {"transmissionFactor": 1.0}},
+                       pbrMetallicRoughness={"baseColorFactor": [1, 1, 1, 1], "metallicFactor": 0.0,
+                                             "roughnessFactor": rough})
+        b.node(name=name, mesh=b.mesh(pos, nrm, idx, m, uv), translation=[x, 0.4, 0.0])
+    ppos, pnrm, puv, pidx = quad(0.7, 0.7)
+    amber = b.material(name="amber_pane", doubleSided=True,
+                       extensions={"KHR_materials_transmission": {"transmissionFactor": 0.8}},
+                       pbrMetallicRoughness={"baseColorFactor": [1.0, 0.6, 0.2, 1], "metallicFactor": 0.0,
+                                             "roughnessFactor": 0.0})
+    b.node(name="amber_pane", mesh=b.mesh(ppos, pnrm, pidx, amber, puv), translation=[0.0, 0.36, 0.4])
+    # A sun from the upper right front: light's -Z turned down and sideways.
+    b.gltf["extensions"] = {"KHR_lights_punctual": {"lights": [
+        {"type": "directional", "intensity": 2.0, "color": [1.0, 0.97, 0.9], "name": "sun"}]}}
+    q = (-0.3971313, 0.3099755, 0.144544, 0.8516507)  # about X by -50, then about Y by 40 degrees
+    b.node(name="sun", rotation=[r(c) for c in q], extensions={"KHR_lights_punctual": {"light": 0}})
+    b.write("glass")
+
+
 if __name__ == "__main__":
     mr_spheres()
     furnace()
@@ -259,3 +295,4 @@ if __name__ == "__main__":
     morph_basic()
     alpha_modes()
     emissive_quad()
+    glass()
