@@ -171,7 +171,12 @@ namespace {
         t *= textures.eval(bound.transmission(), ColorSpace::Linear).x;
     const bool smooth = !(sp.bsdf.alpha > kMinGgxAlpha);
     set_transmission(sp.bsdf, t, !smooth);
-    if (smooth) sp.transmittance = smooth_transmittance(sp.bsdf, t, sp.frame.to_local(wo));
+    if (!smooth) return;
+    const vec3 wo_local = sp.frame.to_local(wo);
+    sp.transmittance = smooth_transmittance(sp.bsdf, t, wo_local);
+    // KHR_materials_clearcoat's mix(material, coat, coat Fc) dims all of the material,
+    // its transmitted light too (the rough BTDF lobe gets this from the BSDF's mix).
+    if (sp.bsdf.coat > 0.0f) sp.transmittance *= 1.0f - clearcoat_weight(sp.bsdf, wo_local);
 }
 
 }  // namespace

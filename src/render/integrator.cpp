@@ -102,22 +102,30 @@ namespace {
 [[gnu::noinline]] vec3 transmissive_shadow(const IntegratorContext& ctx, Ray shadow,
                                            PathCounters& counters) {
     const AccelScene& accel = *ctx.accel;
+    // Most shadow rays meet nothing: Embree's any-hit query settles them.
+    if (!occluded(accel, shadow)) return vec3(1.0f);
     vec3 throughput(1.0f);
+    const vec3 wo = -glm::normalize(shadow.direction);
     for (int layer = 0; layer <= kMaxPassThrough; ++layer) {
         Hit hit;
         if (!intersect(accel, shadow, hit)) return throughput;
         const Material& material = material_or_default(*ctx.scene, hit.mesh->material);
         if (!(material.transmission_factor > 0.0f) || material.unlit) return vec3(0.0f);
         const SurfaceAttributes attributes = interpolate_hit(accel, hit);
-        const vec3 wo = -glm::normalize(shadow.direction);
-        const ShadingPoint sp =
-            ctx.material_textures
-                ? compute_shading_point(*ctx.scene, material,
-                                        textures_of(*ctx.material_textures, hit.mesh->material),
-                                        attributes, wo)
-                : compute_shading_point(*ctx.scene, hit.mesh->material, attributes, wo);
-        throughput *= sp.transmittance;
-        if (!(max_component(throughput) > 0.0f)) return vec3(0.0f);
+        // The back face of single-sided glass lets light through as it lets paths
+        // through (glTF 2.0, 3.9.5 culling), so that light sampling and the path loop
+        // see the same surface; opaque single-sided faces block shadow rays from both
+        // sides (see the README).
+        if (material.double_sided || glm::dot(attributes.geometric_normal, wo) >= 0.0f) {
+            const ShadingPoint sp =
+                ctx.material_textures
+                    ? compute_shading_point(*ctx.scene, material,
+                                            textures_of(*ctx.material_textures, hit.mesh->material),
+                                            attributes, wo)
+                    : compute_shading_point(*ctx.scene, hit.mesh->material, attributes, wo);
+            throughput *= sp.transmittance;
+            if (!(max_component(throughput) > 0.0f)) return vec3(0.0f);
+        }
         shadow.origin = offset_origin(hit_position(accel, hit), attributes.geometric_normal,
                                       shadow.direction);
         if (std::isfinite(shadow.t_max)) shadow.t_max = std::max(0.0f, shadow.t_max - hit.t);

@@ -651,14 +651,17 @@ Material glass_material(const vec3& color, float roughness, float transmission =
 // A glass quad filling the view under a uniform white environment: whatever it
 // reflects or transmits escapes (a plane cannot see itself), so each pixel shows the
 // BSDF's albedo over the whole sphere. A smooth white pane passes 1 - F straight
-// through and mirrors F: the pixels are 1. A rough one loses only GGX's
-// single-scattering deficit, and the integrator must find both lobes (light samples
-// below the surface, transmitted BSDF samples, their MIS) to match the quadrature.
+// through and mirrors F: the pixels are 1, also under a smooth clearcoat (which mirrors
+// its share w and dims the pane's light, the transmitted part included, by 1 - w). A
+// rough one loses only GGX's single-scattering deficit, and the integrator must find
+// both lobes (light samples below the surface, transmitted BSDF samples, their MIS) to
+// match the quadrature.
 TEST(Transmission, GlassPaneInAWhiteFurnace) {
-    for (float roughness : {0.0f, 0.5f}) {
+    for (const auto& [roughness, coat] : {std::pair{0.0f, 0.0f}, {0.5f, 0.0f}, {0.0f, 1.0f}}) {
         SceneBuilder b;
-        b.add_mesh(make_quad(vec3(0.0f), vec3(4, 0, 0), vec3(0, 4, 0),
-                             b.add_material(glass_material(vec3(1.0f), roughness))));
+        Material glass = glass_material(vec3(1.0f), roughness);
+        glass.clearcoat_factor = coat;
+        b.add_mesh(make_quad(vec3(0.0f), vec3(4, 0, 0), vec3(0, 4, 0), b.add_material(glass)));
         RenderSettings s = look_at(24, 64, vec3(0.0f, 0.0f, 3.0f), vec3(0.0f), 8.0f);
         s.environment.mode = EnvironmentMode::Uniform;
         s.environment.color = vec3(1.0f);
@@ -672,8 +675,8 @@ TEST(Transmission, GlassPaneInAWhiteFurnace) {
         set_transmission(bsdf, 1.0f, roughness > 0.0f);
         // The view is within 4 degrees of the normal: E varies by < 1e-4 there.
         const double expected = roughness > 0.0f ? directional_albedo(bsdf, 1.0, true) : 1.0;
-        std::printf("glass pane roughness %.1f: %.5f +- %.5f, expected %.5f\n", roughness,
-                    e.mean, e.stderr_, expected);
+        std::printf("glass pane roughness %.1f coat %.0f: %.5f +- %.5f, expected %.5f\n",
+                    roughness, coat, e.mean, e.stderr_, expected);
         EXPECT_NEAR(e.mean, expected, 4.0 * e.stderr_ + 2e-3) << roughness;
         if (roughness > 0.0f) {
             EXPECT_GT(expected, 0.9);
@@ -781,6 +784,44 @@ TEST(Transmission, PointLightInsideAGlassBulbLightsTheFloor) {
     // within 0.1% of normal incidence); the floor's own light reflected back by the bulb
     // changes the rest by well under 1%.
     EXPECT_NEAR(e_glass.mean / e_bare.mean, 0.96, 0.01 + 4.0 * e_glass.stderr_ / e_bare.mean);
+}
+
+// Light sampling and the path loop must see the same glass: a floor under a
+// single-sided smooth pane (facing up, so the floor sees its back face, which paths
+// cross unweighted as culled) and a double-sided rough one, under a uniform sky, give
+// the same mean with next-event estimation on and off.
+TEST(Transmission, LightSamplingAgreesWithPathSamplingThroughGlass) {
+    SceneBuilder b;
+    b.add_mesh(make_quad(vec3(0.0f), vec3(3, 0, 0), vec3(0, 0, -3),
+                         b.add_material(make_material(vec4(0.8f), 0.0f, 1.0f))));
+    Material single = glass_material(vec3(1.0f, 0.8f, 0.6f), 0.0f);
+    single.double_sided = false;
+    b.add_mesh(make_quad(vec3(-0.6f, 0.5f, 0.0f), vec3(0.5f, 0, 0), vec3(0, 0, -0.8f),
+                         b.add_material(single)));
+    b.add_mesh(make_quad(vec3(0.6f, 0.5f, 0.0f), vec3(0.5f, 0, 0), vec3(0, 0, -0.8f),
+                         b.add_material(glass_material(vec3(0.9f), 0.5f))));
+    // Looking down at the floor under both panes through the gap beside them is not
+    // possible; the camera sees the floor from below-level angles past the panes' edges
+    // and the panes themselves, all of which must agree.
+    RenderSettings s = look_at(32, 512, vec3(0.0f, 1.2f, 3.0f), vec3(0.0f, 0.2f, 0.0f), 40.0f);
+    s.environment.mode = EnvironmentMode::Uniform;
+    s.environment.color = vec3(1.0f);
+    const RenderResult nee = render_or_die(b.scene, s);
+    s.next_event_estimation = false;
+    s.seed = 8;
+    const RenderResult bsdf = render_or_die(b.scene, s);
+    ASSERT_FALSE(nee.image.empty());
+    const Channels c(nee.image);
+    for (int by = 0; by < 2; ++by)
+        for (int bx = 0; bx < 2; ++bx) {
+            auto in = [&](int x, int y) { return x / 16 == bx && y / 16 == by; };
+            const Estimate a = region_mean(nee.image, in, [&](int x, int y) { return pixel_luminance(nee.image, c, x, y); });
+            const Estimate e = region_mean(bsdf.image, in, [&](int x, int y) { return pixel_luminance(bsdf.image, c, x, y); });
+            std::printf("block %d,%d: NEE %.5f +- %.5f, BSDF only %.5f +- %.5f\n", bx, by, a.mean,
+                        a.stderr_, e.mean, e.stderr_);
+            EXPECT_LE(std::fabs(a.mean - e.mean), 4.0 * std::hypot(a.stderr_, e.stderr_))
+                << "block " << bx << "," << by;
+        }
 }
 
 TEST(Transmission, GlassRendersBitIdenticallyOnAnyThreadCount) {

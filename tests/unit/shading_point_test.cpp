@@ -168,6 +168,12 @@ TEST(ShadingPoint, TransmissionFactorTextureAndSmoothPassThrough) {
     const ShadingPoint fast = compute_shading_point(scene, scene.materials[n - 3],
                                                     textures_of(bound, n - 3), flat_up(), up);
     EXPECT_EQ(fast.transmittance, smooth.transmittance);
+    // Under a clearcoat the straight light is dimmed by the coat's share 1 - w.
+    Material coated = scene.materials[n - 3];
+    coated.clearcoat_factor = 1.0f;
+    scene.materials.push_back(coated);
+    const ShadingPoint c = compute_shading_point(scene, n, flat_up(), up);
+    EXPECT_NEAR(c.transmittance.x, smooth.transmittance.x * (1.0f - kDielectricF0), 1e-5f);
     // Materials without the extension transmit nothing.
     const ShadingPoint core = compute_shading_point(scene, 0, flat_up(), up);
     EXPECT_EQ(core.transmittance, vec3(0.0f));
