@@ -43,6 +43,12 @@ vec3 offset_origin(const vec3& p, const vec3& ng, const vec3& dir) {
 
 float max_component(const vec3& v) { return std::max(v.x, std::max(v.y, v.z)); }
 
+// glTF 2.0, 3.9.5: single-sided materials are invisible from behind (back-face
+// culling); `ng` is the geometric normal by winding, `wo` points back along the ray.
+bool culled(const Material& material, const vec3& ng, const vec3& wo) {
+    return !material.double_sided && glm::dot(ng, wo) < 0.0f;
+}
+
 template <typename T>
 T barycentric(const T& a, const T& b, const T& c, float u, float v) {
     return (1.0f - u - v) * a + u * b + v * c;
@@ -116,7 +122,7 @@ namespace {
         // through (glTF 2.0, 3.9.5 culling), so that light sampling and the path loop
         // see the same surface; opaque single-sided faces block shadow rays from both
         // sides (see the README).
-        if (material.double_sided || glm::dot(attributes.geometric_normal, wo) >= 0.0f) {
+        if (!culled(material, attributes.geometric_normal, wo)) {
             const ShadingPoint sp =
                 ctx.material_textures
                     ? compute_shading_point(*ctx.scene, material,
@@ -244,9 +250,8 @@ FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
         const Material& material = material_or_default(scene, hit.mesh->material);
         const vec3 p = hit_position(accel, hit);
 
-        // glTF 2.0, 3.9.5: single-sided materials are invisible from behind (back-face
-        // culling). The ray continues through without spending a bounce.
-        if (!material.double_sided && glm::dot(attributes.geometric_normal, wo) < 0.0f) {
+        // Culled back faces: the ray continues through without spending a bounce.
+        if (culled(material, attributes.geometric_normal, wo)) {
             if (++passes > kMaxPassThrough) break;
             ray.origin = offset_origin(p, attributes.geometric_normal, ray.direction);
             if (std::isfinite(ray.t_max)) ray.t_max = std::max(0.0f, ray.t_max - hit.t);
