@@ -642,5 +642,4 @@ const mat3& normal_world_from_object(const AccelScene& scene, const Hit& hit) {
     return instance ? instance->normal_world_from_object : kIdentity3;
 }
 
-
 }  // namespace glint

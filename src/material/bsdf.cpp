@@ -345,7 +345,6 @@ float reflectance_estimate(const MetalRoughBsdf& b, const vec3& wo) {
     return r;
 }
 
-
 vec3 eval_bsdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi) {
     return eval_and_pdf(b, wo, wi, 0.0f, 0.0f, nullptr);
 }

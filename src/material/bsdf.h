@@ -131,8 +131,8 @@ struct BsdfSample {
 // Draws wi: u_lobe picks the lobe (specular with probability p_spec(wo), else diffuse or,
 // with probability `transmission` of the rest, the BTDF), u_dir the direction within
 // it (GGX visible normals, Heitz 2018, mirrored through the surface for the BTDF, or
-// cosine-weighted). The returned
-// pdf accounts for both lobes, so pdf_bsdf(wo, s.wi) == s.pdf.
+// cosine-weighted). The returned pdf accounts for all lobes, so
+// pdf_bsdf(wo, s.wi) == s.pdf.
 BsdfSample sample_bsdf(const MetalRoughBsdf& bsdf, const vec3& wo, float u_lobe,
                        const vec2& u_dir);
 

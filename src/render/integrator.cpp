@@ -41,6 +41,14 @@ vec3 offset_origin(const vec3& p, const vec3& ng, const vec3& dir) {
     return glm::dot(ng, dir) >= 0.0f ? p + eps * ng : p - eps * ng;
 }
 
+// Moves `ray` past the surface it hit at parameter t (point p, geometric normal ng),
+// keeping its direction: through culled back faces and straight transmission.
+void step_through(Ray& ray, const vec3& p, const vec3& ng, float t) {
+    ray.origin = offset_origin(p, ng, ray.direction);
+    if (std::isfinite(ray.t_max)) ray.t_max = std::max(0.0f, ray.t_max - t);
+    ray.t_min = 0.0f;
+}
+
 float max_component(const vec3& v) { return std::max(v.x, std::max(v.y, v.z)); }
 
 // glTF 2.0, 3.9.5: single-sided materials are invisible from behind (back-face
@@ -103,6 +111,17 @@ SurfaceAttributes interpolate_hit(const AccelScene& accel, const Hit& hit) {
 
 namespace {
 
+// The shading point of `hit` seen from wo, through the frame's bound textures when
+// render_frame bound them.
+ShadingPoint shade(const IntegratorContext& ctx, const Material& material, const Hit& hit,
+                   const SurfaceAttributes& attributes, const vec3& wo) {
+    return ctx.material_textures
+               ? compute_shading_point(*ctx.scene, material,
+                                       textures_of(*ctx.material_textures, hit.mesh->material),
+                                       attributes, wo)
+               : compute_shading_point(*ctx.scene, hit.mesh->material, attributes, wo);
+}
+
 // shadow_transmittance's search through transmissive layers, out of line: scenes
 // without transmission never run it.
 [[gnu::noinline]] vec3 transmissive_shadow(const IntegratorContext& ctx, Ray shadow,
@@ -123,19 +142,10 @@ namespace {
         // see the same surface; opaque single-sided faces block shadow rays from both
         // sides (see the README).
         if (!culled(material, attributes.geometric_normal, wo)) {
-            const ShadingPoint sp =
-                ctx.material_textures
-                    ? compute_shading_point(*ctx.scene, material,
-                                            textures_of(*ctx.material_textures, hit.mesh->material),
-                                            attributes, wo)
-                    : compute_shading_point(*ctx.scene, hit.mesh->material, attributes, wo);
-            throughput *= sp.transmittance;
+            throughput *= shade(ctx, material, hit, attributes, wo).transmittance;
             if (!(max_component(throughput) > 0.0f)) return vec3(0.0f);
         }
-        shadow.origin = offset_origin(hit_position(accel, hit), attributes.geometric_normal,
-                                      shadow.direction);
-        if (std::isfinite(shadow.t_max)) shadow.t_max = std::max(0.0f, shadow.t_max - hit.t);
-        shadow.t_min = 0.0f;
+        step_through(shadow, hit_position(accel, hit), attributes.geometric_normal, hit.t);
         ++counters.shadow_rays;
     }
     return vec3(0.0f);
@@ -253,9 +263,7 @@ FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
         // Culled back faces: the ray continues through without spending a bounce.
         if (culled(material, attributes.geometric_normal, wo)) {
             if (++passes > kMaxPassThrough) break;
-            ray.origin = offset_origin(p, attributes.geometric_normal, ray.direction);
-            if (std::isfinite(ray.t_max)) ray.t_max = std::max(0.0f, ray.t_max - hit.t);
-            ray.t_min = 0.0f;
+            step_through(ray, p, attributes.geometric_normal, hit.t);
             continue;
         }
 
@@ -269,12 +277,7 @@ FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
             const vec2 u_point = sampler.next_2d();
             light_choice = lights.choose(u_light, u_point);
         }
-        const ShadingPoint sp =
-            ctx.material_textures
-                ? compute_shading_point(scene, material,
-                                        textures_of(*ctx.material_textures, hit.mesh->material),
-                                        attributes, wo)
-                : compute_shading_point(scene, hit.mesh->material, attributes, wo);
+        const ShadingPoint sp = shade(ctx, material, hit, attributes, wo);
 
         if (camera_ray) {
             out.hit = true;
@@ -317,9 +320,7 @@ FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
                                                           ctx.seed ^ (0x7feb352du * crossing)),
                                     beta)) {
                 if (++passes > kMaxPassThrough) break;
-                ray.origin = offset_origin(p, attributes.geometric_normal, ray.direction);
-                if (std::isfinite(ray.t_max)) ray.t_max = std::max(0.0f, ray.t_max - hit.t);
-                ray.t_min = 0.0f;
+                step_through(ray, p, attributes.geometric_normal, hit.t);
                 // What lies behind is seen through the surface: part of the image, not
                 // the background.
                 camera_ray = false;
