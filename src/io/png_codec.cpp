@@ -217,9 +217,12 @@ void png_write_memory(png_structp png, png_bytep data, size_t count) {
 
 void png_flush_nothing(png_structp) {}
 
-// zlib level 6 (zlib's own default balance of size and time), libpng's default adaptive
-// row filters, no tIME chunk: the same pixels and text always give the same bytes.
-constexpr int kPngCompressionLevel = 6;
+// zlib level 1, libpng's default adaptive row filters, no tIME chunk: the same pixels
+// and text always give the same bytes. Level 1 rather than zlib's default 6: on a
+// 512 x 512 DamagedHelmet render the whole write phase (tone mapping included) takes
+// 22 ms instead of 49 ms, and the file is 1% larger (284.7 KB against 281.6 KB); the
+// filters do most of the work on rendered images, the deeper match search little.
+constexpr int kPngCompressionLevel = 1;
 
 int png_write_all(PngWriteSession* s, const uint8_t* rgba, int w, int h, png_textp text,
                   int text_count) {
