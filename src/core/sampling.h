@@ -1,8 +1,8 @@
 // Sampling building blocks for the integrator and the lights: warps from [0,1)^2 to
 // disks, hemispheres, spheres, cones and triangles with their pdfs; the power heuristic;
-// piecewise-constant 1D distributions (CDF tables, O(log n) sampling); alias tables (O(1)
-// discrete sampling); and the per-pixel low-discrepancy sampler (Owen-scrambled Sobol,
-// Burley 2020).
+// piecewise-constant 1D distributions (CDF tables, O(log n) sampling); alias tables
+// (O(1) discrete sampling); and the
+// per-pixel low-discrepancy sampler (Owen-scrambled Sobol, Burley 2020).
 #pragma once
 
 #include <algorithm>

@@ -84,8 +84,8 @@ public:
     // Direction with density proportional to luminance x (texel solid angle).
     EnvironmentSample sample(const vec2& u) const;
     // sample(u) in two steps, so that the integrator can do other work while a map's
-    // cell is read from memory: choose_cell(u) picks the cell from the alias table
-    // (with u.x) and prefetches the cell's records; sample_cell() then picks
+    // cell is read from memory: choose_cell(u) picks the cell from the cache-resident
+    // alias table (with u.x) and prefetches the cell's records; sample_cell() then picks
     // the texel (with u.y) and gives sample(u). For a uniform environment choose_cell
     // keeps u only.
     EnvironmentCell choose_cell(const vec2& u) const;
