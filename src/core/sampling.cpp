@@ -170,53 +170,46 @@ float Distribution1D::pdf(float x) const {
 }
 
 // ---------------------------------------------------------------------------------------
-// AliasTable
+// Distribution2D
 
-void AliasTable::build(const float* weights, size_t n) {
-    entries_.assign(n, Entry{1.0f, 0});
-    pmf_.assign(n, 0.0f);
-    total_ = 0.0;
-    std::vector<double> scaled(n, 0.0);  // weight x n / total: 1 is one slot's worth
-    for (size_t i = 0; i < n; ++i) {
-        const float v = weights[i];
-        scaled[i] = (v > 0.0f && is_finite(v)) ? static_cast<double>(v) : 0.0;
-        total_ += scaled[i];
+void Distribution2D::build(const float* values, int nu, int nv) {
+    nu_ = std::max(nu, 0);
+    nv_ = std::max(nv, 0);
+    const auto w = static_cast<size_t>(nu_);
+    const auto h = static_cast<size_t>(nv_);
+    rows_.resize(h);
+    std::vector<float> row_integral(h);
+    for (size_t y = 0; y < h; ++y) {
+        rows_[y].build(values + y * w, w);
+        row_integral[y] = rows_[y].integral();
     }
-    for (size_t i = 0; i < n; ++i) entries_[i].alias = static_cast<uint32_t>(i);
-    if (n == 0 || !(total_ > 0.0)) return;
-    size_t heaviest = 0;
-    for (size_t i = 0; i < n; ++i) {
-        pmf_[i] = static_cast<float>(scaled[i] / total_);
-        if (scaled[i] > scaled[heaviest]) heaviest = i;
-        scaled[i] *= static_cast<double>(n) / total_;
+    marginal_.build(row_integral.data(), h);
+}
+
+vec2 Distribution2D::sample_continuous(const vec2& u, float* pdf_out, uint32_t* column_out,
+                                       uint32_t* row_out) const {
+    if (column_out) *column_out = 0;
+    if (row_out) *row_out = 0;
+    if (nu_ == 0 || nv_ == 0) {
+        if (pdf_out) *pdf_out = 0.0f;
+        return vec2(0.0f);
     }
-    // Vose: pair each slot short of one slot's worth with a bin that has more, which
-    // gives it the rest and keeps what remains for the next pairing.
-    std::vector<uint32_t> small, large;
-    for (size_t i = 0; i < n; ++i)
-        (scaled[i] < 1.0 ? small : large).push_back(static_cast<uint32_t>(i));
-    while (!small.empty() && !large.empty()) {
-        const uint32_t s = small.back(), l = large.back();
-        small.pop_back();
-        entries_[s].keep = static_cast<float>(scaled[s]);
-        entries_[s].alias = l;
-        scaled[l] -= 1.0 - scaled[s];
-        if (scaled[l] < 1.0) {
-            large.pop_back();
-            small.push_back(l);
-        }
-    }
-    // What is left holds one slot's worth up to rounding: it keeps its own bin.
-    for (const uint32_t i : small) entries_[i] = Entry{1.0f, i};
-    for (const uint32_t i : large) entries_[i] = Entry{1.0f, i};
-    // Rounding must never make a bin of weight 0 reachable: such a slot always gives
-    // its alias, and an alias of weight 0 (possible only through rounding) is replaced
-    // by the heaviest bin.
-    for (size_t i = 0; i < n; ++i) {
-        Entry& e = entries_[i];
-        if (!(pmf_[i] > 0.0f)) e.keep = 0.0f;
-        if (!(pmf_[e.alias] > 0.0f)) e.alias = static_cast<uint32_t>(heaviest);
-    }
+    float pdf_v = 0.0f, pdf_u = 0.0f;
+    uint32_t row = 0;
+    const float v = marginal_.sample_continuous(u.y, &pdf_v, &row);
+    const float x = rows_[row].sample_continuous(u.x, &pdf_u, column_out);
+    if (row_out) *row_out = row;
+    if (pdf_out) *pdf_out = pdf_v * pdf_u;
+    return vec2(x, v);
+}
+
+float Distribution2D::pdf(const vec2& p) const {
+    const float total = marginal_.integral();
+    if (nu_ == 0 || nv_ == 0 || !(total > 0.0f)) return 0.0f;
+    if (!(p.x >= 0.0f && p.x < 1.0f && p.y >= 0.0f && p.y < 1.0f)) return 0.0f;
+    const int x = std::min(static_cast<int>(p.x * static_cast<float>(nu_)), nu_ - 1);
+    const int y = std::min(static_cast<int>(p.y * static_cast<float>(nv_)), nv_ - 1);
+    return rows_[static_cast<size_t>(y)].value(static_cast<size_t>(x)) / total;
 }
 
 }  // namespace glint

@@ -1,7 +1,6 @@
 // Sampling building blocks for the integrator and the lights: warps from [0,1)^2 to
 // disks, hemispheres, spheres, cones and triangles with their pdfs; the power heuristic;
-// piecewise-constant 1D distributions (CDF tables, O(log n) sampling); alias tables
-// (O(1) discrete sampling); and the
+// piecewise-constant 1D/2D distributions (CDF tables, O(log n) sampling); and the
 // per-pixel low-discrepancy sampler (Owen-scrambled Sobol, Burley 2020).
 #pragma once
 
@@ -120,53 +119,34 @@ private:
     float integral_ = 0.0f;
 };
 
-// Walker's alias method for discrete sampling in O(1) (Walker 1977; the table built in
-// O(n) by Vose 1991, "A Linear Algorithm for Generating Random Numbers with a Given
-// Distribution", IEEE TSE 17(9)): n equal slots, slot i keeps bin i with probability
-// keep[i] and otherwise gives bin alias[i]. Sampling reads one 8-byte entry, where an
-// inverted CDF reads a chain of dependent entries; the price is that nearby u no
-// longer give nearby bins (a low-discrepancy u stays stratified over the slots, not
-// over the bins' order). Weights are non-negative (negative or non-finite count as 0);
-// bins of weight 0 are never returned. All weights 0: total() is 0 and sample() must
-// not be called.
-class AliasTable {
+// A piecewise-constant density on [0,1)^2 over an nu x nv grid of values stored row by
+// row (row v, column u, index v * nu + u). Sampling picks a row from the marginal and a
+// column from that row's conditional distribution: O(log nu + log nv).
+class Distribution2D {
 public:
-    AliasTable() = default;
-    AliasTable(const float* weights, size_t n) { build(weights, n); }
+    Distribution2D() = default;
+    Distribution2D(const float* values, int nu, int nv) { build(values, nu, nv); }
 
-    void build(const float* weights, size_t n);
+    void build(const float* values, int nu, int nv);
 
-    size_t size() const { return entries_.size(); }
-    // Sum of the weights (double accumulation).
-    double total() const { return total_; }
-    float pmf(size_t i) const { return pmf_[i]; }
+    int width() const { return nu_; }
+    int height() const { return nv_; }
+    float integral() const { return marginal_.integral(); }
 
-    // A bin with probability pmf(bin), and in *u_remapped the part of u that chose it
-    // rescaled to [0, 1): a fresh uniform number, with about log2(n) bits fewer than
-    // u. u is clamped to [0, 1); a NaN u counts as 0.
-    uint32_t sample(float u, float* u_remapped) const {
-        const auto n = static_cast<uint32_t>(entries_.size());
-        const float t = (u > 0.0f ? std::min(u, kOneMinusEpsilon) : 0.0f) *
-                        static_cast<float>(n);
-        const uint32_t slot = std::min(static_cast<uint32_t>(t), n - 1);
-        const float r = std::min(t - static_cast<float>(slot), kOneMinusEpsilon);
-        const Entry e = entries_[slot];
-        if (r < e.keep) {
-            *u_remapped = std::min(r / e.keep, kOneMinusEpsilon);
-            return slot;
-        }
-        *u_remapped = std::clamp((r - e.keep) / (1.0f - e.keep), 0.0f, kOneMinusEpsilon);
-        return e.alias;
-    }
+    // Sample p in [0,1)^2 with density *pdf with respect to area on the unit square;
+    // *pdf = 0 when the function is zero everywhere.
+    vec2 sample_continuous(const vec2& u, float* pdf, uint32_t* column = nullptr,
+                           uint32_t* row = nullptr) const;
+    float pdf(const vec2& p) const;
 
 private:
-    struct Entry {
-        float keep;      // probability that slot i gives bin i
-        uint32_t alias;  // the bin it gives otherwise
-    };
-    std::vector<Entry> entries_;
-    std::vector<float> pmf_;
-    double total_ = 0.0;
+    int nu_ = 0;
+    int nv_ = 0;
+    // The conditional distribution of each row, with its guide table: a row is chosen
+    // at random for every sample, so an unguided bisection of its CDF would be a chain
+    // of dependent cache misses (it was the environment sampler's largest stall).
+    std::vector<Distribution1D> rows_;  // nv, each holding its nu values (clamped to >= 0)
+    Distribution1D marginal_;
 };
 
 // std::upper_bound over a sorted float array (the index of the first element greater

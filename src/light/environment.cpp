@@ -1,5 +1,5 @@
 // Environment lights: the equirectangular mapping, uniform / map / procedural studio
-// environments, and their importance sampling (alias table over cells, then texels).
+// environments, and their importance sampling by a 2D piecewise-constant distribution.
 #include "light/environment.h"
 
 #include <algorithm>
@@ -139,16 +139,15 @@ void Environment::build_distribution() {
     // luminance is 2 pi^2 times the mean of the weights.
     luminance_integral_ = 2.0f * kPi * kPi * fine_mean_;
 
-    // The first level: each cell's summed weight (its records are contiguous).
+    // The coarse level: each cell's summed weight (its records are contiguous).
     const size_t cw = w / f, ch = h / f, n = f * f;
-    std::vector<float> cell_weights(cw * ch, 0.0f);
+    std::vector<float> coarse(cw * ch, 0.0f);
     for (size_t c = 0; c < cw * ch; ++c) {
         double acc = 0.0;
         for (size_t k = 0; k < n; ++k) acc += texels_[c * n + k].w;
-        cell_weights[c] = static_cast<float>(acc);
+        coarse[c] = static_cast<float>(acc);
     }
-    cells_.build(cell_weights.data(), cw * ch);
-    cells_wide_ = static_cast<int>(cw);
+    coarse_.build(coarse.data(), static_cast<int>(cw), static_cast<int>(ch));
 }
 
 size_t Environment::texel_index(int x, int y) const {
@@ -229,19 +228,25 @@ EnvironmentCell Environment::choose_cell(const vec2& u) const {
         c.fy = u.y;
         return c;
     }
-    // Level 1: a cell from the alias table with u.x; what remains of u.x is the
-    // sample's horizontal offset inside its texel, and u.y goes on to pick the texel
-    // inside the cell (sample_cell). A non-finite u (never from glint's sampler) gives
-    // no sample.
-    if (is_black() || cells_.size() == 0 || !is_finite(u)) return c;
-    float fx = 0.0f;
-    const uint32_t cell = cells_.sample(u.x, &fx);
-    c.cx = static_cast<int>(cell % static_cast<uint32_t>(cells_wide_));
-    c.cy = static_cast<int>(cell / static_cast<uint32_t>(cells_wide_));
-    c.fx = fx;
-    c.fy = std::clamp(u.y, 0.0f, kOneMinusEpsilon);
+    if (is_black()) return c;
+    // Level 1: a cell of the coarse grid, and the position inside it.
+    float pdf_cell = 0.0f;
+    uint32_t column = 0, row = 0;
+    const vec2 at = coarse_.sample_continuous(u, &pdf_cell, &column, &row);
+    // A non-finite u (never from glint's sampler) gives a non-finite position: no sample.
+    if (!(pdf_cell > 0.0f) || !is_finite(at)) return c;
+    // The cell is the one the distribution chose, not floor(at * size): rounding in the
+    // continuous coordinate can reach the next cell, which may have no weight.
+    const int cw = coarse_.width();
+    c.cx = static_cast<int>(column);
+    c.cy = static_cast<int>(row);
+    c.fx = std::clamp(at.x * static_cast<float>(cw) - static_cast<float>(c.cx), 0.0f,
+                      kOneMinusEpsilon);
+    c.fy = std::clamp(at.y * static_cast<float>(coarse_.height()) - static_cast<float>(c.cy),
+                      0.0f, kOneMinusEpsilon);
     const auto n = static_cast<size_t>(block_) * static_cast<size_t>(block_);
-    c.records = texels_.data() + static_cast<size_t>(cell) * n;
+    c.records = texels_.data() +
+                (static_cast<size_t>(c.cy) * static_cast<size_t>(cw) + static_cast<size_t>(c.cx)) * n;
 #if defined(__GNUC__)
     // The cell's records: n x 16 bytes from a 64-byte boundary (texels_ is aligned and a
     // cell of n = 1, 4 or 16 records starts at a multiple of n), i.e. one to four lines.

@@ -1,7 +1,6 @@
 // Environment lighting: radiance arriving from infinitely far away, either uniform, an
 // equirectangular HDR map or glint's built-in procedural studio map. Maps are importance
-// sampled in proportion to luminance x sin(theta) (texel solid angle), exactly at texel
-// resolution.
+// sampled with a piecewise-constant 2D distribution over luminance x sin(theta).
 #pragma once
 
 #include <vector>
@@ -85,9 +84,8 @@ public:
     EnvironmentSample sample(const vec2& u) const;
     // sample(u) in two steps, so that the integrator can do other work while a map's
     // cell is read from memory: choose_cell(u) picks the cell from the cache-resident
-    // alias table (with u.x) and prefetches the cell's records; sample_cell() then picks
-    // the texel (with u.y) and gives sample(u). For a uniform environment choose_cell
-    // keeps u only.
+    // coarse level and prefetches the cell's records; sample_cell() then picks the
+    // texel and gives sample(u). For a uniform environment choose_cell keeps u only.
     EnvironmentCell choose_cell(const vec2& u) const;
     EnvironmentSample sample_cell(const EnvironmentCell& cell) const;
     // Solid-angle density of sample() producing `dir`.
@@ -111,11 +109,10 @@ private:
     // One record per texel: RGB radiance and, in w, the sampling weight luminance x
     // sin(theta). eval() and pdf() of a direction (which the integrator asks together on
     // every escaped ray) cost one cache line, not two.
-    // Importance sampling in two levels, exact at texel resolution: `cells_` picks a
-    // cell of block_ x block_ texels (256 x 128 cells for a 1k map instead of
-    // 1024 x 512; maps above 1k get w / 4 x h / 4 cells, since cells stay at most 4 x 4)
-    // with Walker's alias method, one 8-byte read from a 256 KiB table for a 1k map;
-    // then the cell's own weights pick the texel.
+    // Importance sampling in two levels, exact at texel resolution: `coarse_` picks a
+    // cell of block_ x block_ texels (its tables stay cache-resident: 256 x 128 cells
+    // for a 1k map instead of 1024 x 512; maps above 1k get w / 4 x h / 4 cells, since
+    // cells stay at most 4 x 4), then the cell's own weights pick the texel.
     // The records are stored cell by cell (texel_index()), so that the second level
     // reads one contiguous run of block_^2 records (256 bytes for 4 x 4) and nothing
     // else: a separate per-cell CDF table would be a second cache miss per sample.
@@ -127,8 +124,7 @@ private:
     // Cells are at most kMaxBlock x kMaxBlock texels: sample_cell() reads all of a
     // cell's records, 256 bytes at this size.
     static constexpr int kMaxBlock = 4;
-    AliasTable cells_;
-    int cells_wide_ = 0;  // cells per row
+    Distribution2D coarse_;
     float fine_mean_ = 0.0f;
     int block_ = 1;
     int block_shift_ = 0;  // log2(block_)

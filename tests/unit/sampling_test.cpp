@@ -157,89 +157,91 @@ TEST(Distribution1D, AllZeroAndNonFinite) {
     EXPECT_EQ(d.pmf(0), 0.0f);
 }
 
-// Frequencies follow the weights (5 sigma of a binomial) for tables with zero, tiny
-// and dominant weights; weight-0 bins are never chosen; the remapped number is uniform
-// in [0, 1) (its mean and the fraction below 1/4, per bin).
-TEST(AliasTable, SamplesFollowTheWeights) {
-    Pcg32 fill(3);
-    std::vector<std::vector<float>> tables = {
-        {1.0f, 2.0f, 0.0f, 4.0f, 3.0f},
-        {0.0f, 0.0f, 5.0f},
-        {1e-30f, 1.0f, 0.0f, -2.0f, NAN, 1e30f, 1.0f},
-    };
-    std::vector<float> big(1000);
-    for (float& v : big) v = fill.next_float() < 0.3f ? 0.0f : std::pow(fill.next_float(), 6.0f);
-    big[517] = 300.0f;  // a "sun"
-    tables.push_back(big);
-    for (const std::vector<float>& f : tables) {
-        const AliasTable table(f.data(), f.size());
-        ASSERT_EQ(table.size(), f.size());
-        double total = 0.0;
-        for (const float v : f) total += (v > 0.0f && std::isfinite(v)) ? v : 0.0f;
-        EXPECT_DOUBLE_EQ(table.total(), total);
-        Pcg32 rng(9);
-        constexpr int kN = 400000;
-        std::vector<int> counts(f.size(), 0), low(f.size(), 0);
-        std::vector<double> mean(f.size(), 0.0);
-        for (int i = 0; i < kN; ++i) {
-            float r = -1.0f;
-            const uint32_t bin = table.sample(rng.next_float(), &r);
-            ASSERT_LT(bin, f.size());
-            ASSERT_GT(table.pmf(bin), 0.0f) << bin;
-            ASSERT_GE(r, 0.0f);
-            ASSERT_LT(r, 1.0f);
-            counts[bin]++;
-            mean[bin] += r;
-            low[bin] += r < 0.25f;
-        }
-        for (size_t i = 0; i < f.size(); ++i) {
-            const double p = (f[i] > 0.0f && std::isfinite(f[i])) ? f[i] / total : 0.0;
-            EXPECT_NEAR(table.pmf(i), p, 1e-6 * p + 1e-12) << i;
-            // u carries 24 bits, of which log2(n) pick the slot: the rest resolves a
-            // bin's share of its slot only to about 2^-24 n (a bin of weight 1e-12
-            // can be hit when u * n rounds to its slot's start).
-            const double resolution = kN * static_cast<double>(f.size()) * 0x1p-24;
-            EXPECT_NEAR(counts[i], kN * p, 5.0 * std::sqrt(kN * p * (1 - p)) + resolution)
-                << i;
-            if (counts[i] > 2000) {
-                const double c = counts[i];
-                EXPECT_NEAR(mean[i] / c, 0.5, 5.0 * std::sqrt(1.0 / 12.0 / c)) << i;
-                EXPECT_NEAR(low[i] / c, 0.25, 5.0 * std::sqrt(0.25 * 0.75 / c)) << i;
-            }
-        }
-    }
-}
-
-// Every slot gives bin i for the u of its own part and its alias otherwise: sweeping u
-// over a fine grid visits each bin in proportion to its weight exactly (up to the
-// grid's resolution), not only statistically.
-TEST(AliasTable, SweepOfUGivesExactProportions) {
-    const std::vector<float> f = {3.0f, 0.0f, 1.0f, 0.5f, 7.5f, 0.0f, 4.0f, 0.0f};
-    const AliasTable table(f.data(), f.size());
-    constexpr int kSteps = 1 << 20;
+TEST(Distribution2D, PdfNormalisedAndSamplesMatch) {
+    constexpr int kNu = 7, kNv = 5;
+    std::vector<float> f(kNu * kNv);
+    for (int y = 0; y < kNv; ++y)
+        for (int x = 0; x < kNu; ++x) f[y * kNu + x] = static_cast<float>((x + 1) * (y % 3));
+    Distribution2D d(f.data(), kNu, kNv);
+    double total = 0.0;
+    for (float v : f) total += v;
+    // Integral over the unit square = mean of the values.
+    EXPECT_NEAR(d.integral(), total / (kNu * kNv), 1e-5);
+    Pcg32 rng(5);
     std::vector<int> counts(f.size(), 0);
-    for (int i = 0; i < kSteps; ++i) {
-        float r = 0.0f;
-        counts[table.sample((static_cast<float>(i) + 0.5f) / kSteps, &r)]++;
+    constexpr int kN = 200000;
+    for (int i = 0; i < kN; ++i) {
+        float pdf = 0.0f;
+        const vec2 p = d.sample_continuous(vec2(rng.next_float(), rng.next_float()), &pdf);
+        ASSERT_GE(p.x, 0.0f);
+        ASSERT_LT(p.x, 1.0f);
+        ASSERT_LT(p.y, 1.0f);
+        ASSERT_NEAR(pdf, d.pdf(p), 1e-4f * pdf);
+        const int cx = std::min(static_cast<int>(p.x * kNu), kNu - 1);
+        const int cy = std::min(static_cast<int>(p.y * kNv), kNv - 1);
+        ASSERT_GT(f[cy * kNu + cx], 0.0f);  // never in a zero cell
+        counts[cy * kNu + cx]++;
     }
-    for (size_t i = 0; i < f.size(); ++i)
-        EXPECT_NEAR(static_cast<double>(counts[i]) / kSteps, f[i] / 16.0, 2e-5) << i;
+    for (size_t i = 0; i < f.size(); ++i) {
+        const double p = f[i] / total;
+        EXPECT_NEAR(counts[i], kN * p, 5.0 * std::sqrt(kN * p * (1 - p)) + 1e-9);
+    }
 }
 
-// Numbers outside [0, 1) and NaN are clamped, and still give a bin of weight > 0.
-TEST(AliasTable, BadNumbersGiveAValidBin) {
-    const std::vector<float> f = {0.0f, 2.0f, 0.0f, 1.0f};
-    const AliasTable table(f.data(), f.size());
-    for (const float u : {-1.0f, 1.0f, 2.0f, NAN, INFINITY, -INFINITY, kOneMinusEpsilon}) {
-        float r = -1.0f;
-        const uint32_t bin = table.sample(u, &r);
-        ASSERT_LT(bin, f.size());
-        EXPECT_GT(f[bin], 0.0f) << u;
-        EXPECT_GE(r, 0.0f);
-        EXPECT_LT(r, 1.0f);
+// Each row's conditional distribution has a guide table; the samples must be the ones
+// an unguided bisection of the same row CDF gives (the CDF built as Distribution2D
+// always built it: double running sums times 1 / sum, the last entry 1), bit for bit,
+// including rows of zeros (uniform) and rows with a single non-zero value.
+TEST(Distribution2D, GuidedRowsGiveTheBisectionsSamples) {
+    constexpr int kNu = 256, kNv = 9;
+    std::vector<float> f(kNu * kNv, 0.0f);
+    Pcg32 fill(21);
+    for (int y = 0; y < kNv; ++y)
+        for (int x = 0; x < kNu; ++x) {
+            float v = 0.0f;
+            if (y == 3) v = 0.0f;                       // all zero
+            else if (y == 5) v = x == 77 ? 4.0f : 0.0f;  // one texel
+            else v = fill.next_float() < 0.3f ? 0.0f : std::pow(fill.next_float(), 4.0f);
+            f[y * kNu + x] = v;
+        }
+    const Distribution2D d(f.data(), kNu, kNv);
+    std::vector<float> row_integral(kNv);
+    std::vector<std::vector<float>> cdfs(kNv, std::vector<float>(kNu + 1));
+    for (int y = 0; y < kNv; ++y) {
+        std::vector<float>& cdf = cdfs[y];
+        double sum = 0.0;
+        for (int x = 0; x < kNu; ++x) sum += f[y * kNu + x];
+        cdf[0] = 0.0f;
+        double run = 0.0;
+        for (int x = 0; x < kNu; ++x) {
+            run += f[y * kNu + x];
+            cdf[x + 1] = sum > 0.0 ? static_cast<float>(run * (1.0 / sum))
+                                   : static_cast<float>(static_cast<double>(x + 1) / kNu);
+        }
+        cdf[kNu] = 1.0f;
+        row_integral[y] = static_cast<float>(sum / kNu);
     }
-    const std::vector<float> zeros = {0.0f, 0.0f};
-    EXPECT_EQ(AliasTable(zeros.data(), zeros.size()).total(), 0.0);
+    const Distribution1D marginal(row_integral);
+    Pcg32 rng(8);
+    for (int i = 0; i < 100000; ++i) {
+        const vec2 u(rng.next_float(), rng.next_float());
+        float pdf = 0.0f;
+        const vec2 p = d.sample_continuous(u, &pdf);
+        float pdf_v = 0.0f;
+        uint32_t row = 0;
+        const float v = marginal.sample_continuous(u.y, &pdf_v, &row);
+        const std::vector<float>& cdf = cdfs[row];
+        const size_t end = upper_bound_index(cdf.data(), cdf.size(), u.x);
+        const size_t col = std::min<size_t>(end > 0 ? end - 1 : 0, kNu - 1);
+        const float width = cdf[col + 1] - cdf[col];
+        const float du =
+            std::clamp(width > 0.0f ? (u.x - cdf[col]) / width : 0.0f, 0.0f, kOneMinusEpsilon);
+        const float x = std::min((static_cast<float>(col) + du) / kNu, kOneMinusEpsilon);
+        const float ri = row_integral[row];
+        const float pdf_u = ri > 0.0f ? f[row * kNu + col] / ri : 0.0f;
+        ASSERT_EQ(p, vec2(x, v)) << u.x << " " << u.y;
+        ASSERT_EQ(pdf, pdf_v * pdf_u);
+    }
 }
 
 TEST(Sobol, OwenScrambleIsNestedPermutation) {
