@@ -386,6 +386,57 @@ TEST(Environment, ImportanceSampledIntegralMatchesTheMap) {
     EXPECT_NEAR(env.luminance_integral(), lum_exact, 2e-3 * lum_exact);
 }
 
+// Map sampling must carry the stratification of its numbers over to directions: glint's
+// sampler gives each pixel a stratified set of (u.x, u.y), and on rough surfaces under a
+// smooth map (thumbnails: the studio map at 16 spp) most of the noise reduction comes
+// from that. The irradiance-like integral of the studio map's luminance times
+// max(0, n . w) is estimated from 256 numbers, once on a jittered 16 x 16 grid and once
+// independent; over 64 repetitions the stratified estimates' RMS error must be well
+// below the independent ones' (the inverted CDFs give 0.11-0.34 for these normals). An
+// alias table for the cell choice, which keeps the density but scatters nearby u over
+// unrelated cells, gave 0.77-1.08 here, and had raised the RMSE of a 16-spp render of
+// scenes/mr_spheres.gltf by 29%.
+TEST(Environment, StratifiedNumbersGiveStratifiedSamples) {
+    const Environment env = Environment::make_studio();
+    for (const vec3 n : {glm::normalize(vec3(-0.55f, 0.6f, 0.6f)), vec3(0.0f, 1.0f, 0.0f),
+                         glm::normalize(vec3(1.0f, -0.2f, -0.3f))}) {
+        const auto estimate = [&](const vec2& u) {
+            const EnvironmentSample s = env.sample(u);
+            if (!(s.pdf > 0.0f)) return 0.0;
+            return static_cast<double>(luminance(s.radiance)) *
+                   std::max(0.0, static_cast<double>(glm::dot(n, s.wi))) /
+                   static_cast<double>(s.pdf);
+        };
+        // The reference: many independent samples.
+        Pcg32 ref_rng(77);
+        double reference = 0.0;
+        constexpr int kRef = 1 << 21;
+        for (int i = 0; i < kRef; ++i)
+            reference += estimate(vec2(ref_rng.next_float(), ref_rng.next_float()));
+        reference /= kRef;
+        ASSERT_GT(reference, 0.0);
+        constexpr int kGrid = 16, kRepeats = 64;
+        Pcg32 rng(5);
+        double err_strat = 0.0, err_iid = 0.0;
+        for (int r = 0; r < kRepeats; ++r) {
+            double strat = 0.0, iid = 0.0;
+            for (int i = 0; i < kGrid; ++i)
+                for (int j = 0; j < kGrid; ++j) {
+                    const vec2 jitter(rng.next_float(), rng.next_float());
+                    strat += estimate(vec2((static_cast<float>(i) + jitter.x) / kGrid,
+                                           (static_cast<float>(j) + jitter.y) / kGrid));
+                    iid += estimate(vec2(rng.next_float(), rng.next_float()));
+                }
+            strat /= kGrid * kGrid;
+            iid /= kGrid * kGrid;
+            err_strat += (strat - reference) * (strat - reference);
+            err_iid += (iid - reference) * (iid - reference);
+        }
+        const double ratio = std::sqrt(err_strat / err_iid);
+        EXPECT_LT(ratio, 0.5) << "normal " << n.x << " " << n.y << " " << n.z;
+    }
+}
+
 TEST(Environment, UniformEnvironment) {
     const Environment env = Environment::make_uniform(vec3(0.5f, 1.0f, 2.0f));
     EXPECT_EQ(env.kind(), Environment::Kind::Uniform);
