@@ -413,7 +413,127 @@ void build(benchmark::State& state, uint64_t triangles, BuildQuality quality,
     state.counters["triangles"] = static_cast<double>(flat->triangle_count);
 }
 
+// Secondary rays of camera packets: for every 16-wide camera packet, each lane that hits
+// spawns one cosine-weighted bounce ray and one cosine-weighted shadow ray from its hit.
+// Traced either one by one (rtcIntersect1 + rtcOccluded1, as glint traces them) or as
+// 16-wide packets of the lanes of one camera packet (rtcIntersect16 + rtcOccluded16,
+// with the default incoherent flag or flagged coherent): what tracing a packet's paths
+// in lockstep would gain at their first bounce, where most secondary rays are.
+struct SecondaryGroup {
+    Ray bounce[kPacketSize];
+    Ray shadow[kPacketSize];
+    uint32_t mask = 0;
+};
+
+void secondary(benchmark::State& state, const std::string& name, int mode) {
+    BenchScene* scene = scene_for(state, name);
+    if (!scene) return;
+    const RTCScene native = native_scene(scene->accel);
+    const std::vector<Ray>& rays = scene->camera_rays;
+    const float epsilon = 1e-4f * glm::length(scene->accel.bounds().extent());
+    std::vector<SecondaryGroup> groups;
+    for (size_t base = 0; base < rays.size(); base += kPacketSize) {
+        Hit hits[kPacketSize];
+        const uint32_t mask = intersect_packet16(scene->accel, &rays[base], kPacketSize, hits);
+        if (!mask) continue;
+        SecondaryGroup g;
+        g.mask = mask;
+        for (uint32_t k = 0; k < kPacketSize; ++k) {
+            if (!((mask >> k) & 1u)) continue;
+            Pcg32 rng(base + k, 7);
+            const Ray& r = rays[base + k];
+            vec3 n = glm::normalize(hits[k].ng);
+            if (glm::dot(n, r.direction) > 0.0f) n = -n;
+            const vec3 p = r.origin + hits[k].t * r.direction + epsilon * n;
+            const Frame frame = Frame::from_normal(n);
+            g.bounce[k].origin = p;
+            g.bounce[k].direction = frame.to_world(
+                sample_cosine_hemisphere(vec2(rng.next_float(), rng.next_float())));
+            g.shadow[k].origin = p;
+            g.shadow[k].direction = frame.to_world(
+                sample_cosine_hemisphere(vec2(rng.next_float(), rng.next_float())));
+        }
+        groups.push_back(g);
+    }
+    std::atomic<uint64_t> traced{0};
+    for (auto _ : state) {
+        tbb::parallel_for(
+            tbb::blocked_range<size_t>(0, groups.size(), 64),
+            [&](const tbb::blocked_range<size_t>& range) {
+                uint64_t local = 0;
+                RTCIntersectContext context;
+                rtcInitIntersectContext(&context);
+                if (mode == 2) context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+                for (size_t gi = range.begin(); gi != range.end(); ++gi) {
+                    const SecondaryGroup& g = groups[gi];
+                    if (mode == 0) {
+                        for (uint32_t k = 0; k < kPacketSize; ++k) {
+                            if (!((g.mask >> k) & 1u)) continue;
+                            RTCRayHit rh;
+                            rh.ray = to_embree(g.bounce[k]);
+                            rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+                            rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+                            rtcIntersect1(native, &context, &rh);
+                            RTCRay sr = to_embree(g.shadow[k]);
+                            rtcOccluded1(native, &context, &sr);
+                            local += 2;
+                        }
+                    } else {
+                        alignas(64) int valid[kPacketSize];
+                        alignas(64) RTCRayHit16 packet;
+                        alignas(64) RTCRay16 shadow;
+                        for (uint32_t k = 0; k < kPacketSize; ++k) {
+                            valid[k] = ((g.mask >> k) & 1u) ? -1 : 0;
+                            const Ray& b = g.bounce[k];
+                            const Ray& sh = g.shadow[k];
+                            packet.ray.org_x[k] = b.origin.x;
+                            packet.ray.org_y[k] = b.origin.y;
+                            packet.ray.org_z[k] = b.origin.z;
+                            packet.ray.dir_x[k] = b.direction.x;
+                            packet.ray.dir_y[k] = b.direction.y;
+                            packet.ray.dir_z[k] = b.direction.z;
+                            packet.ray.tnear[k] = 0.0f;
+                            packet.ray.tfar[k] = b.t_max;
+                            packet.ray.time[k] = 0.0f;
+                            packet.ray.mask[k] = 0xffffffffu;
+                            packet.ray.id[k] = 0;
+                            packet.ray.flags[k] = 0;
+                            packet.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+                            packet.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+                            shadow.org_x[k] = sh.origin.x;
+                            shadow.org_y[k] = sh.origin.y;
+                            shadow.org_z[k] = sh.origin.z;
+                            shadow.dir_x[k] = sh.direction.x;
+                            shadow.dir_y[k] = sh.direction.y;
+                            shadow.dir_z[k] = sh.direction.z;
+                            shadow.tnear[k] = 0.0f;
+                            shadow.tfar[k] = sh.t_max;
+                            shadow.time[k] = 0.0f;
+                            shadow.mask[k] = 0xffffffffu;
+                            shadow.id[k] = 0;
+                            shadow.flags[k] = 0;
+                        }
+                        rtcIntersect16(valid, native, &context, &packet);
+                        rtcOccluded16(valid, native, &context, &shadow);
+                        local += 2u * static_cast<uint64_t>(__builtin_popcount(g.mask));
+                    }
+                }
+                traced += local;
+            });
+    }
+    state.counters["rays/s"] = benchmark::Counter(static_cast<double>(traced.load()),
+                                                  benchmark::Counter::kIsRate);
+}
+
 void register_all() {
+    for (int mode : {0, 1, 2})
+        benchmark::RegisterBenchmark(
+            (std::string("secondary/helmet/") +
+             (mode == 0 ? "single" : mode == 1 ? "packet16" : "packet16_coherent"))
+                .c_str(),
+            [mode](benchmark::State& s) { secondary(s, "helmet", mode); })
+            ->UseRealTime()
+            ->Unit(benchmark::kMillisecond);
     for (const char* name :
          {"helmet", "helmet-norobust", "sphere15k", "sphere1M", "sphere1M-norobust"}) {
         const std::string n = name;
