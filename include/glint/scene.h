@@ -111,6 +111,13 @@ struct Material {
     float clearcoat_roughness_factor = 0.0f;
     TextureRef clearcoat_roughness_texture;
     TextureRef clearcoat_normal_texture;
+    // KHR_materials_sheen: the colour of the fibre layer (factor x sRGB texture RGB,
+    // linear, in [0, 1]; black disables the layer) and its roughness (factor x texture
+    // A, linear, in [0, 1]).
+    vec3 sheen_color_factor{0.0f};
+    TextureRef sheen_color_texture;
+    float sheen_roughness_factor = 0.0f;
+    TextureRef sheen_roughness_texture;
     // KHR_materials_transmission: the share of the light entering the dielectric that
     // passes through the (infinitely thin) surface instead of being diffusely
     // re-emitted (factor x texture R, linear, in [0, 1]).

@@ -219,6 +219,10 @@ std::vector<std::string> compare_structure(const Scene& a, const Scene& b) {
         tex("clearcoatNormalTexture", x.clearcoat_normal_texture, y.clearcoat_normal_texture);
         factor("transmissionFactor", x.transmission_factor, y.transmission_factor);
         tex("transmissionTexture", x.transmission_texture, y.transmission_texture);
+        color("sheenColorFactor", &x.sheen_color_factor.x, &y.sheen_color_factor.x, 3);
+        tex("sheenColorTexture", x.sheen_color_texture, y.sheen_color_texture);
+        factor("sheenRoughnessFactor", x.sheen_roughness_factor, y.sheen_roughness_factor);
+        tex("sheenRoughnessTexture", x.sheen_roughness_texture, y.sheen_roughness_texture);
     });
     compare_lists("texture", a.textures, b.textures, out,
                   [&](const Texture& x, const Texture& y, std::vector<std::string>& w) {

@@ -59,10 +59,12 @@ std::map<int32_t, std::set<std::string>> texture_uses(const Scene& scene) {
         if (m.emissive_texture.valid()) uses[m.emissive_texture.texture].insert("sRGB");
         if (m.specular_color_texture.valid())
             uses[m.specular_color_texture.texture].insert("sRGB");
+        if (m.sheen_color_texture.valid()) uses[m.sheen_color_texture.texture].insert("sRGB");
         for (const TextureRef* r : {&m.metallic_roughness_texture, &m.normal_texture,
                                     &m.occlusion_texture, &m.specular_texture,
                                     &m.clearcoat_texture, &m.clearcoat_roughness_texture,
-                                    &m.clearcoat_normal_texture, &m.transmission_texture})
+                                    &m.clearcoat_normal_texture, &m.transmission_texture,
+                                    &m.sheen_roughness_texture})
             if (r->valid()) uses[r->texture].insert("linear");
     }
     return uses;
@@ -129,6 +131,10 @@ json describe(const Scene& scene, const GeometrySummary& rest, const Diagnostics
                              {"clearcoatFactor", m.clearcoat_factor},
                              {"clearcoatRoughnessFactor", m.clearcoat_roughness_factor},
                              {"transmissionFactor", m.transmission_factor},
+                             {"sheenColorFactor", {m.sheen_color_factor.x,
+                                                   m.sheen_color_factor.y,
+                                                   m.sheen_color_factor.z}},
+                             {"sheenRoughnessFactor", m.sheen_roughness_factor},
                              {"unsupported_extensions", m.unsupported_extensions}});
     }
     j["material_list"] = materials;

@@ -232,6 +232,7 @@ private:
     void read_ior(const json& ext, const std::string& where, Material& out);
     void read_specular(const json& ext, const std::string& where, Material& out);
     void read_clearcoat(const json& ext, const std::string& where, Material& out);
+    void read_sheen(const json& ext, const std::string& where, Material& out);
     void read_transmission(const json& ext, const std::string& where, Material& out);
     float unit_factor(const json& ext, const char* key, float fallback, const std::string& where);
     Status read_meshes();
@@ -784,6 +785,24 @@ void Importer::read_clearcoat(const json& ext, const std::string& where, Materia
     out.clearcoat_normal_texture = read_texture_ref(ext, "clearcoatNormalTexture", where);
 }
 
+// KHR_materials_sheen: sheenColorFactor (default black, components in [0, 1]) with
+// sheenColorTexture (sRGB RGB), sheenRoughnessFactor (default 0, in [0, 1]) with
+// sheenRoughnessTexture (A channel, linear).
+void Importer::read_sheen(const json& ext, const std::string& where, Material& out) {
+    floats(ext, "sheenColorFactor", &out.sheen_color_factor.x, 3, where);
+    const vec3 given = out.sheen_color_factor;
+    for (int c = 0; c < 3; ++c)
+        out.sheen_color_factor[c] = std::isfinite(given[c]) ? std::clamp(given[c], 0.0f, 1.0f) : 0.0f;
+    if (!(given == out.sheen_color_factor))
+        warn(where + ".sheenColorFactor",
+             fmt::format("[{}, {}, {}] is outside [0, 1]", given.x, given.y, given.z),
+             fmt::format("[{}, {}, {}] used", out.sheen_color_factor.x,
+                         out.sheen_color_factor.y, out.sheen_color_factor.z));
+    out.sheen_color_texture = read_texture_ref(ext, "sheenColorTexture", where);
+    out.sheen_roughness_factor = unit_factor(ext, "sheenRoughnessFactor", 0.0f, where);
+    out.sheen_roughness_texture = read_texture_ref(ext, "sheenRoughnessTexture", where);
+}
+
 // KHR_materials_transmission: transmissionFactor (default 0, in [0, 1]) with
 // transmissionTexture (R channel, linear).
 void Importer::read_transmission(const json& ext, const std::string& where, Material& out) {
@@ -835,6 +854,8 @@ void Importer::read_materials() {
                     read_specular(it.value(), where + ".extensions." + name, out);
                 } else if (name == "KHR_materials_clearcoat") {
                     read_clearcoat(it.value(), where + ".extensions." + name, out);
+                } else if (name == "KHR_materials_sheen") {
+                    read_sheen(it.value(), where + ".extensions." + name, out);
                 } else if (name == "KHR_materials_transmission") {
                     read_transmission(it.value(), where + ".extensions." + name, out);
                 } else {

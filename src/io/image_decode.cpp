@@ -103,6 +103,8 @@ void decode_images(Scene& scene, const ImageDecodeOptions& options,
             mark(m.clearcoat_roughness_texture);
             mark(m.clearcoat_normal_texture);
             mark(m.transmission_texture);
+            mark(m.sheen_color_texture);
+            mark(m.sheen_roughness_texture);
         }
     }
 

@@ -9,6 +9,7 @@
 #include "core/frame.h"
 #include "core/fast_math.h"
 #include "core/sampling.h"
+#include "material/sheen_albedo_table.inc"
 
 namespace glint {
 
@@ -73,6 +74,71 @@ void set_transmission(MetalRoughBsdf& b, float transmission, bool lobe) {
     const float t = clamp01(transmission, 0.0f);
     b.diffuse_weight = 1.0f - t;
     b.transmission = lobe ? t : 0.0f;
+}
+
+void set_sheen(MetalRoughBsdf& b, const vec3& color, float roughness) {
+    for (int c = 0; c < 3; ++c) b.sheen_color[c] = clamp01(color[c], 0.0f);
+    b.sheen = max_component(b.sheen_color);
+    b.sheen_roughness = clamp01(roughness, 0.0f);
+    b.sheen_alpha = std::max(b.sheen_roughness * b.sheen_roughness, kMinSheenAlpha);
+}
+
+// KHR_materials_sheen, "Sheen distribution": Conty and Kulla's "Charlie" distribution,
+// D = (2 + 1 / alpha) (sin^2 theta_h)^(1 / (2 alpha)) / (2 pi).
+float charlie_d(float cos_theta_h, float alpha) {
+    const float inv = 1.0f / alpha;
+    const float sin2 = std::max(0.0f, 1.0f - cos_theta_h * cos_theta_h);
+    return (2.0f + inv) * std::pow(sin2, 0.5f * inv) * (0.5f * kInvPi);
+}
+
+namespace {
+
+// "Sheen visibility": the fitted exponent l(x) of the Charlie Lambda, its five
+// coefficients interpolated between alpha = 1 and alpha = 0 by (1 - alpha)^2.
+float charlie_l(float x, float alpha) {
+    const float t = (1.0f - alpha) * (1.0f - alpha);
+    const float a = glm::mix(21.5473f, 25.3245f, t);
+    const float b = glm::mix(3.82987f, 3.32435f, t);
+    const float c = glm::mix(0.19823f, 0.16801f, t);
+    const float d = glm::mix(-1.97760f, -1.27393f, t);
+    const float e = glm::mix(-4.32054f, -4.85967f, t);
+    return a / (1.0f + b * std::pow(x, c)) + d * x + e;
+}
+
+// Lambda(cos theta): exp(l) below cos 0.5, mirrored about 0.5 above it.
+float charlie_lambda(float cos_theta, float alpha) {
+    const float c = std::fabs(cos_theta);
+    return c < 0.5f ? std::exp(charlie_l(c, alpha))
+                    : std::exp(2.0f * charlie_l(0.5f, alpha) - charlie_l(1.0f - c, alpha));
+}
+
+}  // namespace
+
+float charlie_visibility(float n_dot_v, float n_dot_l, float alpha) {
+    const float denom = (1.0f + charlie_lambda(n_dot_v, alpha) + charlie_lambda(n_dot_l, alpha)) *
+                        (4.0f * std::fabs(n_dot_v) * std::fabs(n_dot_l));
+    return denom > 1.0f ? 1.0f / denom : 1.0f;
+}
+
+float sheen_albedo(float mu, float roughness) {
+    constexpr int n = kSheenAlbedoTableSize;
+    static_assert(sizeof(kSheenAlbedoTable) == sizeof(float) * n * n, "table size");
+    const float x = clamp01(mu, 0.0f) * static_cast<float>(n - 1);
+    const float y = clamp01(roughness, 0.0f) * static_cast<float>(n - 1);
+    const int x0 = std::min(static_cast<int>(x), n - 2);
+    const int y0 = std::min(static_cast<int>(y), n - 2);
+    const float fx = x - static_cast<float>(x0), fy = y - static_cast<float>(y0);
+    const float* r0 = kSheenAlbedoTable[y0];
+    const float* r1 = kSheenAlbedoTable[y0 + 1];
+    return glm::mix(glm::mix(r0[x0], r0[x0 + 1], fx), glm::mix(r1[x0], r1[x0 + 1], fx), fy);
+}
+
+float sheen_albedo_scaling(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi) {
+    if (!(b.sheen > 0.0f)) return 1.0f;
+    // min(1 - s E(N.V), 1 - s E(N.L)) = 1 - s max(E(N.V), E(N.L)).
+    const float e = std::max(sheen_albedo(std::fabs(wo.z), b.sheen_roughness),
+                             sheen_albedo(std::fabs(wi.z), b.sheen_roughness));
+    return std::clamp(1.0f - b.sheen * e, 0.0f, 1.0f);
 }
 
 vec3 smooth_transmittance(const MetalRoughBsdf& b, float transmission, const vec3& wo) {
@@ -239,6 +305,31 @@ vec3 base_eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi, 
     return (1.0f - b.metallic) * dielectric + b.metallic * metal;
 }
 
+// KHR_materials_sheen's layer over the base and, when `pdf` is given, the one-sample
+// mixture density for the sheen lobe's probability psh (its directions are
+// cosine-weighted) and the base's ps. Out of line, like the coat.
+[[gnu::noinline]] vec3 sheen_eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo,
+                                          const vec3& wi, float psh, float ps, float* pdf) {
+    float base_pdf = 0.0f;
+    const vec3 base = base_eval_and_pdf(b, wo, wi, ps, pdf ? &base_pdf : nullptr);
+    const bool above = wo.z > 0.0f && wi.z > 0.0f;
+    if (pdf) *pdf = psh * (above ? wi.z * kInvPi : 0.0f) + (1.0f - psh) * base_pdf;
+    vec3 f = base * sheen_albedo_scaling(b, wo, wi);
+    const vec3 hs = wo + wi;
+    const float len2 = glm::dot(hs, hs);
+    if (above && len2 > 0.0f)
+        f += b.sheen_color * (charlie_d(hs.z / std::sqrt(len2), b.sheen_alpha) *
+                              charlie_visibility(wo.z, wi.z, b.sheen_alpha));
+    return f;
+}
+
+// The material beneath a clearcoat: the base, or the sheen layer over it.
+vec3 material_eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi, float psh,
+                           float ps, float* pdf) {
+    if (b.sheen > 0.0f) return sheen_eval_and_pdf(b, wo, wi, psh, ps, pdf);
+    return base_eval_and_pdf(b, wo, wi, ps, pdf);
+}
+
 // The clearcoat layer's specular_brdf (D V around the coat normal, no Fresnel) and, when
 // `pdf` is given, the density of its VNDF sample. Like the base, it reflects only into
 // the shading hemisphere (wi.z > 0), so every lobe shares one domain. A tilted coat
@@ -260,14 +351,15 @@ float coat_eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi,
     return d * smith_visibility_height_correlated(nv, nl, b.coat_alpha);
 }
 
-// KHR_materials_clearcoat's mix of the base and the coat and, when `pdf` is given, the
-// one-sample mixture density for lobe probabilities pc (coat) and ps (specular, of the
-// base's share). Out of line, like everything of the coat: the uncoated BSDF is the hot
-// path.
+// KHR_materials_clearcoat's mix of the material and the coat and, when `pdf` is given,
+// the one-sample mixture density for lobe probabilities pc (coat), psh (sheen, of the
+// material's share) and ps (specular, of the base's share). Out of line, like
+// everything of the coat: the uncoated BSDF is the hot path.
 [[gnu::noinline]] vec3 coated_eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo,
-                                           const vec3& wi, float pc, float ps, float* pdf) {
+                                           const vec3& wi, float pc, float psh, float ps,
+                                           float* pdf) {
     float base_pdf = 0.0f, coat_pdf = 0.0f;
-    const vec3 base = base_eval_and_pdf(b, wo, wi, ps, pdf ? &base_pdf : nullptr);
+    const vec3 base = material_eval_and_pdf(b, wo, wi, psh, ps, pdf ? &base_pdf : nullptr);
     const float coat = coat_eval_and_pdf(b, wo, wi, pdf ? &coat_pdf : nullptr);
     if (pdf) *pdf = pc * coat_pdf + (1.0f - pc) * base_pdf;
     const float w = clearcoat_weight(b, wo);
@@ -275,10 +367,15 @@ float coat_eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi,
 }
 
 // The whole BRDF and, when asked, its density (see coated_eval_and_pdf); without a coat,
-// the base unchanged.
-vec3 eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi, float pc, float ps,
-                  float* pdf) {
-    if (b.coat > 0.0f) return coated_eval_and_pdf(b, wo, wi, pc, ps, pdf);
+// the base unchanged. kSheen says whether the material has a sheen layer (b.sheen > 0):
+// the public functions pick the instance, so that materials without one run exactly
+// the code they ran before the layer existed (one more test in it cost 2% of a render).
+template <bool kSheen>
+[[gnu::always_inline]] inline vec3 eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo,
+                                                const vec3& wi, float pc, float psh, float ps,
+                                                float* pdf) {
+    if (b.coat > 0.0f) return coated_eval_and_pdf(b, wo, wi, pc, psh, ps, pdf);
+    if constexpr (kSheen) return sheen_eval_and_pdf(b, wo, wi, psh, ps, pdf);
     return base_eval_and_pdf(b, wo, wi, ps, pdf);
 }
 
@@ -315,6 +412,31 @@ vec3 eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi, float
             (b.diffuse_weight + b.transmission);
 }
 
+// Reflectance estimate of the material beneath the coat for wo: the base's lobes, or the
+// sheen layer's albedo plus the base it scales; *sheen_part (optional) gets the layer's.
+float material_reflectance(const MetalRoughBsdf& b, const vec3& wo, float* sheen_part) {
+    float spec = 0.0f, diff = 0.0f;
+    base_lobe_weights(b, wo, &spec, &diff);
+    float r = spec + diff, e = 0.0f;
+    if (b.sheen > 0.0f) {
+        e = b.sheen * sheen_albedo(std::clamp(wo.z, 0.0f, 1.0f), b.sheen_roughness);
+        r = e + (1.0f - e) * r;
+    }
+    if (sheen_part) *sheen_part = e;
+    return r;
+}
+
+// Probability of sampling the sheen lobe (of the material's share) for wo: its albedo
+// against the scaled base's estimate, in [0.1, 0.9] when both are non-zero; 0 without
+// a layer.
+[[gnu::noinline]] float sheen_lobe_probability(const MetalRoughBsdf& b, const vec3& wo) {
+    if (!(b.sheen > 0.0f)) return 0.0f;
+    float e = 0.0f;
+    const float base = material_reflectance(b, wo, &e) - e;
+    if (!(base > 0.0f)) return 1.0f;
+    return std::clamp(e / (e + base), 0.1f, 0.9f);
+}
+
 // specular_lobe_probability's body, forced inline into the hot callers (eval_bsdf_pdf,
 // sample_bsdf): base_lobe_weights has cold callers too (the coat's probability,
 // reflectance_estimate), and GCC outlined what they share (2% of a render).
@@ -335,9 +457,7 @@ vec3 eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi, float
 }  // namespace
 
 float reflectance_estimate(const MetalRoughBsdf& b, const vec3& wo) {
-    float spec = 0.0f, diff = 0.0f;
-    base_lobe_weights(b, wo, &spec, &diff);
-    float r = spec + diff;
+    float r = material_reflectance(b, wo, nullptr);
     if (b.coat > 0.0f) {
         const float w = clearcoat_weight(b, wo);
         r = (1.0f - w) * r + w;
@@ -346,11 +466,25 @@ float reflectance_estimate(const MetalRoughBsdf& b, const vec3& wo) {
 }
 
 vec3 eval_bsdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi) {
-    return eval_and_pdf(b, wo, wi, 0.0f, 0.0f, nullptr);
+    if (b.sheen > 0.0f) return eval_and_pdf<true>(b, wo, wi, 0.0f, 0.0f, 0.0f, nullptr);
+    return eval_and_pdf<false>(b, wo, wi, 0.0f, 0.0f, 0.0f, nullptr);
 }
 
+namespace {
+
+// eval_bsdf_pdf of a material with a sheen layer, out of line.
+[[gnu::noinline]] vec3 sheen_eval_bsdf_pdf(const MetalRoughBsdf& b, const vec3& wo,
+                                           const vec3& wi, float* pdf) {
+    return eval_and_pdf<true>(b, wo, wi, coat_probability(b, wo), sheen_lobe_probability(b, wo),
+                              spec_probability(b, wo), pdf);
+}
+
+}  // namespace
+
 vec3 eval_bsdf_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi, float* pdf) {
-    return eval_and_pdf(b, wo, wi, coat_probability(b, wo), spec_probability(b, wo), pdf);
+    if (b.sheen > 0.0f) return sheen_eval_bsdf_pdf(b, wo, wi, pdf);
+    return eval_and_pdf<false>(b, wo, wi, coat_probability(b, wo), 0.0f,
+                               spec_probability(b, wo), pdf);
 }
 
 float specular_lobe_probability(const MetalRoughBsdf& b, const vec3& wo) {
@@ -360,16 +494,14 @@ float specular_lobe_probability(const MetalRoughBsdf& b, const vec3& wo) {
 [[gnu::noinline]] float clearcoat_lobe_probability(const MetalRoughBsdf& b, const vec3& wo) {
     // Seen from below the coat's normal, the coat reflects nothing: never sample it.
     if (!(b.coat > 0.0f) || !(glm::dot(wo, b.coat_normal) > 0.0f)) return 0.0f;
-    float spec = 0.0f, diff = 0.0f;
-    base_lobe_weights(b, wo, &spec, &diff);
     const float w = clearcoat_weight(b, wo);
-    const float base = (1.0f - w) * (spec + diff);
+    const float base = (1.0f - w) * material_reflectance(b, wo, nullptr);
     if (!(base > 0.0f)) return 1.0f;
     return std::clamp(w / (w + base), 0.1f, 0.9f);
 }
 
 float pdf_bsdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi) {
-    if (b.transmission > 0.0f) {
+    if (b.transmission > 0.0f || b.sheen > 0.0f) {
         float pdf = 0.0f;
         eval_bsdf_pdf(b, wo, wi, &pdf);
         return pdf;
@@ -378,7 +510,7 @@ float pdf_bsdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi) {
     const float ps = spec_probability(b, wo);
     float pdf = 0.0f;
     if (b.coat > 0.0f) {
-        coated_eval_and_pdf(b, wo, wi, clearcoat_lobe_probability(b, wo), ps, &pdf);
+        coated_eval_and_pdf(b, wo, wi, clearcoat_lobe_probability(b, wo), 0.0f, ps, &pdf);
         return pdf;
     }
     pdf = ps * pdf_ggx_reflection(wo, wi, b.alpha);
@@ -386,11 +518,16 @@ float pdf_bsdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi) {
     return pdf;
 }
 
-BsdfSample sample_bsdf(const MetalRoughBsdf& b, const vec3& wo, float u_lobe,
-                       const vec2& u_dir) {
+namespace {
+
+// sample_bsdf for a material with (kSheen) or without a sheen layer; see eval_and_pdf.
+template <bool kSheen>
+[[gnu::always_inline]] inline BsdfSample sample(const MetalRoughBsdf& b, const vec3& wo,
+                                                float u_lobe, const vec2& u_dir) {
     BsdfSample s;
     if (!(wo.z > 0.0f)) return s;
-    const float pc = coat_probability(b, wo);  // 0 without a coat
+    const float pc = coat_probability(b, wo);                       // 0 without a coat
+    const float psh = kSheen ? sheen_lobe_probability(b, wo) : 0.0f;  // 0 without a sheen
     const float ps = spec_probability(b, wo);
     vec3 wi;
     bool transmitted = false;  // the BTDF's sample: it must land below the surface
@@ -398,9 +535,17 @@ BsdfSample sample_bsdf(const MetalRoughBsdf& b, const vec3& wo, float u_lobe,
         if (!sample_coat(b, wo, u_dir, &wi)) return s;
     } else {
         // The base's share of u_lobe, rescaled to [0, 1) (unchanged without a coat).
-        const float u = pc > 0.0f ? std::min((u_lobe - pc) / (1.0f - pc), kOneMinusEpsilon)
-                                  : u_lobe;
-        if (u < ps) {
+        float u = pc > 0.0f ? std::min((u_lobe - pc) / (1.0f - pc), kOneMinusEpsilon)
+                            : u_lobe;
+        // The sheen lobe's share, then the base's, rescaled again.
+        bool sheen_sampled = false;
+        if constexpr (kSheen) {
+            sheen_sampled = u < psh;
+            if (!sheen_sampled) u = std::min((u - psh) / (1.0f - psh), kOneMinusEpsilon);
+        }
+        if (sheen_sampled) {
+            wi = sample_cosine_hemisphere(u_dir);
+        } else if (u < ps) {
             const vec3 h = vndf_sample(wo, b.alpha, u_dir);
             wi = 2.0f * glm::dot(wo, h) * h - wo;
         } else if (b.transmission > 0.0f &&
@@ -414,7 +559,7 @@ BsdfSample sample_bsdf(const MetalRoughBsdf& b, const vec3& wo, float u_lobe,
     if (transmitted ? !(wi.z < 0.0f) : !(wi.z > 0.0f)) return s;
     wi = glm::normalize(wi);
     float pdf = 0.0f;
-    const vec3 f = eval_and_pdf(b, wo, wi, pc, ps, &pdf);
+    const vec3 f = eval_and_pdf<kSheen>(b, wo, wi, pc, psh, ps, &pdf);
     s.pdf = pdf;
     if (!(s.pdf > 0.0f) || !is_finite(s.pdf)) return s;
     s.wi = wi;
@@ -422,6 +567,19 @@ BsdfSample sample_bsdf(const MetalRoughBsdf& b, const vec3& wo, float u_lobe,
     s.weight = s.f * (std::fabs(wi.z) / s.pdf);
     s.valid = is_finite(s.weight);
     return s;
+}
+
+[[gnu::noinline]] BsdfSample sample_sheen_bsdf(const MetalRoughBsdf& b, const vec3& wo,
+                                               float u_lobe, const vec2& u_dir) {
+    return sample<true>(b, wo, u_lobe, u_dir);
+}
+
+}  // namespace
+
+BsdfSample sample_bsdf(const MetalRoughBsdf& b, const vec3& wo, float u_lobe,
+                       const vec2& u_dir) {
+    if (b.sheen > 0.0f) return sample_sheen_bsdf(b, wo, u_lobe, u_dir);
+    return sample<false>(b, wo, u_lobe, u_dir);
 }
 
 }  // namespace glint

@@ -48,7 +48,21 @@ struct MetalRoughBsdf {
     // smooth surface's transmission out of the BSDF as a straight pass-through.
     float transmission = 0.0f;
     float diffuse_weight = 1.0f;
+    // KHR_materials_sheen (set_sheen): a layer of fibres of colour sheen_color over the
+    // material (beneath the coat). `sheen` is the colour's largest component (0: no
+    // layer, the material exactly); sheen_roughness is the perceptual roughness the
+    // albedo table is indexed by, sheen_alpha its square (at least kMinSheenAlpha).
+    vec3 sheen_color{0.0f};
+    float sheen = 0.0f;
+    float sheen_roughness = 0.0f;
+    float sheen_alpha = 1.0f;
 };
+
+// Smallest Charlie alpha used: sheenRoughness 0 (the extension's default) would make the
+// distribution a line at grazing angles. At 1e-3 (sheenRoughness ~0.03) the fibres'
+// highlight is a sliver at the silhouette, and D's exponent 1 / (2 alpha) = 500 stays
+// finite in float.
+constexpr float kMinSheenAlpha = 1e-3f;
 
 // Clamps the inputs to their valid ranges (non-finite values become the glTF defaults'
 // neutral 0 / 1) and derives alpha.
@@ -82,6 +96,19 @@ void set_clearcoat(MetalRoughBsdf& bsdf, float coat, float roughness, const vec3
 // to [0, 1]; `lobe` false keeps only the diffuse share 1 - transmission (the caller
 // handles the transmitted light itself, see ShadingPoint::transmittance).
 void set_transmission(MetalRoughBsdf& bsdf, float transmission, bool lobe);
+
+// KHR_materials_sheen ("Sheen layering", albedo-scaling technique): the BRDF becomes
+//   f = sheenColor D_charlie V_charlie + material * sheenAlbedoScaling,
+//   sheenAlbedoScaling = min(1 - max3(sheenColor) E(N.V), 1 - max3(sheenColor) E(N.L)),
+// with the "Charlie" distribution and visibility of Conty and Kulla (2017) for
+// alpha = sheenRoughness^2 and E the layer's directional albedo (sheen_albedo). The
+// clearcoat, when present, lies on top of this. Colour components are clamped to
+// [0, 1] (non-finite: 0), roughness to [0, 1].
+void set_sheen(MetalRoughBsdf& bsdf, const vec3& color, float roughness);
+
+// The sheen layer's albedo scaling of the material beneath it for wo and wi (local;
+// |N.L| for transmitted light), in [0, 1]; 1 without a layer.
+float sheen_albedo_scaling(const MetalRoughBsdf& bsdf, const vec3& wo, const vec3& wi);
 
 // Straight-through transmittance of a smooth thin transmissive surface seen from wo
 // (local): (1 - metallic) transmission baseColor (1 - max(F(wo.z))), the limit of the
@@ -145,6 +172,20 @@ float clearcoat_lobe_probability(const MetalRoughBsdf& bsdf, const vec3& wo);
 // weights at the macro-normal: in [0.1, 0.9] when both lobes are non-zero, 1 when the
 // diffuse lobe vanishes (metal, black base colour).
 float specular_lobe_probability(const MetalRoughBsdf& bsdf, const vec3& wo);
+
+// The sheen pieces (KHR_materials_sheen, "Sheen distribution" and "Sheen visibility"):
+// D = (2 + 1 / alpha) sin(theta_h)^(1 / alpha) / (2 pi), and the visibility with the
+// 1 / (4 N.V N.L) of the microfacet form folded in,
+// V = 1 / ((1 + lambda(N.V) + lambda(N.L)) 4 N.V N.L), clamped to [0, 1] as the Khronos
+// sample viewer does (it grows without bound at grazing angles otherwise).
+float charlie_d(float cos_theta_h, float alpha);
+float charlie_visibility(float n_dot_v, float n_dot_l, float alpha);
+// E(mu, sheenRoughness): the directional albedo of the sheen lobe (colour 1) seen at
+// cos(theta) = mu, interpolated in a 32 x 32 table that scripts/sheen_albedo_table.cpp
+// integrates from charlie_d and charlie_visibility.
+float sheen_albedo(float mu, float roughness);
+// The table's nodes, for that script: mu_k = k / (n - 1), roughness_j = j / (n - 1).
+constexpr int kSheenAlbedoTableSize = 32;
 
 // The pieces, exposed for tests and for other lobes later.
 float ggx_d(float cos_theta_h, float sin2_theta_h, float alpha);  // normal distribution

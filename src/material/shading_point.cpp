@@ -93,14 +93,15 @@ vec3 bend_shading_normal(const vec3& ns, const vec3& ng, const vec3& wo) {
 }
 
 MaterialTextures bind_material_textures(const Scene& scene, const Material& m) {
-    const TextureRef* refs[10] = {&m.base_color_texture,       &m.metallic_roughness_texture,
+    const TextureRef* refs[12] = {&m.base_color_texture,       &m.metallic_roughness_texture,
                                   &m.emissive_texture,         &m.normal_texture,
                                   &m.specular_texture,         &m.specular_color_texture,
                                   &m.clearcoat_texture,        &m.clearcoat_roughness_texture,
-                                  &m.clearcoat_normal_texture, &m.transmission_texture};
+                                  &m.clearcoat_normal_texture, &m.transmission_texture,
+                                  &m.sheen_color_texture,      &m.sheen_roughness_texture};
     MaterialTextures out;
-    static_assert(std::tuple_size<decltype(out.bound)>::value == 10);
-    bind_textures(scene, refs, out.bound.data(), 10);
+    static_assert(std::tuple_size<decltype(out.bound)>::value == 12);
+    bind_textures(scene, refs, out.bound.data(), 12);
     return out;
 }
 
@@ -159,6 +160,19 @@ namespace {
     set_clearcoat(sp.bsdf, coat, roughness, sp.frame.to_local(nc));
 }
 
+// KHR_materials_sheen: colour factor x sRGB texture RGB, roughness factor x texture A
+// (linear). Out of line, like the coat.
+[[gnu::noinline]] void add_sheen(const Material& m, const MaterialTextures& bound,
+                                 TextureLookup& textures, ShadingPoint& sp) {
+    vec3 color = m.sheen_color_factor;
+    if (m.sheen_color_texture.valid())
+        color *= vec3(textures.eval(bound.sheen_color(), ColorSpace::Srgb));
+    float roughness = m.sheen_roughness_factor;
+    if (m.sheen_roughness_texture.valid())
+        roughness *= textures.eval(bound.sheen_roughness(), ColorSpace::Linear).w;
+    set_sheen(sp.bsdf, color, roughness);
+}
+
 // KHR_materials_transmission: factor x texture R (linear). A smooth surface (GGX alpha
 // at its floor: the BTDF lobe is a beam straight through) keeps its transmitted light
 // out of the BSDF as `transmittance`, which the integrator follows without scattering;
@@ -174,6 +188,9 @@ namespace {
     if (!smooth) return;
     const vec3 wo_local = sp.frame.to_local(wo);
     sp.transmittance = smooth_transmittance(sp.bsdf, t, wo_local);
+    // KHR_materials_sheen's albedo scaling dims the material beneath the fibres, its
+    // straight transmission too (for which |N.L| = |N.V|).
+    if (sp.bsdf.sheen > 0.0f) sp.transmittance *= sheen_albedo_scaling(sp.bsdf, wo_local, wo_local);
     // KHR_materials_clearcoat's mix(material, coat, coat Fc) dims all of the material,
     // its transmitted light too (the rough BTDF lobe gets this from the BSDF's mix).
     if (sp.bsdf.coat > 0.0f) sp.transmittance *= 1.0f - clearcoat_weight(sp.bsdf, wo_local);
@@ -264,6 +281,10 @@ ShadingPoint compute_shading_point(const Scene& scene, const Material& m,
         specular_color *= vec3(textures.eval(bound.specular_color(), ColorSpace::Srgb));
     set_dielectric_specular(sp.bsdf, m.ior, specular_color, specular);
 
+    // KHR_materials_sheen must not be used with KHR_materials_unlit (its exclusions).
+    if (!m.unlit && (m.sheen_color_factor.x > 0.0f || m.sheen_color_factor.y > 0.0f ||
+                     m.sheen_color_factor.z > 0.0f))
+        add_sheen(m, bound, textures, sp);
     if (m.clearcoat_factor > 0.0f)
         add_clearcoat(m, bound, textures, tbn, has_tangent, interpolated, side, wo, sp);
     // KHR_materials_transmission must not be used with KHR_materials_unlit (the

@@ -80,8 +80,9 @@ ShadingPoint compute_shading_point(const Scene& scene, int32_t material_index,
 // instead of resolved at every hit.
 struct MaterialTextures {
     // base colour, metallic-roughness, emissive, normal, specular, specular colour,
-    // clearcoat, clearcoat roughness, clearcoat normal, transmission
-    std::array<BoundTexture, 10> bound;
+    // clearcoat, clearcoat roughness, clearcoat normal, transmission, sheen colour,
+    // sheen roughness
+    std::array<BoundTexture, 12> bound;
     const BoundTexture& base_color() const { return bound[0]; }
     const BoundTexture& metallic_roughness() const { return bound[1]; }
     const BoundTexture& emissive() const { return bound[2]; }
@@ -92,6 +93,8 @@ struct MaterialTextures {
     const BoundTexture& clearcoat_roughness() const { return bound[7]; }
     const BoundTexture& clearcoat_normal() const { return bound[8]; }
     const BoundTexture& transmission() const { return bound[9]; }
+    const BoundTexture& sheen_color() const { return bound[10]; }
+    const BoundTexture& sheen_roughness() const { return bound[11]; }
 };
 MaterialTextures bind_material_textures(const Scene& scene, const Material& material);
 // One entry per scene material, then one for the default material (index

@@ -254,6 +254,45 @@ TEST(AccessorImport, MaterialClearcoatIsRead) {
     EXPECT_EQ(m[2].clearcoat_roughness_factor, 0.0f);
 }
 
+// KHR_materials_sheen is read with its defaults (black: no layer) and range warnings.
+TEST(AccessorImport, MaterialSheenIsRead) {
+    const fs::path dir = test_dir();
+    GltfFixture f;
+    const int a = add_triangle_positions(f);
+    f.add_mesh({{"POSITION", a}});
+    f.doc["textures"] = json::array({json::object(), json::object()});
+    f.doc["materials"] = json::array({
+        {{"extensions",
+          {{"KHR_materials_sheen",
+            {{"sheenColorFactor", {0.9, 0.5, 0.25}},
+             {"sheenColorTexture", {{"index", 0}}},
+             {"sheenRoughnessFactor", 0.3},
+             {"sheenRoughnessTexture", {{"index", 1}, {"texCoord", 1}}}}}}}},
+        {{"extensions",
+          {{"KHR_materials_sheen", {{"sheenColorFactor", {1.5, -0.5, 0.5}},
+                                    {"sheenRoughnessFactor", 2.0}}}}}},
+        {{"extensions", {{"KHR_materials_sheen", json::object()}}}}});
+    Imported r = import(f.write_gltf(dir, "sheen"));
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    const std::vector<Material>& m = r.scene->materials;
+    ASSERT_EQ(m.size(), 3u);
+    EXPECT_EQ(m[0].sheen_color_factor, vec3(0.9f, 0.5f, 0.25f));
+    EXPECT_EQ(m[0].sheen_color_texture.texture, 0);
+    EXPECT_FLOAT_EQ(m[0].sheen_roughness_factor, 0.3f);
+    EXPECT_EQ(m[0].sheen_roughness_texture.texture, 1);
+    EXPECT_EQ(m[0].sheen_roughness_texture.tex_coord, 1);
+    EXPECT_TRUE(m[0].unsupported_extensions.empty());
+    EXPECT_EQ(m[1].sheen_color_factor, vec3(1.0f, 0.0f, 0.5f));
+    EXPECT_WARNING(r.diag, "materials[1].extensions.KHR_materials_sheen.sheenColorFactor",
+                   "outside [0, 1]", "used");
+    EXPECT_EQ(m[1].sheen_roughness_factor, 1.0f);
+    EXPECT_WARNING(r.diag, "materials[1].extensions.KHR_materials_sheen.sheenRoughnessFactor",
+                   "outside [0, 1]", "1 used");
+    EXPECT_EQ(m[2].sheen_color_factor, vec3(0.0f));
+    EXPECT_EQ(m[2].sheen_roughness_factor, 0.0f);
+    EXPECT_FALSE(m[2].sheen_color_texture.valid());
+}
+
 // KHR_materials_transmission is read with its default (none) and a range warning, and
 // is no longer listed among the unrendered extensions.
 TEST(AccessorImport, MaterialTransmissionIsRead) {
@@ -1511,13 +1550,13 @@ TEST(ImportExtensions, UnsupportedUsedGivesOneWarningListingAll) {
     const fs::path dir = test_dir();
     GltfFixture f = triangle_fixture();
     f.doc["extensionsUsed"] = {"EXT_glint_unknown_b", "KHR_materials_unlit", "EXT_glint_unknown_a",
-                               "KHR_materials_sheen"};
+                               "KHR_materials_iridescence"};
     Imported r = import(f.write_gltf(dir, "used"));
     ASSERT_TRUE(r.scene) << r.scene.error().message;
     ASSERT_EQ(r.diag.warnings.size(), 1u) << all_warnings(r.diag);
     const std::string& w = r.diag.warnings[0];
     EXPECT_CONTAINS(w, "used.gltf: extensionsUsed: ");
-    for (const char* name : {"EXT_glint_unknown_a", "EXT_glint_unknown_b", "KHR_materials_sheen"})
+    for (const char* name : {"EXT_glint_unknown_a", "EXT_glint_unknown_b", "KHR_materials_iridescence"})
         EXPECT_CONTAINS(w, name);
     EXPECT_EQ(w.find("KHR_materials_unlit"), std::string::npos) << w;
     ASSERT_EQ(r.scene->extensions.size(), 4u);

@@ -896,5 +896,165 @@ TEST(Bsdf, SmoothTransmittanceClosedForms) {
     EXPECT_EQ(smooth_transmittance(tinted, -1.0f, up), vec3(0.0f));
 }
 
+// ---------------------------------------------------------------------------------------
+// KHR_materials_sheen
+
+// A sheen layer over a base that reflects nothing (black, no specular): the lobe alone.
+MetalRoughBsdf sheen_only(const vec3& color, float roughness) {
+    MetalRoughBsdf b = make_metal_rough_bsdf(vec3(0.0f), 0.0f, 1.0f);
+    set_dielectric_specular(b, 1.5f, vec3(1.0f), 0.0f);
+    set_sheen(b, color, roughness);
+    return b;
+}
+
+TEST(Bsdf, CharlieDistributionIsNormalised) {
+    // The integral of D(h) cos(theta_h) over the hemisphere is 1, as for any microfacet
+    // distribution; the sharpest lobes crowd at theta_h = 90 degrees.
+    for (float a : {kMinSheenAlpha, 0.01f, 0.1f, 0.5f, 1.0f}) {
+        const int n = 400000;
+        double sum = 0.0;
+        const double dt = 0.5 * kPi / n;
+        for (int i = 0; i < n; ++i) {
+            const double t = (i + 0.5) * dt;
+            sum += charlie_d(static_cast<float>(std::cos(t)), a) * std::cos(t) * std::sin(t) *
+                   dt * 2.0 * kPi;
+        }
+        EXPECT_NEAR(sum, 1.0, 2e-3) << a;
+    }
+}
+
+TEST(Bsdf, SheenMatchesTheExtensionsFormulas) {
+    // f = sheenColor D V + base * min(1 - max3(sheenColor) E(N.V), 1 - max3(...) E(N.L)),
+    // with D, Lambda and V transcribed from the extension in double precision.
+    auto l = [](double x, double a) {
+        const double t = (1.0 - a) * (1.0 - a);
+        const double ca = 21.5473 + (25.3245 - 21.5473) * t, cb = 3.82987 + (3.32435 - 3.82987) * t;
+        const double cc = 0.19823 + (0.16801 - 0.19823) * t, cd = -1.97760 + (-1.27393 + 1.97760) * t;
+        const double ce = -4.32054 + (-4.85967 + 4.32054) * t;
+        return ca / (1.0 + cb * std::pow(x, cc)) + cd * x + ce;
+    };
+    auto lambda = [&](double c, double a) {
+        return c < 0.5 ? std::exp(l(c, a)) : std::exp(2.0 * l(0.5, a) - l(1.0 - c, a));
+    };
+    Pcg32 rng(31);
+    for (int i = 0; i < 3000; ++i) {
+        const vec3 base(rng.next_float(), rng.next_float(), rng.next_float());
+        const float m = rng.next_float(), r = 0.05f + 0.95f * rng.next_float();
+        const vec3 sc(rng.next_float(), rng.next_float(), rng.next_float());
+        const float sr = 0.1f + 0.9f * rng.next_float();
+        const vec3 wo = sample_uniform_hemisphere(vec2(rng.next_float(), rng.next_float()));
+        const vec3 wi = sample_uniform_hemisphere(vec2(rng.next_float(), rng.next_float()));
+        if (wo.z < 1e-2f || wi.z < 1e-2f) continue;
+        MetalRoughBsdf b = make_metal_rough_bsdf(base, m, r);
+        set_sheen(b, sc, sr);
+        const double a = static_cast<double>(sr) * sr;
+        const dvec3 h = glm::normalize(dvec3(wo) + dvec3(wi));
+        const double d = (2.0 + 1.0 / a) * std::pow(1.0 - h.z * h.z, 0.5 / a) / (2.0 * kPi);
+        const double v = std::min(
+            1.0, 1.0 / ((1.0 + lambda(wo.z, a) + lambda(wi.z, a)) * (4.0 * wo.z * wi.z)));
+        const double s = std::max({sc.x, sc.y, sc.z});
+        const double scale = std::min(1.0 - s * sheen_albedo(wo.z, sr), 1.0 - s * sheen_albedo(wi.z, sr));
+        const dvec3 e = dvec3(sc) * (d * v) +
+                        reference_brdf(dvec3(base), m, r, dvec3(wo), dvec3(wi)) * std::max(0.0, scale);
+        const vec3 f = eval_bsdf(b, wo, wi);
+        for (int k = 0; k < 3; ++k) ASSERT_NEAR(f[k], e[k], 2e-4 * e[k] + 1e-6) << i;
+    }
+}
+
+TEST(Bsdf, SheenAlbedoTableMatchesTheLobe) {
+    // The table (scripts/sheen_albedo_table.cpp) against an independent quadrature of
+    // the lobe glint evaluates, at nodes and between them.
+    for (float r : {10.0f / 31.0f, 20.0f / 31.0f, 1.0f, 0.5f, 0.8f})
+        for (float mu : {3.0f / 31.0f, 16.0f / 31.0f, 1.0f, 0.3f, 0.75f}) {
+            const MetalRoughBsdf b = sheen_only(vec3(1.0f), r);
+            const vec3 wo(std::sqrt(1.0f - mu * mu), 0.0f, mu);
+            const double q = integrate_hemisphere(
+                [&](const vec3& wi) { return eval_bsdf(b, wo, wi).x * wi.z; }, 600, 600);
+            EXPECT_NEAR(sheen_albedo(mu, r), q, 4e-3) << "roughness " << r << " mu " << mu;
+        }
+    // The albedo grows toward grazing views and smooth fibres reflect little head-on.
+    EXPECT_LT(sheen_albedo(1.0f, 0.3f), sheen_albedo(0.2f, 0.3f));
+    EXPECT_LT(sheen_albedo(1.0f, 0.0f), 0.05f);
+}
+
+TEST(Bsdf, SheenWhiteFurnaceEnergyAtMostOne) {
+    // A white sheen over a white Lambertian base: the albedo scaling removes from the
+    // base what the fibres reflect, so the layer reflects at most what it receives.
+    uint64_t seed = 700;
+    for (float sr : {0.0f, 0.3f, 0.6f, 1.0f})
+        for (float deg : {0.0f, 30.0f, 60.0f, 80.0f}) {
+            MetalRoughBsdf b = make_metal_rough_bsdf(vec3(1.0f), 0.0f, 1.0f);
+            set_dielectric_specular(b, 1.5f, vec3(1.0f), 0.0f);
+            set_sheen(b, vec3(1.0f), sr);
+            const vec3 wo = spherical(deg * kPi / 180.0f, 0.0f);
+            const auto [mean, err] = albedo(b, wo, 100000, seed++, 1);
+            EXPECT_LE(mean, 1.0 + 5.0 * err + 2e-3) << "sheen roughness " << sr << " view " << deg;
+            EXPECT_GT(mean, 0.7) << "sheen roughness " << sr << " view " << deg;
+        }
+}
+
+// sheenColorFactor black (the default) is the material without the layer, to the bit.
+TEST(Bsdf, BlackSheenIsTheCoreMaterial) {
+    expect_core_material_bits(
+        32, [](MetalRoughBsdf& b) { set_sheen(b, vec3(0.0f), 0.5f); }, false);
+}
+
+// Sampling the layer (cosine-weighted fibres, then the base; under a coat too) follows
+// pdf_bsdf, returns what eval and pdf say, and its albedo estimate is unbiased.
+TEST(Bsdf, ChiSquareSamplingMatchesPdfWithSheen) {
+    uint64_t seed = 720;
+    for (bool coat : {false, true})
+        for (float sr : {0.35f, 0.8f})
+            for (float deg : kViewThetaDeg) {
+                MetalRoughBsdf b = make_metal_rough_bsdf(vec3(0.7f, 0.2f, 0.1f), 0.2f, 0.6f);
+                set_sheen(b, vec3(0.9f, 0.8f, 1.0f), sr);
+                if (coat) set_clearcoat(b, 0.6f, 0.4f, vec3(0.0f, 0.0f, 1.0f));
+                const vec3 wo = spherical(deg * kPi / 180.0f, 0.3f);
+                const ChiSquareResult res = chi_square_bsdf(b, b, wo, 300000, seed++);
+                EXPECT_GT(res.p_value, 1e-3) << "coat " << coat << " sheen roughness " << sr
+                                             << " view " << deg << ": chi2 " << res.chi2;
+                Pcg32 rng(seed);
+                for (int i = 0; i < 300; ++i) {
+                    const BsdfSample s = sample_bsdf(
+                        b, wo, rng.next_float(), vec2(rng.next_float(), rng.next_float()));
+                    if (!s.valid) continue;
+                    ASSERT_NEAR(s.pdf, pdf_bsdf(b, wo, s.wi), 1e-4f * s.pdf);
+                    ASSERT_NEAR(s.f.x, eval_bsdf(b, wo, s.wi).x, 1e-5f * s.f.x + 1e-12f);
+                    float p = 0.0f;
+                    const vec3 f = eval_bsdf_pdf(b, wo, s.wi, &p);
+                    ASSERT_EQ(f, eval_bsdf(b, wo, s.wi));
+                    ASSERT_EQ(p, pdf_bsdf(b, wo, s.wi));
+                }
+                const auto [mean, err] = albedo(b, wo, 100000, seed++, 1);
+                const double q = integrate_hemisphere(
+                    [&](const vec3& wi) { return eval_bsdf(b, wo, wi).y * wi.z; }, 800, 400);
+                EXPECT_NEAR(mean, q, 5.0 * err + 5e-3 * q) << "coat " << coat << " view " << deg;
+            }
+}
+
+TEST(Bsdf, SheenDimsSmoothTransmissionAndClampsInputs) {
+    const vec3 up(0.0f, 0.0f, 1.0f);
+    MetalRoughBsdf b = make_metal_rough_bsdf(vec3(1.0f), 0.0f, 0.0f);
+    set_transmission(b, 1.0f, false);
+    const vec3 clear = smooth_transmittance(b, 1.0f, up);
+    set_sheen(b, vec3(1.0f), 0.5f);
+    EXPECT_NEAR(sheen_albedo_scaling(b, up, up), 1.0f - sheen_albedo(1.0f, 0.5f), 1e-6f);
+    EXPECT_LT(sheen_albedo_scaling(b, up, up), 1.0f);
+    EXPECT_GT(clear.x, 0.9f);
+    MetalRoughBsdf c = make_metal_rough_bsdf(vec3(0.5f), 0.0f, 0.5f);
+    set_sheen(c, vec3(2.0f, -1.0f, std::nanf("")), 7.0f);
+    EXPECT_EQ(c.sheen_color, vec3(1.0f, 0.0f, 0.0f));
+    EXPECT_EQ(c.sheen, 1.0f);
+    EXPECT_EQ(c.sheen_roughness, 1.0f);
+    set_sheen(c, vec3(0.5f), 0.0f);
+    EXPECT_EQ(c.sheen_alpha, kMinSheenAlpha);
+    for (int i = 0; i < 100; ++i) {
+        const vec3 wo = spherical(1.5707f * static_cast<float>(i) / 100.0f, 0.2f);
+        const BsdfSample s = sample_bsdf(c, wo, 0.05f, vec2(0.3f, 0.6f));
+        ASSERT_TRUE(!s.valid || is_finite(s.weight)) << i;
+        ASSERT_TRUE(is_finite(eval_bsdf(c, wo, spherical(1.5f, 3.0f)))) << i;
+    }
+}
+
 }  // namespace
 }  // namespace glint

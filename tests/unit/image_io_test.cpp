@@ -437,7 +437,8 @@ TEST(DecodeImages, OversizeDeclaredDimensionsRejectedFromTheHeader) {
 
 // Renders decode only what they sample: an occlusion-only image and an image no
 // material uses stay encoded and undecoded, with no warning; an image shared by the occlusion and
-// metallic-roughness slots (a packed ORM map) is decoded. Without the option, all are.
+// metallic-roughness slots (a packed ORM map) is decoded, and so are the sheen's. Without
+// the option, all are.
 TEST(DecodeImages, OnlyRenderedImagesSkipsOcclusionAndUnusedImages) {
     const std::vector<uint8_t> png = make_png(2, 2, 2, 8, std::vector<int>(12, 50));
     auto make_scene = [&] {
@@ -459,6 +460,18 @@ TEST(DecodeImages, OnlyRenderedImagesSkipsOcclusionAndUnusedImages) {
         scene.textures[4].image = 4;
         scene.images.push_back(scene.images[0]);  // images[5]: no texture uses it
         scene.images[5].encoded = png;
+        // images[6] and [7]: KHR_materials_sheen's colour and roughness slots.
+        for (int i = 6; i < 8; ++i) {
+            scene.images.push_back(scene.images[5]);
+            Texture t;
+            t.image = i;
+            scene.textures.push_back(t);
+        }
+        Material sheen;
+        sheen.sheen_color_factor = vec3(1.0f);
+        sheen.sheen_color_texture.texture = 5;
+        sheen.sheen_roughness_texture.texture = 6;
+        scene.materials.push_back(sheen);
         return scene;
     };
     Scene scene = make_scene();
@@ -467,8 +480,8 @@ TEST(DecodeImages, OnlyRenderedImagesSkipsOcclusionAndUnusedImages) {
     Diagnostics diagnostics;
     decode_images(scene, options, diagnostics);
     EXPECT_TRUE(diagnostics.empty());
-    const bool expected[] = {true, false, true, true, true, false};
-    for (size_t i = 0; i < 6; ++i) {
+    const bool expected[] = {true, false, true, true, true, false, true, true};
+    for (size_t i = 0; i < 8; ++i) {
         EXPECT_EQ(scene.images[i].decoded(), expected[i]) << i;
         EXPECT_FALSE(scene.images[i].decode_failed) << i;
         // Decoded images release their bytes; skipped ones keep them (glint diff).
@@ -476,7 +489,7 @@ TEST(DecodeImages, OnlyRenderedImagesSkipsOcclusionAndUnusedImages) {
     }
     Scene all = make_scene();
     decode_images(all, ImageDecodeOptions{}, diagnostics);
-    for (size_t i = 0; i < 6; ++i) EXPECT_TRUE(all.images[i].decoded()) << i;
+    for (size_t i = 0; i < 8; ++i) EXPECT_TRUE(all.images[i].decoded()) << i;
 }
 
 TEST(DecodeImages, TotalBudgetCountsInImageOrder) {

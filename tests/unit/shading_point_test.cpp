@@ -93,6 +93,37 @@ TEST(ShadingPoint, IorAndSpecularFactorsAndTextures) {
     EXPECT_EQ(core.bsdf.dielectric_f90, 1.0f);
 }
 
+// KHR_materials_sheen: colour = factor x texture RGB (sRGB), roughness = factor x
+// texture A (linear); a black factor leaves the material without the layer, and unlit
+// materials never get one.
+TEST(ShadingPoint, SheenFactorsAndTextures) {
+    Scene scene = make_scene();
+    Material m;
+    m.sheen_color_factor = vec3(1.0f, 0.5f, 0.25f);
+    m.sheen_color_texture.texture = 2;      // sRGB 188
+    m.sheen_roughness_factor = 0.8f;
+    m.sheen_roughness_texture.texture = 0;  // alpha 128, linear
+    scene.materials.push_back(m);
+    const auto index = static_cast<int32_t>(scene.materials.size()) - 1;
+    const vec3 up(0, 0, 1);
+    const ShadingPoint sp = compute_shading_point(scene, index, flat_up(), up);
+    const float tex = 0.5029f;  // sRGB code 188
+    EXPECT_NEAR(sp.bsdf.sheen_color.x, tex, 1e-4f);
+    EXPECT_NEAR(sp.bsdf.sheen_color.y, 0.5f * tex, 1e-4f);
+    EXPECT_NEAR(sp.bsdf.sheen_color.z, 0.25f * tex, 1e-4f);
+    EXPECT_NEAR(sp.bsdf.sheen, tex, 1e-4f);
+    EXPECT_NEAR(sp.bsdf.sheen_roughness, 0.8f * 128.0f / 255.0f, 1e-6f);
+    const std::vector<MaterialTextures> bound = bind_scene_materials(scene);
+    const ShadingPoint fast = compute_shading_point(
+        scene, scene.materials.back(), textures_of(bound, index), flat_up(), up);
+    EXPECT_EQ(fast.bsdf.sheen_color, sp.bsdf.sheen_color);
+    EXPECT_EQ(fast.bsdf.sheen_roughness, sp.bsdf.sheen_roughness);
+    EXPECT_EQ(compute_shading_point(scene, 0, flat_up(), up).bsdf.sheen, 0.0f);
+    m.unlit = true;
+    scene.materials.push_back(m);
+    EXPECT_EQ(compute_shading_point(scene, index + 1, flat_up(), up).bsdf.sheen, 0.0f);
+}
+
 // KHR_materials_clearcoat: strength = factor x texture R, roughness = factor x texture G;
 // without a clearcoat normal map the layer follows the interpolated normal, not the base
 // material's normal map.
