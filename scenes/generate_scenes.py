@@ -13,6 +13,9 @@ Scenes (named by feature, yocto-gl style):
   emissive_quad an emissive panel (KHR_materials_emissive_strength) above a sphere
   glass         KHR_materials_transmission: a clear and a frosted sphere and a tinted
                 pane in the sun, in front of a red sphere, on a grey floor
+  sheen         KHR_materials_sheen: a velvet-blue sphere without the layer, the same
+                with a white sheen (roughness 0.3), and a red one with a pink sheen
+                (roughness 0.8)
 """
 import base64
 import json
@@ -288,6 +291,24 @@ def glass():
     b.write("glass")
 
 
+def sheen():
+    b = Builder()
+    b.gltf["extensionsUsed"] = ["KHR_materials_sheen"]
+    pos, nrm, uv, idx = sphere(0.45, 32, 64)
+    spheres = (("velvet_no_sheen", -1.0, [0.05, 0.08, 0.35], None),
+               ("velvet_white_sheen", 0.0, [0.05, 0.08, 0.35],
+                {"sheenColorFactor": [0.9, 0.9, 0.9], "sheenRoughnessFactor": 0.3}),
+               ("red_pink_sheen", 1.0, [0.45, 0.03, 0.05],
+                {"sheenColorFactor": [1.0, 0.55, 0.7], "sheenRoughnessFactor": 0.8}))
+    for name, x, base, ext in spheres:
+        extra = {"extensions": {"KHR_materials_sheen": ext}} if ext else {}
+        m = b.material(name=name, pbrMetallicRoughness={"baseColorFactor": base + [1.0],
+                                                        "metallicFactor": 0.0, "roughnessFactor": 0.9},
+                       **extra)
+        b.node(name=name, mesh=b.mesh(pos, nrm, idx, m, uv), translation=[x, 0.0, 0.0])
+    b.write("sheen")
+
+
 if __name__ == "__main__":
     mr_spheres()
     furnace()
@@ -296,3 +317,4 @@ if __name__ == "__main__":
     alpha_modes()
     emissive_quad()
     glass()
+    sheen()
