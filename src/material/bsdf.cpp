@@ -107,7 +107,9 @@ float charlie_l(float x, float alpha) {
 
 // Lambda(cos theta): exp(l) below cos 0.5, mirrored about 0.5 above it.
 float charlie_lambda(float cos_theta, float alpha) {
-    const float c = std::fabs(cos_theta);
+    // A unit vector's z can round to 1 + 1 ulp: 1 - c must not go negative (pow of a
+    // negative base is NaN).
+    const float c = std::min(std::fabs(cos_theta), 1.0f);
     return c < 0.5f ? std::exp(charlie_l(c, alpha))
                     : std::exp(2.0f * charlie_l(0.5f, alpha) - charlie_l(1.0f - c, alpha));
 }
@@ -117,7 +119,10 @@ float charlie_lambda(float cos_theta, float alpha) {
 float charlie_visibility(float n_dot_v, float n_dot_l, float alpha) {
     const float denom = (1.0f + charlie_lambda(n_dot_v, alpha) + charlie_lambda(n_dot_l, alpha)) *
                         (4.0f * std::fabs(n_dot_v) * std::fabs(n_dot_l));
-    return denom > 1.0f ? 1.0f / denom : 1.0f;
+    // Clamped to 1 where the denominator falls below it (grazing angles); a NaN input
+    // gives no visibility rather than full.
+    if (denom > 1.0f) return 1.0f / denom;
+    return denom >= 0.0f ? 1.0f : 0.0f;
 }
 
 float sheen_albedo(float mu, float roughness) {

@@ -972,9 +972,37 @@ TEST(Bsdf, SheenAlbedoTableMatchesTheLobe) {
                 [&](const vec3& wi) { return eval_bsdf(b, wo, wi).x * wi.z; }, 600, 600);
             EXPECT_NEAR(sheen_albedo(mu, r), q, 4e-3) << "roughness " << r << " mu " << mu;
         }
+    // Toward the horizon, where column 0 holds the limit E(1e-3) (at mu = 0 itself the
+    // clamp would set V = 1 everywhere, a value the lobe never takes), and for smooth
+    // fibres, whose albedo exceeds 1 there (the clamped visibility).
+    for (float r : {0.1f, 0.5f, 1.0f}) {
+        const float mu = 1e-3f;
+        const MetalRoughBsdf b = sheen_only(vec3(1.0f), r);
+        const vec3 wo(std::sqrt(1.0f - mu * mu), 0.0f, mu);
+        const double q = integrate_hemisphere(
+            [&](const vec3& wi) { return eval_bsdf(b, wo, wi).x * wi.z; }, 2000, 1000);
+        EXPECT_NEAR(sheen_albedo(mu, r), q, 0.01 * q) << "roughness " << r;
+    }
+    EXPECT_LT(sheen_albedo(0.0f, 1.0f), 0.75f);
+    EXPECT_GT(sheen_albedo(0.0f, 0.1f), 1.0f);
     // The albedo grows toward grazing views and smooth fibres reflect little head-on.
     EXPECT_LT(sheen_albedo(1.0f, 0.3f), sheen_albedo(0.2f, 0.3f));
     EXPECT_LT(sheen_albedo(1.0f, 0.0f), 0.05f);
+}
+
+TEST(Bsdf, CharlieVisibilityAtNormalIncidenceAndBeyond) {
+    // A unit vector's z may round to 1 + 1 ulp: the visibility must be the one at 1
+    // (1 / (4 (1 + 2 Lambda(1))), about 0.25), not NaN turned into the clamp's 1.
+    const float above_one = std::nextafter(1.0f, 2.0f);
+    for (float a : {kMinSheenAlpha, 0.09f, 0.5f, 1.0f}) {
+        const float v = charlie_visibility(1.0f, 1.0f, a);
+        EXPECT_GT(v, 0.0f) << a;
+        EXPECT_LT(v, 0.3f) << a;
+        EXPECT_NEAR(charlie_visibility(above_one, above_one, a), v, 1e-6f * v) << a;
+        const float half = charlie_visibility(1.0f, 0.5f, a);
+        EXPECT_NEAR(charlie_visibility(above_one, 0.5f, a), half, 1e-6f * half) << a;
+    }
+    EXPECT_EQ(charlie_visibility(std::nanf(""), 0.5f, 0.5f), 0.0f);
 }
 
 TEST(Bsdf, SheenWhiteFurnaceEnergyAtMostOne) {
