@@ -254,6 +254,28 @@ void trace(benchmark::State& state, const std::string& name, Query query) {
     state.counters["triangles"] = static_cast<double>(scene->triangles);
 }
 
+// Lane k of a 16-wide Embree ray (or ray-hit) packet from `ray`, with no hit yet.
+void set_lane(RTCRay16& packet, uint32_t k, const Ray& ray) {
+    packet.org_x[k] = ray.origin.x;
+    packet.org_y[k] = ray.origin.y;
+    packet.org_z[k] = ray.origin.z;
+    packet.dir_x[k] = ray.direction.x;
+    packet.dir_y[k] = ray.direction.y;
+    packet.dir_z[k] = ray.direction.z;
+    packet.tnear[k] = ray.t_min;
+    packet.tfar[k] = ray.t_max;
+    packet.time[k] = 0.0f;
+    packet.mask[k] = 0xffffffffu;
+    packet.id[k] = 0;
+    packet.flags[k] = 0;
+}
+
+void set_lane(RTCRayHit16& packet, uint32_t k, const Ray& ray) {
+    set_lane(packet.ray, k, ray);
+    packet.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+    packet.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+}
+
 // The "shading-free Embree path loop": for each of the 512 x 512 camera rays,
 // a path of up to kLoopBounces cosine-weighted bounces off the geometric normal, with
 // one rtcOccluded1 shadow ray (a cosine-weighted direction, as towards a uniform sky)
@@ -304,20 +326,7 @@ void path_loop(benchmark::State& state, const std::string& name, bool cull) {
                     for (uint32_t k = 0; k < kPacketSize; ++k) {
                         const Ray& ray = rays[base + k];
                         valid[k] = (cull && !scene->camera_covered[base + k]) ? 0 : -1;
-                        packet.ray.org_x[k] = ray.origin.x;
-                        packet.ray.org_y[k] = ray.origin.y;
-                        packet.ray.org_z[k] = ray.origin.z;
-                        packet.ray.dir_x[k] = ray.direction.x;
-                        packet.ray.dir_y[k] = ray.direction.y;
-                        packet.ray.dir_z[k] = ray.direction.z;
-                        packet.ray.tnear[k] = ray.t_min;
-                        packet.ray.tfar[k] = ray.t_max;
-                        packet.ray.time[k] = 0.0f;
-                        packet.ray.mask[k] = 0xffffffffu;
-                        packet.ray.id[k] = 0;
-                        packet.ray.flags[k] = 0;
-                        packet.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
-                        packet.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+                        set_lane(packet, k, ray);
                         local_segments += valid[k] != 0;
                     }
                     rtcIntersect16(valid, native, &coherent, &packet);
@@ -484,34 +493,8 @@ void secondary(benchmark::State& state, const std::string& name, int mode) {
                         alignas(64) RTCRay16 shadow;
                         for (uint32_t k = 0; k < kPacketSize; ++k) {
                             valid[k] = ((g.mask >> k) & 1u) ? -1 : 0;
-                            const Ray& b = g.bounce[k];
-                            const Ray& sh = g.shadow[k];
-                            packet.ray.org_x[k] = b.origin.x;
-                            packet.ray.org_y[k] = b.origin.y;
-                            packet.ray.org_z[k] = b.origin.z;
-                            packet.ray.dir_x[k] = b.direction.x;
-                            packet.ray.dir_y[k] = b.direction.y;
-                            packet.ray.dir_z[k] = b.direction.z;
-                            packet.ray.tnear[k] = 0.0f;
-                            packet.ray.tfar[k] = b.t_max;
-                            packet.ray.time[k] = 0.0f;
-                            packet.ray.mask[k] = 0xffffffffu;
-                            packet.ray.id[k] = 0;
-                            packet.ray.flags[k] = 0;
-                            packet.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
-                            packet.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
-                            shadow.org_x[k] = sh.origin.x;
-                            shadow.org_y[k] = sh.origin.y;
-                            shadow.org_z[k] = sh.origin.z;
-                            shadow.dir_x[k] = sh.direction.x;
-                            shadow.dir_y[k] = sh.direction.y;
-                            shadow.dir_z[k] = sh.direction.z;
-                            shadow.tnear[k] = 0.0f;
-                            shadow.tfar[k] = sh.t_max;
-                            shadow.time[k] = 0.0f;
-                            shadow.mask[k] = 0xffffffffu;
-                            shadow.id[k] = 0;
-                            shadow.flags[k] = 0;
+                            set_lane(packet, k, g.bounce[k]);
+                            set_lane(shadow, k, g.shadow[k]);
                         }
                         rtcIntersect16(valid, native, &context, &packet);
                         rtcOccluded16(valid, native, &context, &shadow);
