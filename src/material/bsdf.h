@@ -184,7 +184,9 @@ float charlie_visibility(float n_dot_v, float n_dot_l, float alpha);
 // cos(theta) = mu, interpolated in a 32 x 32 table that scripts/sheen_albedo_table.cpp
 // integrates from charlie_d and charlie_visibility.
 float sheen_albedo(float mu, float roughness);
-// The table's nodes, for that script: mu_k = k / (n - 1), roughness_j = j / (n - 1).
+// The table's nodes, for that script: mu_k = k / (n - 1) (node 0 holds the limit at the
+// horizon, E(1e-3), since at mu = 0 the clamped visibility is 1 everywhere),
+// roughness_j = j / (n - 1).
 constexpr int kSheenAlbedoTableSize = 32;
 
 // The pieces, exposed for tests and for other lobes later.

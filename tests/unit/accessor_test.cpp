@@ -83,6 +83,13 @@ int add_triangle_positions(GltfFixture& f) {
     return f.add_accessor(f.add_view_of(kTriangle), kGlFloat, 3, "VEC3");
 }
 
+// A glTF with one triangle mesh of three positions and nothing else.
+GltfFixture triangle_fixture() {
+    GltfFixture f;
+    f.add_mesh({{"POSITION", add_triangle_positions(f)}});
+    return f;
+}
+
 const Primitive& only_primitive(const Scene& s) {
     static const Primitive kEmpty;
     if (s.meshes.size() != 1 || s.meshes[0].primitives.size() != 1) {
@@ -257,9 +264,7 @@ TEST(AccessorImport, MaterialClearcoatIsRead) {
 // KHR_materials_sheen is read with its defaults (black: no layer) and range warnings.
 TEST(AccessorImport, MaterialSheenIsRead) {
     const fs::path dir = test_dir();
-    GltfFixture f;
-    const int a = add_triangle_positions(f);
-    f.add_mesh({{"POSITION", a}});
+    GltfFixture f = triangle_fixture();
     f.doc["textures"] = json::array({json::object(), json::object()});
     f.doc["materials"] = json::array({
         {{"extensions",
@@ -1153,12 +1158,6 @@ std::string write_with_uri(const GltfFixture& f, const fs::path& dir, const std:
     const fs::path path = asset_dir / "t.gltf";
     testing::write_file(path, f.with_buffer(&uri).dump(1));
     return path.string();
-}
-
-GltfFixture triangle_fixture() {
-    GltfFixture f;
-    f.add_mesh({{"POSITION", add_triangle_positions(f)}});
-    return f;
 }
 
 TEST(ImportUris, MissingBufferFile) {

@@ -477,6 +477,30 @@ TEST(Bsdf, ZeroClearcoatIsTheCoreMaterial) {
         false);
 }
 
+// Draws `count` samples for wo and checks that each returns what eval and pdf say, and
+// that the fused evaluation the integrator uses agrees exactly; returns how many valid
+// samples went below the surface (transmitted).
+int expect_samples_match_eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo, uint64_t seed,
+                                      int count) {
+    Pcg32 rng(seed);
+    int transmitted = 0;
+    for (int i = 0; i < count; ++i) {
+        const BsdfSample s =
+            sample_bsdf(b, wo, rng.next_float(), vec2(rng.next_float(), rng.next_float()));
+        if (!s.valid) continue;
+        transmitted += s.wi.z < 0.0f;
+        EXPECT_NEAR(s.pdf, pdf_bsdf(b, wo, s.wi), 1e-4f * s.pdf) << i;
+        const vec3 f = eval_bsdf(b, wo, s.wi);
+        EXPECT_NEAR(s.f.x, f.x, 1e-5f * s.f.x + 1e-12f) << i;
+        EXPECT_NEAR(s.weight.x, s.f.x * std::fabs(s.wi.z) / s.pdf, 1e-4f * s.weight.x + 1e-9f)
+            << i;
+        float p = 0.0f;
+        EXPECT_EQ(eval_bsdf_pdf(b, wo, s.wi, &p), f) << i;
+        EXPECT_EQ(p, pdf_bsdf(b, wo, s.wi)) << i;
+    }
+    return transmitted;
+}
+
 // A tilted coat normal reflects part of its lobe below the coat but above the shading
 // surface: those samples count, so the pdf must too (this test caught it). Roughness
 // from 0.35 up, as kConfigs: the bins' quadrature cannot resolve sharper lobes at grazing
@@ -494,14 +518,7 @@ TEST(Bsdf, ChiSquareSamplingMatchesPdfWithClearcoat) {
                 EXPECT_GT(res.p_value, 1e-3) << "coat roughness " << coat_roughness << " view "
                                              << deg << ": chi2 " << res.chi2;
                 // Sampling returns what eval and pdf say.
-                Pcg32 rng(seed);
-                for (int i = 0; i < 200; ++i) {
-                    const BsdfSample s = sample_bsdf(
-                        b, wo, rng.next_float(), vec2(rng.next_float(), rng.next_float()));
-                    if (!s.valid) continue;
-                    ASSERT_NEAR(s.pdf, pdf_bsdf(b, wo, s.wi), 1e-4f * s.pdf);
-                    ASSERT_NEAR(s.f.x, eval_bsdf(b, wo, s.wi).x, 1e-5f * s.f.x + 1e-12f);
-                }
+                expect_samples_match_eval_and_pdf(b, wo, seed, 200);
             }
 }
 
@@ -815,18 +832,7 @@ TEST(Bsdf, ChiSquareSamplingMatchesPdfWithTransmission) {
             const ChiSquareResult res = chi_square_bsdf(b, b, wo, 300000, seed++, true);
             EXPECT_GT(res.p_value, 1e-3) << "roughness " << tc.roughness << " view " << deg
                                          << ": chi2 " << res.chi2 << " dof " << res.dof;
-            Pcg32 rng(seed);
-            int transmitted = 0;
-            for (int i = 0; i < 400; ++i) {
-                const BsdfSample s = sample_bsdf(b, wo, rng.next_float(),
-                                                 vec2(rng.next_float(), rng.next_float()));
-                if (!s.valid) continue;
-                transmitted += s.wi.z < 0.0f;
-                ASSERT_NEAR(s.pdf, pdf_bsdf(b, wo, s.wi), 1e-4f * s.pdf);
-                ASSERT_NEAR(s.f.x, eval_bsdf(b, wo, s.wi).x, 1e-5f * s.f.x + 1e-12f);
-                ASSERT_NEAR(s.weight.x, s.f.x * std::fabs(s.wi.z) / s.pdf, 1e-4f * s.weight.x + 1e-9f);
-            }
-            EXPECT_GT(transmitted, 40);
+            EXPECT_GT(expect_samples_match_eval_and_pdf(b, wo, seed, 400), 40);
         }
 }
 
@@ -1041,18 +1047,7 @@ TEST(Bsdf, ChiSquareSamplingMatchesPdfWithSheen) {
                 const ChiSquareResult res = chi_square_bsdf(b, b, wo, 300000, seed++);
                 EXPECT_GT(res.p_value, 1e-3) << "coat " << coat << " sheen roughness " << sr
                                              << " view " << deg << ": chi2 " << res.chi2;
-                Pcg32 rng(seed);
-                for (int i = 0; i < 300; ++i) {
-                    const BsdfSample s = sample_bsdf(
-                        b, wo, rng.next_float(), vec2(rng.next_float(), rng.next_float()));
-                    if (!s.valid) continue;
-                    ASSERT_NEAR(s.pdf, pdf_bsdf(b, wo, s.wi), 1e-4f * s.pdf);
-                    ASSERT_NEAR(s.f.x, eval_bsdf(b, wo, s.wi).x, 1e-5f * s.f.x + 1e-12f);
-                    float p = 0.0f;
-                    const vec3 f = eval_bsdf_pdf(b, wo, s.wi, &p);
-                    ASSERT_EQ(f, eval_bsdf(b, wo, s.wi));
-                    ASSERT_EQ(p, pdf_bsdf(b, wo, s.wi));
-                }
+                expect_samples_match_eval_and_pdf(b, wo, seed, 300);
                 const auto [mean, err] = albedo(b, wo, 100000, seed++, 1);
                 const double q = integrate_hemisphere(
                     [&](const vec3& wi) { return eval_bsdf(b, wo, wi).y * wi.z; }, 800, 400);
