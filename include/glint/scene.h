@@ -118,6 +118,13 @@ struct Material {
     TextureRef sheen_color_texture;
     float sheen_roughness_factor = 0.0f;
     TextureRef sheen_roughness_texture;
+    // KHR_materials_anisotropy: the strength (factor x texture B, linear, in [0, 1]) by
+    // which the GGX roughness grows along a direction in the tangent plane: the tangent
+    // rotated counter-clockwise by `anisotropy_rotation` radians (toward the bitangent),
+    // the texture's RG direction (mapped to [-1, 1]) rotated by it when there is one.
+    float anisotropy_strength = 0.0f;
+    float anisotropy_rotation = 0.0f;
+    TextureRef anisotropy_texture;
     // KHR_materials_transmission: the share of the light entering the dielectric that
     // passes through the (infinitely thin) surface instead of being diffusely
     // re-emitted (factor x texture R, linear, in [0, 1]).

@@ -223,6 +223,9 @@ std::vector<std::string> compare_structure(const Scene& a, const Scene& b) {
         tex("sheenColorTexture", x.sheen_color_texture, y.sheen_color_texture);
         factor("sheenRoughnessFactor", x.sheen_roughness_factor, y.sheen_roughness_factor);
         tex("sheenRoughnessTexture", x.sheen_roughness_texture, y.sheen_roughness_texture);
+        factor("anisotropyStrength", x.anisotropy_strength, y.anisotropy_strength);
+        factor("anisotropyRotation", x.anisotropy_rotation, y.anisotropy_rotation);
+        tex("anisotropyTexture", x.anisotropy_texture, y.anisotropy_texture);
     });
     compare_lists("texture", a.textures, b.textures, out,
                   [&](const Texture& x, const Texture& y, std::vector<std::string>& w) {

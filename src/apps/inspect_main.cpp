@@ -64,7 +64,7 @@ std::map<int32_t, std::set<std::string>> texture_uses(const Scene& scene) {
                                     &m.occlusion_texture, &m.specular_texture,
                                     &m.clearcoat_texture, &m.clearcoat_roughness_texture,
                                     &m.clearcoat_normal_texture, &m.transmission_texture,
-                                    &m.sheen_roughness_texture})
+                                    &m.sheen_roughness_texture, &m.anisotropy_texture})
             if (r->valid()) uses[r->texture].insert("linear");
     }
     return uses;
@@ -135,6 +135,8 @@ json describe(const Scene& scene, const GeometrySummary& rest, const Diagnostics
                                                    m.sheen_color_factor.y,
                                                    m.sheen_color_factor.z}},
                              {"sheenRoughnessFactor", m.sheen_roughness_factor},
+                             {"anisotropyStrength", m.anisotropy_strength},
+                             {"anisotropyRotation", m.anisotropy_rotation},
                              {"unsupported_extensions", m.unsupported_extensions}});
     }
     j["material_list"] = materials;

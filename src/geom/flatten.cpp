@@ -177,11 +177,19 @@ void finish_mesh(const Primitive& prim, const Material& material, bool flip_all,
         mesh.tangents.clear();
         // Tangents for the normal maps that need them: the base's, else the clearcoat's
         // (KHR_materials_clearcoat: a mesh without TANGENT gets them as the core spec says).
+        // KHR_materials_anisotropy's direction lives in the tangent frame too: such a mesh
+        // MUST have TANGENT or a normal map, and one that has neither gets tangents along
+        // its anisotropy texture's UV set (set 0 without one) rather than an arbitrary
+        // direction.
         const TextureRef& map = material.normal_texture.valid()
                                     ? material.normal_texture
                                     : material.clearcoat_normal_texture;
-        if (options.generate_tangents && map.valid()) {
-            const int32_t set = map.tex_coord;
+        const bool anisotropic = material.anisotropy_strength > 0.0f;
+        if (options.generate_tangents && (map.valid() || anisotropic)) {
+            const int32_t set = map.valid() ? map.tex_coord
+                                : material.anisotropy_texture.valid()
+                                    ? material.anisotropy_texture.tex_coord
+                                    : 0;
             static const std::vector<vec2> kNoUv;
             const std::vector<vec2>& uv =
                 set >= 0 && set < static_cast<int32_t>(mesh.texcoords.size())

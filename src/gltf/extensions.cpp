@@ -30,7 +30,9 @@ const std::vector<ExtensionSupport>& known_extensions() {
         {"KHR_materials_sheen", SupportLevel::Full,
          "Charlie fibre layer over the material, albedo-scaled; beneath a clearcoat"},
         {"KHR_materials_iridescence", SupportLevel::Ignored, "core material rendered"},
-        {"KHR_materials_anisotropy", SupportLevel::Ignored, "core material rendered"},
+        {"KHR_materials_anisotropy", SupportLevel::Full,
+         "anisotropic GGX (strength, rotation, direction texture) for the specular and "
+         "thin-walled transmission lobes"},
         {"KHR_materials_dispersion", SupportLevel::Ignored, "core material rendered"},
         {"KHR_materials_variants", SupportLevel::Ignored, "default materials rendered"},
         {"KHR_materials_pbrSpecularGlossiness", SupportLevel::Ignored,

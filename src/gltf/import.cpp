@@ -233,6 +233,7 @@ private:
     void read_specular(const json& ext, const std::string& where, Material& out);
     void read_clearcoat(const json& ext, const std::string& where, Material& out);
     void read_sheen(const json& ext, const std::string& where, Material& out);
+    void read_anisotropy(const json& ext, const std::string& where, Material& out);
     void read_transmission(const json& ext, const std::string& where, Material& out);
     float unit_factor(const json& ext, const char* key, float fallback, const std::string& where);
     Status read_meshes();
@@ -803,6 +804,15 @@ void Importer::read_sheen(const json& ext, const std::string& where, Material& o
     out.sheen_roughness_texture = read_texture_ref(ext, "sheenRoughnessTexture", where);
 }
 
+// KHR_materials_anisotropy: anisotropyStrength (default 0, in [0, 1]), anisotropyRotation
+// (radians, default 0, any finite value) and anisotropyTexture (RG direction, B strength,
+// linear).
+void Importer::read_anisotropy(const json& ext, const std::string& where, Material& out) {
+    out.anisotropy_strength = unit_factor(ext, "anisotropyStrength", 0.0f, where);
+    out.anisotropy_rotation = number_f(ext, "anisotropyRotation", 0.0f, where);
+    out.anisotropy_texture = read_texture_ref(ext, "anisotropyTexture", where);
+}
+
 // KHR_materials_transmission: transmissionFactor (default 0, in [0, 1]) with
 // transmissionTexture (R channel, linear).
 void Importer::read_transmission(const json& ext, const std::string& where, Material& out) {
@@ -856,6 +866,8 @@ void Importer::read_materials() {
                     read_clearcoat(it.value(), where + ".extensions." + name, out);
                 } else if (name == "KHR_materials_sheen") {
                     read_sheen(it.value(), where + ".extensions." + name, out);
+                } else if (name == "KHR_materials_anisotropy") {
+                    read_anisotropy(it.value(), where + ".extensions." + name, out);
                 } else if (name == "KHR_materials_transmission") {
                     read_transmission(it.value(), where + ".extensions." + name, out);
                 } else {

@@ -105,6 +105,7 @@ void decode_images(Scene& scene, const ImageDecodeOptions& options,
             mark(m.transmission_texture);
             mark(m.sheen_color_texture);
             mark(m.sheen_roughness_texture);
+            mark(m.anisotropy_texture);
         }
     }
 

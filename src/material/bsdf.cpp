@@ -76,6 +76,14 @@ void set_transmission(MetalRoughBsdf& b, float transmission, bool lobe) {
     b.transmission = lobe ? t : 0.0f;
 }
 
+void set_anisotropy(MetalRoughBsdf& b, float strength) {
+    const float s = clamp01(strength, 0.0f);
+    // KHR_materials_anisotropy: directionAlphaRoughness = mix(alpha, 1, strength^2).
+    const float s2 = s * s;
+    b.alpha_t = b.alpha * (1.0f - s2) + s2;
+    b.anisotropic = b.alpha_t > b.alpha;
+}
+
 void set_sheen(MetalRoughBsdf& b, const vec3& color, float roughness) {
     for (int c = 0; c < 3; ++c) b.sheen_color[c] = clamp01(color[c], 0.0f);
     b.sheen = max_component(b.sheen_color);
@@ -186,16 +194,50 @@ float smith_g1(float n_dot_v, float alpha) {
     return 2.0f * n_dot_v / (n_dot_v + std::sqrt(n_dot_v * n_dot_v * (1.0f - a2) + a2));
 }
 
+namespace {
+
+// |(ax w.x, ay w.y, w.z)|: the root in Smith's Lambda for direction w. Isotropic (ax = ay
+// = a) it is sqrt(a^2 (1 - w.z^2) + w.z^2), the form Appendix B writes.
+float ggx_root(const vec3& w, float ax, float ay) {
+    const float x = ax * w.x, y = ay * w.y;
+    return std::sqrt(x * x + y * y + w.z * w.z);
+}
+
+}  // namespace
+
+// KHR_materials_anisotropy, "Implementation": D_GGX_anisotropic, written as
+// 1 / (pi ax ay S^2) with S = (h.x / ax)^2 + (h.y / ay)^2 + h.z^2.
+float ggx_d_anisotropic(const vec3& h, float ax, float ay) {
+    if (h.z <= 0.0f) return 0.0f;
+    const float x = h.x / ax, y = h.y / ay;
+    const float t = x * x + y * y + h.z * h.z;
+    return 1.0f / (kPi * ax * ay * t * t);
+}
+
+// V_GGX_anisotropic: 0.5 / (n.l L(wo) + n.v L(wi)), unclamped.
+float smith_visibility_anisotropic(const vec3& wo, const vec3& wi, float ax, float ay) {
+    const float d = wi.z * ggx_root(wo, ax, ay) + wo.z * ggx_root(wi, ax, ay);
+    return d > 0.0f ? 0.5f / d : 0.0f;
+}
+
+// G1 = 2 n.v / (n.v + L(v)), the masking term of the visibility above.
+float smith_g1_anisotropic(const vec3& w, float ax, float ay) {
+    if (w.z <= 0.0f) return 0.0f;
+    return 2.0f * w.z / (w.z + ggx_root(w, ax, ay));
+}
+
 // Heitz 2018, "Sampling the GGX Distribution of Visible Normals", JCGT 7(4): stretch the
 // view vector to the alpha = 1 configuration, sample the projected hemisphere, unstretch.
+// ax along x, ay along y; the isotropic callers pass alpha twice (the same operations as
+// a single alpha).
 namespace {
 
 // sample_ggx_vndf's body, forced inline into the base lobe's sampling (the coat's
 // sampler calls the out-of-line copy): with two callers GCC would outline it, 3% of a
 // render.
-[[gnu::always_inline]] inline vec3 vndf_sample(const vec3& wo, float alpha,
+[[gnu::always_inline]] inline vec3 vndf_sample(const vec3& wo, float ax, float ay,
                                                const vec2& u) {
-    const vec3 vh = glm::normalize(vec3(alpha * wo.x, alpha * wo.y, wo.z));
+    const vec3 vh = glm::normalize(vec3(ax * wo.x, ay * wo.y, wo.z));
     const float lensq = vh.x * vh.x + vh.y * vh.y;
     const vec3 t1 = lensq > 0.0f ? vec3(-vh.y, vh.x, 0.0f) / std::sqrt(lensq)
                                  : vec3(1.0f, 0.0f, 0.0f);
@@ -209,13 +251,17 @@ namespace {
     p2 = (1.0f - s) * std::sqrt(std::max(0.0f, 1.0f - p1 * p1)) + s * p2;
     const vec3 nh =
         p1 * t1 + p2 * t2 + std::sqrt(std::max(0.0f, 1.0f - p1 * p1 - p2 * p2)) * vh;
-    return glm::normalize(vec3(alpha * nh.x, alpha * nh.y, std::max(0.0f, nh.z)));
+    return glm::normalize(vec3(ax * nh.x, ay * nh.y, std::max(0.0f, nh.z)));
 }
 
 }  // namespace
 
 vec3 sample_ggx_vndf(const vec3& wo, float alpha, const vec2& u) {
-    return vndf_sample(wo, alpha, u);
+    return vndf_sample(wo, alpha, alpha, u);
+}
+
+vec3 sample_ggx_vndf_anisotropic(const vec3& wo, float ax, float ay, const vec2& u) {
+    return vndf_sample(wo, ax, ay, u);
 }
 
 // Density of wi = reflect(wo, h) with h from the VNDF: D_wo(h) / (4 wo.h) with
@@ -253,12 +299,21 @@ vec3 mirror_z(const vec3& w) { return vec3(w.x, w.y, -w.z); }
     const float len2 = glm::dot(hs, hs);
     if (!(len2 > 0.0f)) return vec3(0.0f);
     const vec3 h = hs / std::sqrt(len2);
-    const float d = ggx_d(h.z, h.x * h.x + h.y * h.y, b.alpha);
-    if (pdf) *pdf = (1.0f - ps) * b.transmission * (smith_g1(wo.z, b.alpha) * d / (4.0f * wo.z));
-    const float a2 = b.alpha * b.alpha;
     const float nl = -wi.z, nv = wo.z;
-    const float vt = 1.0f / ((nl + std::sqrt(a2 + (1.0f - a2) * nl * nl)) *
-                             (nv + std::sqrt(a2 + (1.0f - a2) * nv * nv)));
+    float d = 0.0f, g1 = 0.0f, vt = 0.0f;
+    if (b.anisotropic) {  // KHR_materials_anisotropy: the same terms with L(w)
+        d = ggx_d_anisotropic(h, b.alpha_t, b.alpha);
+        g1 = smith_g1_anisotropic(wo, b.alpha_t, b.alpha);
+        vt = 1.0f / ((nl + ggx_root(wi, b.alpha_t, b.alpha)) *
+                     (nv + ggx_root(wo, b.alpha_t, b.alpha)));
+    } else {
+        d = ggx_d(h.z, h.x * h.x + h.y * h.y, b.alpha);
+        g1 = smith_g1(wo.z, b.alpha);
+        const float a2 = b.alpha * b.alpha;
+        vt = 1.0f / ((nl + std::sqrt(a2 + (1.0f - a2) * nl * nl)) *
+                     (nv + std::sqrt(a2 + (1.0f - a2) * nv * nv)));
+    }
+    if (pdf) *pdf = (1.0f - ps) * b.transmission * (g1 * d / (4.0f * wo.z));
     const float v_dot_h = std::clamp(glm::dot(wo, h), 0.0f, 1.0f);
     const vec3 fd = dielectric_fresnel(b, pow5(1.0f - v_dot_h));
     return (1.0f - b.metallic) * (1.0f - max_component(fd)) * b.transmission * vt * d *
@@ -268,6 +323,9 @@ vec3 mirror_z(const vec3& w) { return vec3(w.x, w.y, -w.z); }
 // f(wo, wi) and, when `pdf` is given, pdf_bsdf(wo, wi) for a known lobe probability
 // `ps`: both need the half vector and D, so sampling and light sampling compute them
 // once. The expressions are exactly those of the separate functions, which call this.
+// kAniso: the anisotropic GGX of KHR_materials_anisotropy (b.anisotropic); the
+// isotropic instance is the core material's code.
+template <bool kAniso>
 vec3 base_eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi, float ps,
                        float* pdf) {
     if (pdf) *pdf = 0.0f;
@@ -284,11 +342,17 @@ vec3 base_eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi, 
     }
     const vec3 h = hs / std::sqrt(len2);
     const float v_dot_h = std::clamp(glm::dot(wo, h), 0.0f, 1.0f);
-    const float d = ggx_d(h.z, h.x * h.x + h.y * h.y, b.alpha);
+    float d = 0.0f, specular = 0.0f;
+    if constexpr (kAniso) {
+        d = ggx_d_anisotropic(h, b.alpha_t, b.alpha);
+        specular = d * smith_visibility_anisotropic(wo, wi, b.alpha_t, b.alpha);
+    } else {
+        d = ggx_d(h.z, h.x * h.x + h.y * h.y, b.alpha);
+        specular = d * smith_visibility_height_correlated(wo.z, wi.z, b.alpha);
+    }
 
     // glTF 2.0, Appendix B.3.5 "Fresnel" (Schlick) with (1 - |V.H|)^5.
     const float w = pow5(1.0f - v_dot_h);
-    const float specular = d * smith_visibility_height_correlated(wo.z, wi.z, b.alpha);
 
     // Appendix B.3.4: metal_brdf = specular * (baseColor + (1 - baseColor) w);
     // dielectric_brdf = mix(diffuse, specular, 0.04 + 0.96 w) with diffuse = c / pi;
@@ -303,11 +367,20 @@ vec3 base_eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi, 
         (1.0f - max_component(fd)) * b.diffuse_weight * kInvPi * b.base_color + fd * specular;
     if (pdf) {
         // pdf_ggx_reflection's value, D_wo(h) / (4 wo.h), with this D.
-        float p = ps * (smith_g1(wo.z, b.alpha) * d / (4.0f * wo.z));
+        const float g1 = kAniso ? smith_g1_anisotropic(wo, b.alpha_t, b.alpha)
+                                : smith_g1(wo.z, b.alpha);
+        float p = ps * (g1 * d / (4.0f * wo.z));
         if (ps < 1.0f) p += (1.0f - ps) * (1.0f - b.transmission) * wi.z * kInvPi;
         *pdf = p;
     }
     return (1.0f - b.metallic) * dielectric + b.metallic * metal;
+}
+
+// base_eval_and_pdf of either kind, chosen at run time (the layers' cold paths).
+vec3 base_any_eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi, float ps,
+                           float* pdf) {
+    return b.anisotropic ? base_eval_and_pdf<true>(b, wo, wi, ps, pdf)
+                         : base_eval_and_pdf<false>(b, wo, wi, ps, pdf);
 }
 
 // KHR_materials_sheen's layer over the base and, when `pdf` is given, the one-sample
@@ -316,7 +389,7 @@ vec3 base_eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi, 
 [[gnu::noinline]] vec3 sheen_eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo,
                                           const vec3& wi, float psh, float ps, float* pdf) {
     float base_pdf = 0.0f;
-    const vec3 base = base_eval_and_pdf(b, wo, wi, ps, pdf ? &base_pdf : nullptr);
+    const vec3 base = base_any_eval_and_pdf(b, wo, wi, ps, pdf ? &base_pdf : nullptr);
     const bool above = wo.z > 0.0f && wi.z > 0.0f;
     if (pdf) *pdf = psh * (above ? wi.z * kInvPi : 0.0f) + (1.0f - psh) * base_pdf;
     vec3 f = base * sheen_albedo_scaling(b, wo, wi);
@@ -332,7 +405,7 @@ vec3 base_eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi, 
 vec3 material_eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi, float psh,
                            float ps, float* pdf) {
     if (b.sheen > 0.0f) return sheen_eval_and_pdf(b, wo, wi, psh, ps, pdf);
-    return base_eval_and_pdf(b, wo, wi, ps, pdf);
+    return base_any_eval_and_pdf(b, wo, wi, ps, pdf);
 }
 
 // The clearcoat layer's specular_brdf (D V around the coat normal, no Fresnel) and, when
@@ -371,17 +444,20 @@ float coat_eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi,
     return (1.0f - w) * base + vec3(w * coat);
 }
 
+// Whether the material has a sheen layer or anisotropic lobes: the public functions
+// pick the template instance by this, so that materials with neither run exactly the
+// code they ran before those existed (one more test in it cost 2% of a render).
+bool extended(const MetalRoughBsdf& b) { return b.sheen > 0.0f || b.anisotropic; }
+
 // The whole BRDF and, when asked, its density (see coated_eval_and_pdf); without a coat,
-// the base unchanged. kSheen says whether the material has a sheen layer (b.sheen > 0):
-// the public functions pick the instance, so that materials without one run exactly
-// the code they ran before the layer existed (one more test in it cost 2% of a render).
-template <bool kSheen>
+// the base unchanged. kExtended: extended(b) (else the core material's instance).
+template <bool kExtended>
 [[gnu::always_inline]] inline vec3 eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo,
                                                 const vec3& wi, float pc, float psh, float ps,
                                                 float* pdf) {
     if (b.coat > 0.0f) return coated_eval_and_pdf(b, wo, wi, pc, psh, ps, pdf);
-    if constexpr (kSheen) return sheen_eval_and_pdf(b, wo, wi, psh, ps, pdf);
-    return base_eval_and_pdf(b, wo, wi, ps, pdf);
+    if constexpr (kExtended) return material_eval_and_pdf(b, wo, wi, psh, ps, pdf);
+    return base_eval_and_pdf<false>(b, wo, wi, ps, pdf);
 }
 
 // A direction from the coat's visible normals, sampled in a frame around its normal;
@@ -399,7 +475,8 @@ template <bool kSheen>
 // A transmitted direction: the VNDF reflection of wo mirrored through the surface.
 [[gnu::noinline]] vec3 sample_transmitted(const MetalRoughBsdf& b, const vec3& wo,
                                           const vec2& u) {
-    const vec3 h = sample_ggx_vndf(wo, b.alpha, u);
+    const vec3 h = sample_ggx_vndf_anisotropic(wo, b.anisotropic ? b.alpha_t : b.alpha,
+                                               b.alpha, u);
     return mirror_z(2.0f * glm::dot(wo, h) * h - wo);
 }
 
@@ -471,14 +548,14 @@ float reflectance_estimate(const MetalRoughBsdf& b, const vec3& wo) {
 }
 
 vec3 eval_bsdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi) {
-    if (b.sheen > 0.0f) return eval_and_pdf<true>(b, wo, wi, 0.0f, 0.0f, 0.0f, nullptr);
+    if (extended(b)) return eval_and_pdf<true>(b, wo, wi, 0.0f, 0.0f, 0.0f, nullptr);
     return eval_and_pdf<false>(b, wo, wi, 0.0f, 0.0f, 0.0f, nullptr);
 }
 
 namespace {
 
-// eval_bsdf_pdf of a material with a sheen layer, out of line.
-[[gnu::noinline]] vec3 sheen_eval_bsdf_pdf(const MetalRoughBsdf& b, const vec3& wo,
+// eval_bsdf_pdf of a material with a sheen layer or anisotropy, out of line.
+[[gnu::noinline]] vec3 extended_eval_bsdf_pdf(const MetalRoughBsdf& b, const vec3& wo,
                                            const vec3& wi, float* pdf) {
     return eval_and_pdf<true>(b, wo, wi, coat_probability(b, wo), sheen_lobe_probability(b, wo),
                               spec_probability(b, wo), pdf);
@@ -487,7 +564,7 @@ namespace {
 }  // namespace
 
 vec3 eval_bsdf_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi, float* pdf) {
-    if (b.sheen > 0.0f) return sheen_eval_bsdf_pdf(b, wo, wi, pdf);
+    if (extended(b)) return extended_eval_bsdf_pdf(b, wo, wi, pdf);
     return eval_and_pdf<false>(b, wo, wi, coat_probability(b, wo), 0.0f,
                                spec_probability(b, wo), pdf);
 }
@@ -506,7 +583,7 @@ float specular_lobe_probability(const MetalRoughBsdf& b, const vec3& wo) {
 }
 
 float pdf_bsdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi) {
-    if (b.transmission > 0.0f || b.sheen > 0.0f) {
+    if (b.transmission > 0.0f || extended(b)) {
         float pdf = 0.0f;
         eval_bsdf_pdf(b, wo, wi, &pdf);
         return pdf;
@@ -525,14 +602,15 @@ float pdf_bsdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi) {
 
 namespace {
 
-// sample_bsdf for a material with (kSheen) or without a sheen layer; see eval_and_pdf.
-template <bool kSheen>
+// sample_bsdf for a material with (kExtended) or without a sheen layer or anisotropy;
+// see eval_and_pdf.
+template <bool kExtended>
 [[gnu::always_inline]] inline BsdfSample sample(const MetalRoughBsdf& b, const vec3& wo,
                                                 float u_lobe, const vec2& u_dir) {
     BsdfSample s;
     if (!(wo.z > 0.0f)) return s;
     const float pc = coat_probability(b, wo);                       // 0 without a coat
-    const float psh = kSheen ? sheen_lobe_probability(b, wo) : 0.0f;  // 0 without a sheen
+    const float psh = kExtended ? sheen_lobe_probability(b, wo) : 0.0f;  // 0 without a sheen
     const float ps = spec_probability(b, wo);
     vec3 wi;
     bool transmitted = false;  // the BTDF's sample: it must land below the surface
@@ -544,14 +622,15 @@ template <bool kSheen>
                             : u_lobe;
         // The sheen lobe's share, then the base's, rescaled again.
         bool sheen_sampled = false;
-        if constexpr (kSheen) {
+        if constexpr (kExtended) {
             sheen_sampled = u < psh;
             if (!sheen_sampled) u = std::min((u - psh) / (1.0f - psh), kOneMinusEpsilon);
         }
         if (sheen_sampled) {
             wi = sample_cosine_hemisphere(u_dir);
         } else if (u < ps) {
-            const vec3 h = vndf_sample(wo, b.alpha, u_dir);
+            const float ax = kExtended && b.anisotropic ? b.alpha_t : b.alpha;
+            const vec3 h = vndf_sample(wo, ax, b.alpha, u_dir);
             wi = 2.0f * glm::dot(wo, h) * h - wo;
         } else if (b.transmission > 0.0f &&
                    std::min((u - ps) / (1.0f - ps), kOneMinusEpsilon) < b.transmission) {
@@ -564,7 +643,7 @@ template <bool kSheen>
     if (transmitted ? !(wi.z < 0.0f) : !(wi.z > 0.0f)) return s;
     wi = glm::normalize(wi);
     float pdf = 0.0f;
-    const vec3 f = eval_and_pdf<kSheen>(b, wo, wi, pc, psh, ps, &pdf);
+    const vec3 f = eval_and_pdf<kExtended>(b, wo, wi, pc, psh, ps, &pdf);
     s.pdf = pdf;
     if (!(s.pdf > 0.0f) || !is_finite(s.pdf)) return s;
     s.wi = wi;
@@ -574,7 +653,7 @@ template <bool kSheen>
     return s;
 }
 
-[[gnu::noinline]] BsdfSample sample_sheen_bsdf(const MetalRoughBsdf& b, const vec3& wo,
+[[gnu::noinline]] BsdfSample sample_extended_bsdf(const MetalRoughBsdf& b, const vec3& wo,
                                                float u_lobe, const vec2& u_dir) {
     return sample<true>(b, wo, u_lobe, u_dir);
 }
@@ -583,7 +662,7 @@ template <bool kSheen>
 
 BsdfSample sample_bsdf(const MetalRoughBsdf& b, const vec3& wo, float u_lobe,
                        const vec2& u_dir) {
-    if (b.sheen > 0.0f) return sample_sheen_bsdf(b, wo, u_lobe, u_dir);
+    if (extended(b)) return sample_extended_bsdf(b, wo, u_lobe, u_dir);
     return sample<false>(b, wo, u_lobe, u_dir);
 }
 

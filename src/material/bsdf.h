@@ -56,6 +56,12 @@ struct MetalRoughBsdf {
     float sheen = 0.0f;
     float sheen_roughness = 0.0f;
     float sheen_alpha = 1.0f;
+    // KHR_materials_anisotropy (set_anisotropy): when `anisotropic`, the base's GGX lobes
+    // (specular reflection and the thin-walled BTDF) have alpha_t along the local x axis
+    // (the anisotropy direction, which the shading point puts there) and `alpha` along y.
+    // false: isotropic, alpha_t unused, the core material exactly.
+    float alpha_t = 1.0f;
+    bool anisotropic = false;
 };
 
 // Smallest Charlie alpha used: sheenRoughness 0 (the extension's default) would make the
@@ -105,6 +111,14 @@ void set_transmission(MetalRoughBsdf& bsdf, float transmission, bool lobe);
 // clearcoat, when present, lies on top of this. Colour components are clamped to
 // [0, 1] (non-finite: 0), roughness to [0, 1].
 void set_sheen(MetalRoughBsdf& bsdf, const vec3& color, float roughness);
+
+// KHR_materials_anisotropy ("Anisotropy"): the roughness along the anisotropy direction
+// grows to alpha_t = mix(alpha, 1, strength^2), the perpendicular keeps alpha. The lobes
+// are the extension's D_GGX_anisotropic and V_GGX_anisotropic (without its clamp of V to
+// 1, so that the lobe stays normalised like the isotropic one), sampled by the visible
+// normals of the stretched distribution. The clearcoat stays isotropic. `strength` is
+// clamped to [0, 1] (non-finite: 0); 0 leaves the material isotropic.
+void set_anisotropy(MetalRoughBsdf& bsdf, float strength);
 
 // The sheen layer's albedo scaling of the material beneath it for wo and wi (local;
 // |N.L| for transmitted light), in [0, 1]; 1 without a layer.
@@ -195,5 +209,12 @@ float smith_visibility_height_correlated(float n_dot_v, float n_dot_l, float alp
 float smith_g1(float n_dot_v, float alpha);
 vec3 sample_ggx_vndf(const vec3& wo, float alpha, const vec2& u);  // micro-normal
 float pdf_ggx_reflection(const vec3& wo, const vec3& wi, float alpha);
+// The anisotropic GGX with alpha ax along x and ay along y (local frame):
+// D = 1 / (pi ax ay ((h.x / ax)^2 + (h.y / ay)^2 + h.z^2)^2), and the height-correlated
+// visibility 0.5 / (n.l L(wo) + n.v L(wi)) with L(w) = |(ax w.x, ay w.y, w.z)|.
+float ggx_d_anisotropic(const vec3& h, float ax, float ay);
+float smith_visibility_anisotropic(const vec3& wo, const vec3& wi, float ax, float ay);
+float smith_g1_anisotropic(const vec3& w, float ax, float ay);
+vec3 sample_ggx_vndf_anisotropic(const vec3& wo, float ax, float ay, const vec2& u);
 
 }  // namespace glint

@@ -93,15 +93,16 @@ vec3 bend_shading_normal(const vec3& ns, const vec3& ng, const vec3& wo) {
 }
 
 MaterialTextures bind_material_textures(const Scene& scene, const Material& m) {
-    const TextureRef* refs[12] = {&m.base_color_texture,       &m.metallic_roughness_texture,
+    const TextureRef* refs[13] = {&m.base_color_texture,       &m.metallic_roughness_texture,
                                   &m.emissive_texture,         &m.normal_texture,
                                   &m.specular_texture,         &m.specular_color_texture,
                                   &m.clearcoat_texture,        &m.clearcoat_roughness_texture,
                                   &m.clearcoat_normal_texture, &m.transmission_texture,
-                                  &m.sheen_color_texture,      &m.sheen_roughness_texture};
+                                  &m.sheen_color_texture,      &m.sheen_roughness_texture,
+                                  &m.anisotropy_texture};
     MaterialTextures out;
-    static_assert(std::tuple_size<decltype(out.bound)>::value == 12);
-    bind_textures(scene, refs, out.bound.data(), 12);
+    static_assert(std::tuple_size<decltype(out.bound)>::value == 13);
+    bind_textures(scene, refs, out.bound.data(), 13);
     return out;
 }
 
@@ -173,6 +174,31 @@ namespace {
     set_sheen(sp.bsdf, color, roughness);
 }
 
+// KHR_materials_anisotropy ("Implementation"): the direction (cos, sin) of the rotation,
+// or the texture's RG mapped to [-1, 1], normalised and rotated by it; the strength
+// factor x texture B. The direction lies in the interpolated normal's tangent frame
+// `tbn`; the shading frame's x axis becomes its projection onto the shading plane (the
+// BSDF's anisotropic lobes are aligned with x). Out of line, like the coat.
+[[gnu::noinline]] void add_anisotropy(const Material& m, const MaterialTextures& bound,
+                                      TextureLookup& textures, const Frame& tbn,
+                                      ShadingPoint& sp) {
+    const float c = std::cos(m.anisotropy_rotation), s = std::sin(m.anisotropy_rotation);
+    vec2 direction(c, s);
+    float strength = m.anisotropy_strength;
+    if (m.anisotropy_texture.valid()) {
+        const vec4 texel = textures.eval(bound.anisotropy(), ColorSpace::Linear);
+        vec2 d(2.0f * texel.x - 1.0f, 2.0f * texel.y - 1.0f);
+        const float len2 = glm::dot(d, d);
+        // A texel without a direction (RG = 0.5) keeps the tangent's (1e-20: zero).
+        d = len2 > 1e-20f && std::isfinite(len2) ? d / std::sqrt(len2) : vec2(1.0f, 0.0f);
+        direction = vec2(c * d.x - s * d.y, s * d.x + c * d.y);
+        strength *= texel.z;
+    }
+    const vec3 t = tbn.t * direction.x + tbn.b * direction.y;
+    sp.frame = Frame::from_normal_tangent(sp.frame.n, t, 1.0f);
+    set_anisotropy(sp.bsdf, strength);
+}
+
 // KHR_materials_transmission: factor x texture R (linear). A smooth surface (GGX alpha
 // at its floor: the BTDF lobe is a beam straight through) keeps its transmitted light
 // out of the BSDF as `transmittance`, which the integrator follows without scattering;
@@ -183,7 +209,7 @@ namespace {
     float t = m.transmission_factor;
     if (m.transmission_texture.valid())
         t *= textures.eval(bound.transmission(), ColorSpace::Linear).x;
-    const bool smooth = !(sp.bsdf.alpha > kMinGgxAlpha);
+    const bool smooth = !(sp.bsdf.alpha > kMinGgxAlpha) && !sp.bsdf.anisotropic;
     set_transmission(sp.bsdf, t, !smooth);
     if (!smooth) return;
     const vec3 wo_local = sp.frame.to_local(wo);
@@ -263,8 +289,8 @@ ShadingPoint compute_shading_point(const Scene& scene, const Material& m,
     sp.geometric_normal = ng;
     ns = bend_normal(ns, ng, wo);
 
-    // The shading frame keeps the tangent direction when there is one (for later
-    // anisotropic lobes); the isotropic BRDF does not depend on it.
+    // The shading frame keeps the tangent direction when there is one; the isotropic
+    // BRDF does not depend on it, KHR_materials_anisotropy turns it (add_anisotropy).
     sp.frame = Frame::from_normal_tangent(ns, tangent, 1.0f);
 
     sp.metallic = std::clamp(is_finite(metallic) ? metallic : 1.0f, 0.0f, 1.0f);
@@ -280,6 +306,10 @@ ShadingPoint compute_shading_point(const Scene& scene, const Material& m,
     if (m.specular_color_texture.valid())
         specular_color *= vec3(textures.eval(bound.specular_color(), ColorSpace::Srgb));
     set_dielectric_specular(sp.bsdf, m.ior, specular_color, specular);
+
+    // KHR_materials_anisotropy, before the layers: the coat's normal is handed to the
+    // BSDF in the final shading frame.
+    if (m.anisotropy_strength > 0.0f && !m.unlit) add_anisotropy(m, bound, textures, tbn, sp);
 
     // KHR_materials_sheen must not be used with KHR_materials_unlit (its exclusions).
     if (!m.unlit && (m.sheen_color_factor.x > 0.0f || m.sheen_color_factor.y > 0.0f ||

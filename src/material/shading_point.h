@@ -81,8 +81,8 @@ ShadingPoint compute_shading_point(const Scene& scene, int32_t material_index,
 struct MaterialTextures {
     // base colour, metallic-roughness, emissive, normal, specular, specular colour,
     // clearcoat, clearcoat roughness, clearcoat normal, transmission, sheen colour,
-    // sheen roughness
-    std::array<BoundTexture, 12> bound;
+    // sheen roughness, anisotropy
+    std::array<BoundTexture, 13> bound;
     const BoundTexture& base_color() const { return bound[0]; }
     const BoundTexture& metallic_roughness() const { return bound[1]; }
     const BoundTexture& emissive() const { return bound[2]; }
@@ -95,6 +95,7 @@ struct MaterialTextures {
     const BoundTexture& transmission() const { return bound[9]; }
     const BoundTexture& sheen_color() const { return bound[10]; }
     const BoundTexture& sheen_roughness() const { return bound[11]; }
+    const BoundTexture& anisotropy() const { return bound[12]; }
 };
 MaterialTextures bind_material_textures(const Scene& scene, const Material& material);
 // One entry per scene material, then one for the default material (index

@@ -298,6 +298,42 @@ TEST(AccessorImport, MaterialSheenIsRead) {
     EXPECT_FALSE(m[2].sheen_color_texture.valid());
 }
 
+// KHR_materials_anisotropy is read with its defaults (strength 0: isotropic), any finite
+// rotation, and warnings for a strength outside [0, 1] or a rotation that is no number.
+TEST(AccessorImport, MaterialAnisotropyIsRead) {
+    const fs::path dir = test_dir();
+    GltfFixture f = triangle_fixture();
+    f.doc["textures"] = json::array({json::object()});
+    f.doc["materials"] = json::array({
+        {{"extensions",
+          {{"KHR_materials_anisotropy",
+            {{"anisotropyStrength", 0.6},
+             {"anisotropyRotation", -4.0},
+             {"anisotropyTexture", {{"index", 0}, {"texCoord", 1}}}}}}}},
+        {{"extensions",
+          {{"KHR_materials_anisotropy",
+            {{"anisotropyStrength", 1.5}, {"anisotropyRotation", "north"}}}}}},
+        {{"extensions", {{"KHR_materials_anisotropy", json::object()}}}}});
+    Imported r = import(f.write_gltf(dir, "anisotropy"));
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    const std::vector<Material>& m = r.scene->materials;
+    ASSERT_EQ(m.size(), 3u);
+    EXPECT_FLOAT_EQ(m[0].anisotropy_strength, 0.6f);
+    EXPECT_FLOAT_EQ(m[0].anisotropy_rotation, -4.0f);
+    EXPECT_EQ(m[0].anisotropy_texture.texture, 0);
+    EXPECT_EQ(m[0].anisotropy_texture.tex_coord, 1);
+    EXPECT_TRUE(m[0].unsupported_extensions.empty());
+    EXPECT_EQ(m[1].anisotropy_strength, 1.0f);
+    EXPECT_WARNING(r.diag, "materials[1].extensions.KHR_materials_anisotropy.anisotropyStrength",
+                   "outside [0, 1]", "1 used");
+    EXPECT_EQ(m[1].anisotropy_rotation, 0.0f);
+    EXPECT_WARNING(r.diag, "materials[1].extensions.KHR_materials_anisotropy.anisotropyRotation",
+                   "is not a finite number", "default used");
+    EXPECT_EQ(m[2].anisotropy_strength, 0.0f);
+    EXPECT_EQ(m[2].anisotropy_rotation, 0.0f);
+    EXPECT_FALSE(m[2].anisotropy_texture.valid());
+}
+
 // KHR_materials_transmission is read with its default (none) and a range warning, and
 // is no longer listed among the unrendered extensions.
 TEST(AccessorImport, MaterialTransmissionIsRead) {

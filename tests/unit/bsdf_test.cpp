@@ -1079,5 +1079,185 @@ TEST(Bsdf, SheenDimsSmoothTransmissionAndClampsInputs) {
     }
 }
 
+// ---------------------------------------------------------------------------------------
+// KHR_materials_anisotropy
+
+MetalRoughBsdf anisotropic(const vec3& c, float metallic, float roughness, float strength) {
+    MetalRoughBsdf b = make_metal_rough_bsdf(c, metallic, roughness);
+    set_anisotropy(b, strength);
+    return b;
+}
+
+TEST(Bsdf, AnisotropicGgxDistributionIsNormalised) {
+    // The projected microfacet area, the integral of D(h) h.z over the hemisphere, is 1
+    // for any pair of alphas (midpoint rule in cos theta and phi, fine enough for the
+    // sharpest axis).
+    for (const vec2 a : {vec2(0.5f, 0.1f), vec2(1.0f, 0.25f), vec2(0.3f, 0.06f)}) {
+        const int nt = 4000, np = 720;
+        double sum = 0.0;
+        for (int i = 0; i < nt; ++i) {
+            const double ct = (i + 0.5) / nt, st = std::sqrt(1.0 - ct * ct);
+            for (int j = 0; j < np; ++j) {
+                const double ph = (j + 0.5) * 2.0 * kPi / np;
+                const vec3 h(static_cast<float>(st * std::cos(ph)),
+                             static_cast<float>(st * std::sin(ph)), static_cast<float>(ct));
+                sum += ggx_d_anisotropic(h, a.x, a.y) * ct;
+            }
+        }
+        EXPECT_NEAR(sum * (1.0 / nt) * (2.0 * kPi / np), 1.0, 3e-3) << a.x << " " << a.y;
+    }
+}
+
+// The extension's "Implementation", transcribed in double precision: at = mix(alpha, 1,
+// strength^2) along x, ab = alpha along y, D_GGX_anisotropic and V_GGX_anisotropic
+// (without its clamp to 1), Appendix B's Fresnel and mixing.
+dvec3 reference_anisotropic_brdf(const dvec3& c, double metallic, double roughness,
+                                 double strength, const dvec3& v, const dvec3& l) {
+    const double alpha = std::max(roughness * roughness, 1e-3);
+    const double at = alpha * (1.0 - strength * strength) + strength * strength, ab = alpha;
+    const dvec3 h = glm::normalize(v + l);
+    const double a2 = at * ab;
+    const dvec3 f(ab * h.x, at * h.y, a2 * h.z);
+    const double w2 = a2 / glm::dot(f, f);
+    const double d = a2 * w2 * w2 / static_cast<double>(kPi);
+    const double ggxv = l.z * glm::length(dvec3(at * v.x, ab * v.y, v.z));
+    const double ggxl = v.z * glm::length(dvec3(at * l.x, ab * l.y, l.z));
+    const double spec = d * 0.5 / (ggxv + ggxl);
+    const double w = std::pow(1.0 - std::abs(glm::dot(v, h)), 5.0);
+    const dvec3 metal = spec * (c + (dvec3(1.0) - c) * w);
+    const double fd = 0.04 + 0.96 * w;
+    const dvec3 dielectric = fd * spec + (1.0 - fd) * c / static_cast<double>(kPi);
+    return glm::mix(dielectric, metal, metallic);
+}
+
+TEST(Bsdf, AnisotropyMatchesTheExtensionsTranscription) {
+    Pcg32 rng(13);
+    for (int i = 0; i < 5000; ++i) {
+        const vec3 c(rng.next_float(), rng.next_float(), rng.next_float());
+        const float m = rng.next_float();
+        const float r = 0.05f + 0.95f * rng.next_float();
+        const float s = 0.05f + 0.95f * rng.next_float();
+        const vec3 wo = sample_uniform_hemisphere(vec2(rng.next_float(), rng.next_float()));
+        const vec3 wi = sample_uniform_hemisphere(vec2(rng.next_float(), rng.next_float()));
+        if (wo.z < 1e-3f || wi.z < 1e-3f) continue;
+        const vec3 f = eval_bsdf(anisotropic(c, m, r, s), wo, wi);
+        const dvec3 e = reference_anisotropic_brdf(dvec3(c), m, r, s, dvec3(wo), dvec3(wi));
+        for (int k = 0; k < 3; ++k) ASSERT_NEAR(f[k], e[k], 2e-4 * e[k] + 1e-7) << i;
+    }
+}
+
+// Strength 0 (the default) is the isotropic material to the bit; the anisotropic code
+// with equal alphas agrees with the isotropic code to float rounding.
+TEST(Bsdf, ZeroAnisotropyIsTheCoreMaterial) {
+    expect_core_material_bits(42, [](MetalRoughBsdf& b) { set_anisotropy(b, 0.0f); }, false);
+    Pcg32 rng(43);
+    for (const Config& c : kConfigs) {
+        const MetalRoughBsdf core = make_metal_rough_bsdf(c.base_color, c.metallic, c.roughness);
+        MetalRoughBsdf b = core;
+        b.anisotropic = true;  // the anisotropic formulas with alpha_t = alpha
+        b.alpha_t = b.alpha;
+        for (int i = 0; i < 500; ++i) {
+            const vec3 wo = sample_cosine_hemisphere(vec2(rng.next_float(), rng.next_float()));
+            const vec3 wi = sample_cosine_hemisphere(vec2(rng.next_float(), rng.next_float()));
+            float p = 0.0f, p_core = 0.0f;
+            const vec3 f = eval_bsdf_pdf(b, wo, wi, &p), g = eval_bsdf_pdf(core, wo, wi, &p_core);
+            for (int k = 0; k < 3; ++k) ASSERT_NEAR(f[k], g[k], 1e-4f * g[k] + 1e-9f) << i;
+            ASSERT_NEAR(p, p_core, 1e-4f * p_core + 1e-9f) << i;
+        }
+    }
+}
+
+// The highlight stretches along the anisotropy direction (local x): at normal view, light
+// 25 degrees off the mirror direction along x is reflected more than the same angle along
+// y, and more than by the isotropic material; along y it matches the isotropic lobe's
+// roughness only approximately (the half vector's other component), so only the order is
+// checked there.
+TEST(Bsdf, AnisotropyStretchesTheHighlightAlongX) {
+    const MetalRoughBsdf iso = make_metal_rough_bsdf(vec3(0.9f), 1.0f, 0.3f);
+    const MetalRoughBsdf b = anisotropic(vec3(0.9f), 1.0f, 0.3f, 0.8f);
+    const vec3 wo(0.0f, 0.0f, 1.0f);
+    const float t = 25.0f * kPi / 180.0f;
+    const vec3 along_x(std::sin(t), 0.0f, std::cos(t)), along_y(0.0f, std::sin(t), std::cos(t));
+    EXPECT_GT(eval_bsdf(b, wo, along_x).x, 3.0f * eval_bsdf(b, wo, along_y).x);
+    EXPECT_GT(eval_bsdf(b, wo, along_x).x, 3.0f * eval_bsdf(iso, wo, along_x).x);
+    EXPECT_NEAR(eval_bsdf(iso, wo, along_x).x, eval_bsdf(iso, wo, along_y).x, 1e-6f);
+    // The peak is lower: the same energy spread over a wider lobe.
+    EXPECT_LT(eval_bsdf(b, wo, wo).x, eval_bsdf(iso, wo, wo).x);
+}
+
+TEST(Bsdf, AnisotropicReciprocity) {
+    Pcg32 rng(44);
+    for (int i = 0; i < 5000; ++i) {
+        const MetalRoughBsdf b = anisotropic(
+            vec3(rng.next_float(), rng.next_float(), rng.next_float()), rng.next_float(),
+            rng.next_float(), rng.next_float());
+        const vec3 wo = sample_uniform_hemisphere(vec2(rng.next_float(), rng.next_float()));
+        const vec3 wi = sample_uniform_hemisphere(vec2(rng.next_float(), rng.next_float()));
+        const vec3 a = eval_bsdf(b, wo, wi), c = eval_bsdf(b, wi, wo);
+        for (int k = 0; k < 3; ++k) ASSERT_NEAR(a[k], c[k], 1e-4f * std::max(a[k], c[k]) + 1e-9f);
+    }
+}
+
+// Sampling the stretched visible normals follows pdf_bsdf (with a rotated view azimuth,
+// under a coat, and for the thin-walled BTDF), returns what eval and pdf say, and a white
+// anisotropic metal reflects at most what it receives.
+TEST(Bsdf, ChiSquareSamplingMatchesPdfWithAnisotropy) {
+    uint64_t seed = 800;
+    struct Case {
+        float metallic, roughness, strength, coat, transmission;
+    };
+    const Case cases[] = {{1.0f, 0.45f, 0.8f, 0.0f, 0.0f},
+                          {0.0f, 0.6f, 1.0f, 0.0f, 0.0f},
+                          {0.3f, 0.5f, 0.6f, 0.7f, 0.0f},
+                          {0.0f, 0.5f, 0.7f, 0.0f, 0.8f}};
+    for (const Case& c : cases)
+        for (float deg : kViewThetaDeg)
+            for (float phi : {0.3f, 1.4f}) {
+                MetalRoughBsdf b = anisotropic(vec3(0.8f, 0.5f, 0.3f), c.metallic, c.roughness,
+                                               c.strength);
+                if (c.coat > 0.0f) set_clearcoat(b, c.coat, 0.4f, vec3(0.0f, 0.0f, 1.0f));
+                if (c.transmission > 0.0f) set_transmission(b, c.transmission, true);
+                const vec3 wo = spherical(deg * kPi / 180.0f, phi);
+                const bool sphere = c.transmission > 0.0f;
+                const ChiSquareResult res = chi_square_bsdf(b, b, wo, 300000, seed++, sphere);
+                EXPECT_GT(res.p_value, 1e-3)
+                    << "metallic " << c.metallic << " strength " << c.strength << " coat "
+                    << c.coat << " transmission " << c.transmission << " view " << deg
+                    << " phi " << phi << ": chi2 " << res.chi2 << " dof " << res.dof;
+                const int below = expect_samples_match_eval_and_pdf(b, wo, seed, 300);
+                if (!sphere) {
+                    EXPECT_EQ(below, 0);
+                }
+            }
+    // Single-scattering GGX loses more energy the rougher it is, so the stretched lobe's
+    // albedo lies between those of the isotropic lobes of its two alphas.
+    for (float roughness : {0.1f, 0.4f, 0.8f})
+        for (float deg : {0.0f, 45.0f, 80.0f}) {
+            const vec3 wo = spherical(deg * kPi / 180.0f, 0.7f);
+            const MetalRoughBsdf b = anisotropic(vec3(1.0f), 1.0f, roughness, 0.9f);
+            const auto [mean, err] = albedo(b, wo, 100000, seed++, 0);
+            const auto [smooth, err_s] =
+                albedo(make_metal_rough_bsdf(vec3(1.0f), 1.0f, roughness), wo, 100000, seed++, 0);
+            const auto [rough, err_r] = albedo(
+                make_metal_rough_bsdf(vec3(1.0f), 1.0f, std::sqrt(b.alpha_t)), wo, 100000, seed++, 0);
+            EXPECT_LE(mean, 1.0 + 5.0 * err) << roughness << " " << deg;
+            EXPECT_LE(mean, smooth + 5.0 * (err + err_s)) << roughness << " " << deg;
+            EXPECT_GE(mean, rough - 5.0 * (err + err_r)) << roughness << " " << deg;
+        }
+}
+
+TEST(Bsdf, AnisotropyInputsAreClamped) {
+    MetalRoughBsdf b = make_metal_rough_bsdf(vec3(0.5f), 1.0f, 0.5f);
+    set_anisotropy(b, 2.0f);
+    EXPECT_TRUE(b.anisotropic);
+    EXPECT_FLOAT_EQ(b.alpha_t, 1.0f);
+    set_anisotropy(b, std::nanf(""));
+    EXPECT_FALSE(b.anisotropic);
+    // A fully rough material has nothing to stretch.
+    MetalRoughBsdf rough = make_metal_rough_bsdf(vec3(0.5f), 1.0f, 1.0f);
+    set_anisotropy(rough, 1.0f);
+    EXPECT_FALSE(rough.anisotropic);
+}
+
 }  // namespace
 }  // namespace glint

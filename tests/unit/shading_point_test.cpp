@@ -124,6 +124,67 @@ TEST(ShadingPoint, SheenFactorsAndTextures) {
     EXPECT_EQ(compute_shading_point(scene, index + 1, flat_up(), up).bsdf.sheen, 0.0f);
 }
 
+// KHR_materials_anisotropy: strength = factor x texture B; the direction is the rotation
+// (counter-clockwise from the tangent toward the bitangent), or the texture's RG mapped to
+// [-1, 1] and rotated by it, and becomes the shading frame's x axis, along which the
+// BSDF's alpha grows to mix(alpha, 1, strength^2).
+TEST(ShadingPoint, AnisotropyDirectionAndStrength) {
+    Scene scene = make_scene();
+    // Texture 4: direction (0, 1) (the bitangent), strength 0.5.
+    scene.images.push_back(solid(128, 255, 128, 255));
+    Texture t;
+    t.image = 4;
+    scene.textures.push_back(t);
+    // The tangent frame: tangent +x, bitangent +y (handedness +1) around +z.
+    Material m;
+    m.roughness_factor = 0.5f;
+    m.metallic_factor = 1.0f;
+    m.anisotropy_strength = 0.8f;
+    m.anisotropy_rotation = 0.5f * kPi;  // toward the bitangent
+    scene.materials.push_back(m);
+    const auto rotated = static_cast<int32_t>(scene.materials.size()) - 1;
+    m.anisotropy_texture.texture = 4;
+    m.anisotropy_rotation = 0.25f * kPi;  // the texture's +y, a further 45 degrees
+    scene.materials.push_back(m);
+    const auto textured = rotated + 1;
+    const vec3 up(0, 0, 1);
+    const std::vector<MaterialTextures> bound = bind_scene_materials(scene);
+
+    const ShadingPoint a = compute_shading_point(scene, rotated, flat_up(), up);
+    ASSERT_TRUE(a.bsdf.anisotropic);
+    EXPECT_NEAR(a.frame.t.x, 0.0f, 1e-6f);
+    EXPECT_NEAR(a.frame.t.y, 1.0f, 1e-6f);
+    EXPECT_NEAR(a.frame.n.z, 1.0f, 1e-6f);
+    const float alpha = 0.25f;
+    EXPECT_FLOAT_EQ(a.bsdf.alpha, alpha);
+    EXPECT_NEAR(a.bsdf.alpha_t, alpha * (1.0f - 0.64f) + 0.64f, 1e-6f);
+
+    const ShadingPoint b = compute_shading_point(scene, textured, flat_up(), up);
+    ASSERT_TRUE(b.bsdf.anisotropic);
+    // (0, 1) rotated by 45 degrees counter-clockwise: (-sqrt(1/2), sqrt(1/2)); the texel's
+    // 128 maps to 1/255 rather than 0, hence the tolerance.
+    EXPECT_NEAR(b.frame.t.x, -std::sqrt(0.5f), 5e-3f);
+    EXPECT_NEAR(b.frame.t.y, std::sqrt(0.5f), 5e-3f);
+    const float s = 0.8f * 128.0f / 255.0f;
+    EXPECT_NEAR(b.bsdf.alpha_t, alpha * (1.0f - s * s) + s * s, 1e-5f);
+    // The bound-texture path (the renderer's) gives the same point.
+    const ShadingPoint fast = compute_shading_point(scene, scene.materials.back(),
+                                                    textures_of(bound, textured), flat_up(), up);
+    EXPECT_EQ(fast.frame.t, b.frame.t);
+    EXPECT_EQ(fast.bsdf.alpha_t, b.bsdf.alpha_t);
+
+    // A flipped tangent handedness flips the bitangent, so the rotation turns the other
+    // way in world space.
+    SurfaceAttributes mirrored = flat_up();
+    mirrored.tangent.w = -1.0f;
+    EXPECT_NEAR(compute_shading_point(scene, rotated, mirrored, up).frame.t.y, -1.0f, 1e-6f);
+    // Strength 0 (the default) and unlit materials stay isotropic.
+    EXPECT_FALSE(compute_shading_point(scene, 0, flat_up(), up).bsdf.anisotropic);
+    m.unlit = true;
+    scene.materials.push_back(m);
+    EXPECT_FALSE(compute_shading_point(scene, textured + 1, flat_up(), up).bsdf.anisotropic);
+}
+
 // KHR_materials_clearcoat: strength = factor x texture R, roughness = factor x texture G;
 // without a clearcoat normal map the layer follows the interpolated normal, not the base
 // material's normal map.

@@ -97,11 +97,14 @@ TEST(Tangents, DegenerateUvsFallBackToAPerpendicular) {
 
 TEST(Tangents, FlattenGeneratesThemOnlyForNormalMappedMaterials) {
     Scene s;
-    s.materials.resize(3);
+    s.materials.resize(4);
     s.materials[1].normal_texture.texture = 0;
     // A clearcoat normal map needs them as well, on a material with no base normal map.
     s.materials[2].clearcoat_factor = 1.0f;
     s.materials[2].clearcoat_normal_texture.texture = 0;
+    // KHR_materials_anisotropy's direction lives in the tangent frame: an anisotropic
+    // material gets them without any normal map (along UV set 0).
+    s.materials[3].anisotropy_strength = 0.5f;
     Mesh m;
     Primitive p;
     p.positions = kQuad;
@@ -113,6 +116,9 @@ TEST(Tangents, FlattenGeneratesThemOnlyForNormalMappedMaterials) {
     p.material = 1;
     m.primitives.push_back(p);
     p.material = 2;
+    m.primitives.push_back(p);
+    p.material = 3;
+    p.texcoords[0] = uvs_from([](const vec3& q) { return vec2(q.y, q.x); });
     m.primitives.push_back(p);
     s.meshes.push_back(m);
     s.nodes.resize(1);
@@ -127,6 +133,8 @@ TEST(Tangents, FlattenGeneratesThemOnlyForNormalMappedMaterials) {
     expect_vec_near(vec3(f.prototypes[0].primitives[1].tangents[0]), vec3(1, 0, 0));
     ASSERT_EQ(f.prototypes[0].primitives[2].tangents.size(), 4u);
     expect_vec_near(vec3(f.prototypes[0].primitives[2].tangents[0]), vec3(1, 0, 0));
+    ASSERT_EQ(f.prototypes[0].primitives[3].tangents.size(), 4u);
+    expect_vec_near(vec3(f.prototypes[0].primitives[3].tangents[0]), vec3(0, 1, 0));
 }
 
 // NormalTangentMirrorTest ships MikkTSpace tangents (with mirrored UVs, so both signs of
