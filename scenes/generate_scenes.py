@@ -16,6 +16,9 @@ Scenes (named by feature, yocto-gl style):
   sheen         KHR_materials_sheen: a velvet-blue sphere without the layer, the same
                 with a white sheen (roughness 0.3), and a red one with a pink sheen
                 (roughness 0.8)
+  anisotropy    KHR_materials_anisotropy: three brushed-steel spheres with tangents
+                along the parallels: isotropic, stretched along the parallels (strength
+                0.8) and along the meridians (rotation pi/2)
 """
 import base64
 import json
@@ -309,6 +312,36 @@ def sheen():
     b.write("sheen")
 
 
+def sphere_tangents(rings, segments):
+    """Unit tangents along increasing u (the parallels) for sphere(); w = -1 makes the
+    bitangent w (N x T) point along increasing v (toward the south pole)."""
+    tan = []
+    for i in range(rings + 1):
+        for j in range(segments + 1):
+            phi = 2 * math.pi * j / segments
+            tan.append([r(math.cos(phi)), 0.0, r(-math.sin(phi)), -1.0])
+    return tan
+
+
+def anisotropy():
+    b = Builder()
+    b.gltf["extensionsUsed"] = ["KHR_materials_anisotropy"]
+    pos, nrm, uv, idx = sphere(0.45, 32, 64)
+    tan = sphere_tangents(32, 64)
+    spheres = (("steel_isotropic", -1.0, None),
+               ("steel_along_parallels", 0.0, {"anisotropyStrength": 0.8}),
+               ("steel_along_meridians", 1.0,
+                {"anisotropyStrength": 0.8, "anisotropyRotation": r(math.pi / 2)}))
+    for name, x, ext in spheres:
+        extra = {"extensions": {"KHR_materials_anisotropy": ext}} if ext else {}
+        m = b.material(name=name, pbrMetallicRoughness={"baseColorFactor": [0.9, 0.9, 0.88, 1.0],
+                                                        "metallicFactor": 1.0, "roughnessFactor": 0.3},
+                       **extra)
+        b.node(name=name, mesh=b.mesh(pos, nrm, idx, m, uv, extra={"TANGENT": (tan, "VEC4", FLOAT)}),
+               translation=[x, 0.0, 0.0])
+    b.write("anisotropy")
+
+
 if __name__ == "__main__":
     mr_spheres()
     furnace()
@@ -318,3 +351,4 @@ if __name__ == "__main__":
     emissive_quad()
     glass()
     sheen()
+    anisotropy()
