@@ -125,6 +125,16 @@ struct Material {
     float anisotropy_strength = 0.0f;
     float anisotropy_rotation = 0.0f;
     TextureRef anisotropy_texture;
+    // KHR_materials_iridescence: a thin dielectric film over the material, of strength
+    // factor x texture R (linear, in [0, 1]; 0 disables it), index of refraction
+    // `iridescence_ior` and thickness in nanometres: the maximum, or
+    // mix(minimum, maximum, texture G) with a thickness texture.
+    float iridescence_factor = 0.0f;
+    TextureRef iridescence_texture;
+    float iridescence_ior = 1.3f;
+    float iridescence_thickness_min = 100.0f;
+    float iridescence_thickness_max = 400.0f;
+    TextureRef iridescence_thickness_texture;
     // KHR_materials_transmission: the share of the light entering the dielectric that
     // passes through the (infinitely thin) surface instead of being diffusely
     // re-emitted (factor x texture R, linear, in [0, 1]).

@@ -226,6 +226,15 @@ std::vector<std::string> compare_structure(const Scene& a, const Scene& b) {
         factor("anisotropyStrength", x.anisotropy_strength, y.anisotropy_strength);
         factor("anisotropyRotation", x.anisotropy_rotation, y.anisotropy_rotation);
         tex("anisotropyTexture", x.anisotropy_texture, y.anisotropy_texture);
+        factor("iridescenceFactor", x.iridescence_factor, y.iridescence_factor);
+        tex("iridescenceTexture", x.iridescence_texture, y.iridescence_texture);
+        factor("iridescenceIor", x.iridescence_ior, y.iridescence_ior);
+        factor("iridescenceThicknessMinimum", x.iridescence_thickness_min,
+               y.iridescence_thickness_min);
+        factor("iridescenceThicknessMaximum", x.iridescence_thickness_max,
+               y.iridescence_thickness_max);
+        tex("iridescenceThicknessTexture", x.iridescence_thickness_texture,
+            y.iridescence_thickness_texture);
     });
     compare_lists("texture", a.textures, b.textures, out,
                   [&](const Texture& x, const Texture& y, std::vector<std::string>& w) {

@@ -64,7 +64,8 @@ std::map<int32_t, std::set<std::string>> texture_uses(const Scene& scene) {
                                     &m.occlusion_texture, &m.specular_texture,
                                     &m.clearcoat_texture, &m.clearcoat_roughness_texture,
                                     &m.clearcoat_normal_texture, &m.transmission_texture,
-                                    &m.sheen_roughness_texture, &m.anisotropy_texture})
+                                    &m.sheen_roughness_texture, &m.anisotropy_texture,
+                                    &m.iridescence_texture, &m.iridescence_thickness_texture})
             if (r->valid()) uses[r->texture].insert("linear");
     }
     return uses;
@@ -137,6 +138,10 @@ json describe(const Scene& scene, const GeometrySummary& rest, const Diagnostics
                              {"sheenRoughnessFactor", m.sheen_roughness_factor},
                              {"anisotropyStrength", m.anisotropy_strength},
                              {"anisotropyRotation", m.anisotropy_rotation},
+                             {"iridescenceFactor", m.iridescence_factor},
+                             {"iridescenceIor", m.iridescence_ior},
+                             {"iridescenceThickness", {m.iridescence_thickness_min,
+                                                       m.iridescence_thickness_max}},
                              {"unsupported_extensions", m.unsupported_extensions}});
     }
     j["material_list"] = materials;

@@ -29,7 +29,9 @@ const std::vector<ExtensionSupport>& known_extensions() {
          "GGX coat layer (strength, roughness, normal map); emission is not darkened by it"},
         {"KHR_materials_sheen", SupportLevel::Full,
          "Charlie fibre layer over the material, albedo-scaled; beneath a clearcoat"},
-        {"KHR_materials_iridescence", SupportLevel::Ignored, "core material rendered"},
+        {"KHR_materials_iridescence", SupportLevel::Full,
+         "thin-film Fresnel (Belcour and Barla, the extension's analytic spectral "
+         "integration) at the microfacet's angle; strength, film IOR, thickness texture"},
         {"KHR_materials_anisotropy", SupportLevel::Full,
          "anisotropic GGX (strength, rotation, direction texture) for the specular and "
          "thin-walled transmission lobes"},

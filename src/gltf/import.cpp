@@ -234,6 +234,7 @@ private:
     void read_clearcoat(const json& ext, const std::string& where, Material& out);
     void read_sheen(const json& ext, const std::string& where, Material& out);
     void read_anisotropy(const json& ext, const std::string& where, Material& out);
+    void read_iridescence(const json& ext, const std::string& where, Material& out);
     void read_transmission(const json& ext, const std::string& where, Material& out);
     float unit_factor(const json& ext, const char* key, float fallback, const std::string& where);
     Status read_meshes();
@@ -813,6 +814,32 @@ void Importer::read_anisotropy(const json& ext, const std::string& where, Materi
     out.anisotropy_texture = read_texture_ref(ext, "anisotropyTexture", where);
 }
 
+// KHR_materials_iridescence: iridescenceFactor (default 0, in [0, 1]) with
+// iridescenceTexture (R), iridescenceIor (default 1.3, at least 1),
+// iridescenceThicknessMinimum / Maximum (nanometres, defaults 100 / 400, at least 0)
+// with iridescenceThicknessTexture (G), textures linear.
+void Importer::read_iridescence(const json& ext, const std::string& where, Material& out) {
+    out.iridescence_factor = unit_factor(ext, "iridescenceFactor", 0.0f, where);
+    out.iridescence_texture = read_texture_ref(ext, "iridescenceTexture", where);
+    const float ior = number_f(ext, "iridescenceIor", 1.3f, where);
+    if (ior >= 1.0f) {
+        out.iridescence_ior = ior;
+    } else {
+        warn(json_path(where, "iridescenceIor"), fmt::format("{} is below 1", ior), "1.3 used");
+    }
+    auto thickness = [&](const char* key, float fallback) {
+        const float t = number_f(ext, key, fallback, where);
+        if (t >= 0.0f) return t;
+        warn(json_path(where, key), fmt::format("{} nm is negative", t),
+             fmt::format("{} used", fallback));
+        return fallback;
+    };
+    out.iridescence_thickness_min = thickness("iridescenceThicknessMinimum", 100.0f);
+    out.iridescence_thickness_max = thickness("iridescenceThicknessMaximum", 400.0f);
+    out.iridescence_thickness_texture =
+        read_texture_ref(ext, "iridescenceThicknessTexture", where);
+}
+
 // KHR_materials_transmission: transmissionFactor (default 0, in [0, 1]) with
 // transmissionTexture (R channel, linear).
 void Importer::read_transmission(const json& ext, const std::string& where, Material& out) {
@@ -868,6 +895,8 @@ void Importer::read_materials() {
                     read_sheen(it.value(), where + ".extensions." + name, out);
                 } else if (name == "KHR_materials_anisotropy") {
                     read_anisotropy(it.value(), where + ".extensions." + name, out);
+                } else if (name == "KHR_materials_iridescence") {
+                    read_iridescence(it.value(), where + ".extensions." + name, out);
                 } else if (name == "KHR_materials_transmission") {
                     read_transmission(it.value(), where + ".extensions." + name, out);
                 } else {

@@ -106,6 +106,8 @@ void decode_images(Scene& scene, const ImageDecodeOptions& options,
             mark(m.sheen_color_texture);
             mark(m.sheen_roughness_texture);
             mark(m.anisotropy_texture);
+            mark(m.iridescence_texture);
+            mark(m.iridescence_thickness_texture);
         }
     }
 

@@ -15,6 +15,8 @@ namespace glint {
 
 namespace {
 
+constexpr double kPiD = 3.14159265358979323846;
+
 float clamp01(float v, float fallback) {
     return is_finite(v) ? std::clamp(v, 0.0f, 1.0f) : fallback;
 }
@@ -83,6 +85,109 @@ void set_anisotropy(MetalRoughBsdf& b, float strength) {
     b.alpha_t = b.alpha * (1.0f - s2) + s2;
     b.anisotropic = b.alpha_t > b.alpha;
 }
+
+void set_iridescence(MetalRoughBsdf& b, float strength, float film_ior, float thickness_nm) {
+    b.iridescence = clamp01(strength, 0.0f);
+    b.iridescence_ior = std::isfinite(film_ior) ? std::max(film_ior, 1.0f) : 1.3f;
+    b.iridescence_thickness = std::isfinite(thickness_nm) ? std::max(thickness_nm, 0.0f) : 400.0f;
+}
+
+namespace {
+
+// The extension's evalSensitivity: the Fourier transform of the CIE XYZ matching
+// functions (fitted Gaussians) at the optical path difference opd_nm with phase shifts
+// `shift`, in Rec. 709 RGB. Double precision: the constants span 20 orders of magnitude.
+dvec3 film_sensitivity(double opd_nm, const dvec3& shift) {
+    const double phase = 2.0 * kPiD * opd_nm * 1.0e-9;
+    const dvec3 val(5.4856e-13, 4.4201e-13, 5.2481e-13);
+    const dvec3 pos(1.6810e+06, 1.7953e+06, 2.2084e+06);
+    const dvec3 var(4.3278e+09, 9.3046e+09, 6.6121e+09);
+    dvec3 xyz;
+    for (int c = 0; c < 3; ++c)
+        xyz[c] = val[c] * std::sqrt(2.0 * kPiD * var[c]) * std::cos(pos[c] * phase + shift[c]) *
+                 std::exp(-phase * phase * var[c]);
+    xyz.x += 9.7470e-14 * std::sqrt(2.0 * kPiD * 4.5282e+09) *
+             std::cos(2.2399e+06 * phase + shift.x) * std::exp(-4.5282e+09 * phase * phase);
+    xyz /= 1.0685e-7;
+    // XYZ to linear Rec. 709 (D65).
+    return dvec3(3.2404542 * xyz.x - 1.5371385 * xyz.y - 0.4985314 * xyz.z,
+                 -0.9692660 * xyz.x + 1.8760108 * xyz.y + 0.0415560 * xyz.z,
+                 0.0556434 * xyz.x - 0.2040259 * xyz.y + 1.0572252 * xyz.z);
+}
+
+double schlick(double f0, double cos_theta) {
+    const double x = 1.0 - cos_theta, x2 = x * x;
+    return f0 + (1.0 - f0) * x2 * x2 * x;
+}
+
+}  // namespace
+
+vec3 iridescent_fresnel(float outside_ior, float film_ior, const vec3& base_f0,
+                        float thickness_nm, float cos_theta1) {
+    const double eta1 = outside_ior, eta2 = film_ior;
+    const double cos1 = std::clamp(static_cast<double>(cos_theta1), 0.0, 1.0);
+    // First interface (outside to film), Schlick at theta1.
+    const double r0 = ((eta2 - eta1) / (eta2 + eta1)) * ((eta2 - eta1) / (eta2 + eta1));
+    const double r12 = schlick(r0, cos1);
+    const double t121 = 1.0 - r12;
+    // Snell's law into the film; total internal reflection reflects everything.
+    const double sin2_sq = (eta1 / eta2) * (eta1 / eta2) * (1.0 - cos1 * cos1);
+    const double cos2_sq = 1.0 - sin2_sq;
+    if (!(cos2_sq >= 0.0)) return vec3(1.0f);
+    const double cos2 = std::sqrt(cos2_sq);
+    // Second interface (film to base): the base's IOR from its f0 (a real IOR, also for
+    // metals), guarded against f0 = 1 (the extension adds 1e-4; glint also keeps the
+    // root below 1, where that sum alone would divide by zero).
+    dvec3 r23, phi23;
+    for (int c = 0; c < 3; ++c) {
+        const double f0 = std::clamp(static_cast<double>(base_f0[c]), 0.0, 1.0);
+        const double root = std::min(std::sqrt(f0 + 1e-4), 0.9999);
+        const double base_ior = (1.0 + root) / (1.0 - root);
+        const double r1 = ((base_ior - eta2) / (base_ior + eta2)) * ((base_ior - eta2) / (base_ior + eta2));
+        r23[c] = schlick(r1, cos2);
+        phi23[c] = base_ior < eta2 ? kPiD : 0.0;
+    }
+    // Phase shifts at the interfaces (0 into a denser medium, pi otherwise) and the
+    // first-order optical path difference.
+    const double phi12 = eta2 < eta1 ? kPiD : 0.0;
+    const dvec3 phi = dvec3(kPiD - phi12) + phi23;
+    const double opd = 2.0 * eta2 * static_cast<double>(std::max(thickness_nm, 0.0f)) * cos2;
+    // The incoherent sum (m = 0) plus the interference orders m = 1, 2.
+    dvec3 out, cm, root123;
+    for (int c = 0; c < 3; ++c) {
+        const double r123 = std::clamp(r12 * r23[c], 1e-5, 0.9999);
+        const double rs = t121 * t121 * r23[c] / (1.0 - r123);
+        out[c] = r12 + rs;
+        cm[c] = rs - t121;
+        root123[c] = std::sqrt(r123);
+    }
+    for (int m = 1; m <= 2; ++m) {
+        cm *= root123;
+        out += cm * (2.0 * film_sensitivity(m * opd, static_cast<double>(m) * phi));
+    }
+    return vec3(static_cast<float>(std::max(out.x, 0.0)), static_cast<float>(std::max(out.y, 0.0)),
+                static_cast<float>(std::max(out.z, 0.0)));
+}
+
+namespace {
+
+// The dielectric's Fresnel for w = (1 - cos)^5 under a KHR_materials_iridescence film:
+// mix(F, F_film(dielectric_f0), strength) (the film's outside is air).
+vec3 filmed_dielectric_fresnel(const MetalRoughBsdf& b, float w, float cos_theta) {
+    return glm::mix(dielectric_fresnel(b, w),
+                    iridescent_fresnel(1.0f, b.iridescence_ior, b.dielectric_f0,
+                                       b.iridescence_thickness, cos_theta),
+                    b.iridescence);
+}
+
+// The dielectric's Fresnel at cos_theta (w its Schlick weight), with the film if any.
+// For the layers' cold paths; the core material's code calls dielectric_fresnel.
+vec3 any_dielectric_fresnel(const MetalRoughBsdf& b, float w, float cos_theta) {
+    return b.iridescence > 0.0f ? filmed_dielectric_fresnel(b, w, cos_theta)
+                                : dielectric_fresnel(b, w);
+}
+
+}  // namespace
 
 void set_sheen(MetalRoughBsdf& b, const vec3& color, float roughness) {
     for (int c = 0; c < 3; ++c) b.sheen_color[c] = clamp01(color[c], 0.0f);
@@ -156,8 +261,9 @@ float sheen_albedo_scaling(const MetalRoughBsdf& b, const vec3& wo, const vec3& 
 
 vec3 smooth_transmittance(const MetalRoughBsdf& b, float transmission, const vec3& wo) {
     const float t = clamp01(transmission, 0.0f);
-    const float w = pow5(1.0f - std::clamp(wo.z, 0.0f, 1.0f));
-    return (1.0f - b.metallic) * t * (1.0f - max_component(dielectric_fresnel(b, w))) *
+    const float c = std::clamp(wo.z, 0.0f, 1.0f);
+    const float w = pow5(1.0f - c);
+    return (1.0f - b.metallic) * t * (1.0f - max_component(any_dielectric_fresnel(b, w, c))) *
            b.base_color;
 }
 
@@ -315,7 +421,7 @@ vec3 mirror_z(const vec3& w) { return vec3(w.x, w.y, -w.z); }
     }
     if (pdf) *pdf = (1.0f - ps) * b.transmission * (g1 * d / (4.0f * wo.z));
     const float v_dot_h = std::clamp(glm::dot(wo, h), 0.0f, 1.0f);
-    const vec3 fd = dielectric_fresnel(b, pow5(1.0f - v_dot_h));
+    const vec3 fd = any_dielectric_fresnel(b, pow5(1.0f - v_dot_h), v_dot_h);
     return (1.0f - b.metallic) * (1.0f - max_component(fd)) * b.transmission * vt * d *
            b.base_color;
 }
@@ -323,9 +429,10 @@ vec3 mirror_z(const vec3& w) { return vec3(w.x, w.y, -w.z); }
 // f(wo, wi) and, when `pdf` is given, pdf_bsdf(wo, wi) for a known lobe probability
 // `ps`: both need the half vector and D, so sampling and light sampling compute them
 // once. The expressions are exactly those of the separate functions, which call this.
-// kAniso: the anisotropic GGX of KHR_materials_anisotropy (b.anisotropic); the
-// isotropic instance is the core material's code.
-template <bool kAniso>
+// kAniso: the anisotropic GGX of KHR_materials_anisotropy (b.anisotropic); kFilm: the
+// Fresnel terms of a KHR_materials_iridescence film (b.iridescence > 0). The instance
+// with neither is the core material's code.
+template <bool kAniso, bool kFilm>
 vec3 base_eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi, float ps,
                        float* pdf) {
     if (pdf) *pdf = 0.0f;
@@ -359,8 +466,17 @@ vec3 base_eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi, 
     // material = mix(dielectric_brdf, metal_brdf, metallic). With KHR_materials_specular
     // the dielectric's Fresnel is the RGB F = f0 + (f90 - f0) w, which weights the
     // specular lobe, and the diffuse keeps 1 - max(F) (its fresnel_mix).
-    const vec3 metal = specular * (b.base_color + (vec3(1.0f) - b.base_color) * w);
-    const vec3 fd = dielectric_fresnel(b, w);
+    vec3 fm = b.base_color + (vec3(1.0f) - b.base_color) * w;
+    vec3 fd;
+    if constexpr (kFilm) {
+        fm = glm::mix(fm, iridescent_fresnel(1.0f, b.iridescence_ior, b.base_color,
+                                             b.iridescence_thickness, v_dot_h),
+                      b.iridescence);
+        fd = filmed_dielectric_fresnel(b, w, v_dot_h);
+    } else {
+        fd = dielectric_fresnel(b, w);
+    }
+    const vec3 metal = specular * fm;
     // KHR_materials_transmission keeps the diffuse share 1 - transmission
     // (diffuse_weight, exactly 1 without the extension).
     const vec3 dielectric =
@@ -376,11 +492,14 @@ vec3 base_eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi, 
     return (1.0f - b.metallic) * dielectric + b.metallic * metal;
 }
 
-// base_eval_and_pdf of either kind, chosen at run time (the layers' cold paths).
+// base_eval_and_pdf of any kind, chosen at run time (the layers' cold paths).
 vec3 base_any_eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi, float ps,
                            float* pdf) {
-    return b.anisotropic ? base_eval_and_pdf<true>(b, wo, wi, ps, pdf)
-                         : base_eval_and_pdf<false>(b, wo, wi, ps, pdf);
+    if (b.iridescence > 0.0f)
+        return b.anisotropic ? base_eval_and_pdf<true, true>(b, wo, wi, ps, pdf)
+                             : base_eval_and_pdf<false, true>(b, wo, wi, ps, pdf);
+    return b.anisotropic ? base_eval_and_pdf<true, false>(b, wo, wi, ps, pdf)
+                         : base_eval_and_pdf<false, false>(b, wo, wi, ps, pdf);
 }
 
 // KHR_materials_sheen's layer over the base and, when `pdf` is given, the one-sample
@@ -444,10 +563,13 @@ float coat_eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi,
     return (1.0f - w) * base + vec3(w * coat);
 }
 
-// Whether the material has a sheen layer or anisotropic lobes: the public functions
-// pick the template instance by this, so that materials with neither run exactly the
-// code they ran before those existed (one more test in it cost 2% of a render).
-bool extended(const MetalRoughBsdf& b) { return b.sheen > 0.0f || b.anisotropic; }
+// Whether the material has a sheen layer, anisotropic lobes or an iridescent film: the
+// public functions pick the template instance by this, so that materials with none run
+// exactly the code they ran before those existed (one more test in it cost 2% of a
+// render).
+bool extended(const MetalRoughBsdf& b) {
+    return b.sheen > 0.0f || b.anisotropic || b.iridescence > 0.0f;
+}
 
 // The whole BRDF and, when asked, its density (see coated_eval_and_pdf); without a coat,
 // the base unchanged. kExtended: extended(b) (else the core material's instance).
@@ -457,7 +579,7 @@ template <bool kExtended>
                                                 float* pdf) {
     if (b.coat > 0.0f) return coated_eval_and_pdf(b, wo, wi, pc, psh, ps, pdf);
     if constexpr (kExtended) return material_eval_and_pdf(b, wo, wi, psh, ps, pdf);
-    return base_eval_and_pdf<false>(b, wo, wi, ps, pdf);
+    return base_eval_and_pdf<false, false>(b, wo, wi, ps, pdf);
 }
 
 // A direction from the coat's visible normals, sampled in a frame around its normal;

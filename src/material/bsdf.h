@@ -62,6 +62,13 @@ struct MetalRoughBsdf {
     // false: isotropic, alpha_t unused, the core material exactly.
     float alpha_t = 1.0f;
     bool anisotropic = false;
+    // KHR_materials_iridescence (set_iridescence): a thin film of strength `iridescence`
+    // (0: none, the material exactly), index of refraction iridescence_ior and thickness
+    // in nanometres over the base, whose Fresnel terms become
+    // mix(F, iridescent_fresnel(...), iridescence).
+    float iridescence = 0.0f;
+    float iridescence_ior = 1.3f;
+    float iridescence_thickness = 400.0f;
 };
 
 // Smallest Charlie alpha used: sheenRoughness 0 (the extension's default) would make the
@@ -119,6 +126,24 @@ void set_sheen(MetalRoughBsdf& bsdf, const vec3& color, float roughness);
 // normals of the stretched distribution. The clearcoat stays isotropic. `strength` is
 // clamped to [0, 1] (non-finite: 0); 0 leaves the material isotropic.
 void set_anisotropy(MetalRoughBsdf& bsdf, float strength);
+
+// KHR_materials_iridescence ("Iridescence BRDF"): the metal's Schlick Fresnel F(baseColor)
+// becomes mix(F, F_film(baseColor), strength) and the dielectric's (KHR_materials_specular
+// form) mix(F, F_film(specular dielectric_f0), strength), where F_film is
+// iridescent_fresnel with the outside IOR 1 at the microfacet's angle V.H; the diffuse
+// base (and the thin-walled BTDF) keep 1 - max(F), the extension's rgb_mix. The clearcoat
+// is unaffected. strength is clamped to [0, 1], ior to at least 1, thickness to at least
+// 0 nm (non-finite: 0, 1.3, 400).
+void set_iridescence(MetalRoughBsdf& bsdf, float strength, float film_ior, float thickness_nm);
+
+// The thin-film reflectance of the extension's "Iridescence Fresnel" section (Belcour and
+// Barla 2017, with Schlick's approximation at both interfaces and their analytic
+// spectral integration of the first two interference orders, in linear Rec. 709 RGB):
+// a film of index film_ior and thickness thickness_nm between a medium of outside_ior
+// and a base of normal-incidence reflectance base_f0, seen at cos_theta1. 1 under
+// total internal reflection in the film; never negative.
+vec3 iridescent_fresnel(float outside_ior, float film_ior, const vec3& base_f0,
+                        float thickness_nm, float cos_theta1);
 
 // The sheen layer's albedo scaling of the material beneath it for wo and wi (local;
 // |N.L| for transmitted light), in [0, 1]; 1 without a layer.

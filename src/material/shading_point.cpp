@@ -93,16 +93,17 @@ vec3 bend_shading_normal(const vec3& ns, const vec3& ng, const vec3& wo) {
 }
 
 MaterialTextures bind_material_textures(const Scene& scene, const Material& m) {
-    const TextureRef* refs[13] = {&m.base_color_texture,       &m.metallic_roughness_texture,
+    const TextureRef* refs[15] = {&m.base_color_texture,       &m.metallic_roughness_texture,
                                   &m.emissive_texture,         &m.normal_texture,
                                   &m.specular_texture,         &m.specular_color_texture,
                                   &m.clearcoat_texture,        &m.clearcoat_roughness_texture,
                                   &m.clearcoat_normal_texture, &m.transmission_texture,
                                   &m.sheen_color_texture,      &m.sheen_roughness_texture,
-                                  &m.anisotropy_texture};
+                                  &m.anisotropy_texture,       &m.iridescence_texture,
+                                  &m.iridescence_thickness_texture};
     MaterialTextures out;
-    static_assert(std::tuple_size<decltype(out.bound)>::value == 13);
-    bind_textures(scene, refs, out.bound.data(), 13);
+    static_assert(std::tuple_size<decltype(out.bound)>::value == 15);
+    bind_textures(scene, refs, out.bound.data(), 15);
     return out;
 }
 
@@ -197,6 +198,21 @@ namespace {
     const vec3 t = tbn.t * direction.x + tbn.b * direction.y;
     sp.frame = Frame::from_normal_tangent(sp.frame.n, t, 1.0f);
     set_anisotropy(sp.bsdf, strength);
+}
+
+// KHR_materials_iridescence: strength factor x texture R; thickness the maximum, or
+// mix(minimum, maximum, texture G) with a thickness texture (both linear). Out of line,
+// like the coat.
+[[gnu::noinline]] void add_iridescence(const Material& m, const MaterialTextures& bound,
+                                       TextureLookup& textures, ShadingPoint& sp) {
+    float strength = m.iridescence_factor;
+    if (m.iridescence_texture.valid())
+        strength *= textures.eval(bound.iridescence(), ColorSpace::Linear).x;
+    float thickness = m.iridescence_thickness_max;
+    if (m.iridescence_thickness_texture.valid())
+        thickness = glm::mix(m.iridescence_thickness_min, m.iridescence_thickness_max,
+                             textures.eval(bound.iridescence_thickness(), ColorSpace::Linear).y);
+    set_iridescence(sp.bsdf, strength, m.iridescence_ior, thickness);
 }
 
 // KHR_materials_transmission: factor x texture R (linear). A smooth surface (GGX alpha
@@ -310,6 +326,9 @@ ShadingPoint compute_shading_point(const Scene& scene, const Material& m,
     // KHR_materials_anisotropy, before the layers: the coat's normal is handed to the
     // BSDF in the final shading frame.
     if (m.anisotropy_strength > 0.0f && !m.unlit) add_anisotropy(m, bound, textures, tbn, sp);
+    // KHR_materials_iridescence must not be used with KHR_materials_unlit (its exclusions);
+    // before the transmission, whose straight transmittance the film dims.
+    if (m.iridescence_factor > 0.0f && !m.unlit) add_iridescence(m, bound, textures, sp);
 
     // KHR_materials_sheen must not be used with KHR_materials_unlit (its exclusions).
     if (!m.unlit && (m.sheen_color_factor.x > 0.0f || m.sheen_color_factor.y > 0.0f ||

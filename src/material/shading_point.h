@@ -81,8 +81,8 @@ ShadingPoint compute_shading_point(const Scene& scene, int32_t material_index,
 struct MaterialTextures {
     // base colour, metallic-roughness, emissive, normal, specular, specular colour,
     // clearcoat, clearcoat roughness, clearcoat normal, transmission, sheen colour,
-    // sheen roughness, anisotropy
-    std::array<BoundTexture, 13> bound;
+    // sheen roughness, anisotropy, iridescence, iridescence thickness
+    std::array<BoundTexture, 15> bound;
     const BoundTexture& base_color() const { return bound[0]; }
     const BoundTexture& metallic_roughness() const { return bound[1]; }
     const BoundTexture& emissive() const { return bound[2]; }
@@ -96,6 +96,8 @@ struct MaterialTextures {
     const BoundTexture& sheen_color() const { return bound[10]; }
     const BoundTexture& sheen_roughness() const { return bound[11]; }
     const BoundTexture& anisotropy() const { return bound[12]; }
+    const BoundTexture& iridescence() const { return bound[13]; }
+    const BoundTexture& iridescence_thickness() const { return bound[14]; }
 };
 MaterialTextures bind_material_textures(const Scene& scene, const Material& material);
 // One entry per scene material, then one for the default material (index

@@ -334,6 +334,53 @@ TEST(AccessorImport, MaterialAnisotropyIsRead) {
     EXPECT_FALSE(m[2].anisotropy_texture.valid());
 }
 
+// KHR_materials_iridescence is read with its defaults (factor 0: no film, IOR 1.3,
+// 100-400 nm) and warnings for out-of-range values.
+TEST(AccessorImport, MaterialIridescenceIsRead) {
+    const fs::path dir = test_dir();
+    GltfFixture f = triangle_fixture();
+    f.doc["textures"] = json::array({json::object(), json::object()});
+    f.doc["materials"] = json::array({
+        {{"extensions",
+          {{"KHR_materials_iridescence",
+            {{"iridescenceFactor", 0.7},
+             {"iridescenceTexture", {{"index", 0}}},
+             {"iridescenceIor", 1.8},
+             {"iridescenceThicknessMinimum", 50.0},
+             {"iridescenceThicknessMaximum", 900.0},
+             {"iridescenceThicknessTexture", {{"index", 1}, {"texCoord", 1}}}}}}}},
+        {{"extensions",
+          {{"KHR_materials_iridescence",
+            {{"iridescenceFactor", 3.0},
+             {"iridescenceIor", 0.5},
+             {"iridescenceThicknessMinimum", -10.0}}}}}},
+        {{"extensions", {{"KHR_materials_iridescence", json::object()}}}}});
+    Imported r = import(f.write_gltf(dir, "iridescence"));
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    const std::vector<Material>& m = r.scene->materials;
+    ASSERT_EQ(m.size(), 3u);
+    EXPECT_FLOAT_EQ(m[0].iridescence_factor, 0.7f);
+    EXPECT_EQ(m[0].iridescence_texture.texture, 0);
+    EXPECT_FLOAT_EQ(m[0].iridescence_ior, 1.8f);
+    EXPECT_FLOAT_EQ(m[0].iridescence_thickness_min, 50.0f);
+    EXPECT_FLOAT_EQ(m[0].iridescence_thickness_max, 900.0f);
+    EXPECT_EQ(m[0].iridescence_thickness_texture.texture, 1);
+    EXPECT_EQ(m[0].iridescence_thickness_texture.tex_coord, 1);
+    EXPECT_TRUE(m[0].unsupported_extensions.empty());
+    const std::string where = "materials[1].extensions.KHR_materials_iridescence.";
+    EXPECT_EQ(m[1].iridescence_factor, 1.0f);
+    EXPECT_WARNING(r.diag, where + "iridescenceFactor", "outside [0, 1]", "1 used");
+    EXPECT_EQ(m[1].iridescence_ior, 1.3f);
+    EXPECT_WARNING(r.diag, where + "iridescenceIor", "below 1", "1.3 used");
+    EXPECT_EQ(m[1].iridescence_thickness_min, 100.0f);
+    EXPECT_WARNING(r.diag, where + "iridescenceThicknessMinimum", "negative", "100 used");
+    EXPECT_EQ(m[2].iridescence_factor, 0.0f);
+    EXPECT_EQ(m[2].iridescence_ior, 1.3f);
+    EXPECT_EQ(m[2].iridescence_thickness_min, 100.0f);
+    EXPECT_EQ(m[2].iridescence_thickness_max, 400.0f);
+    EXPECT_FALSE(m[2].iridescence_texture.valid());
+}
+
 // KHR_materials_transmission is read with its default (none) and a range warning, and
 // is no longer listed among the unrendered extensions.
 TEST(AccessorImport, MaterialTransmissionIsRead) {
@@ -1585,13 +1632,13 @@ TEST(ImportExtensions, UnsupportedUsedGivesOneWarningListingAll) {
     const fs::path dir = test_dir();
     GltfFixture f = triangle_fixture();
     f.doc["extensionsUsed"] = {"EXT_glint_unknown_b", "KHR_materials_unlit", "EXT_glint_unknown_a",
-                               "KHR_materials_iridescence"};
+                               "KHR_materials_volume"};
     Imported r = import(f.write_gltf(dir, "used"));
     ASSERT_TRUE(r.scene) << r.scene.error().message;
     ASSERT_EQ(r.diag.warnings.size(), 1u) << all_warnings(r.diag);
     const std::string& w = r.diag.warnings[0];
     EXPECT_CONTAINS(w, "used.gltf: extensionsUsed: ");
-    for (const char* name : {"EXT_glint_unknown_a", "EXT_glint_unknown_b", "KHR_materials_iridescence"})
+    for (const char* name : {"EXT_glint_unknown_a", "EXT_glint_unknown_b", "KHR_materials_volume"})
         EXPECT_CONTAINS(w, name);
     EXPECT_EQ(w.find("KHR_materials_unlit"), std::string::npos) << w;
     ASSERT_EQ(r.scene->extensions.size(), 4u);

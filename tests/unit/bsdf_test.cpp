@@ -10,6 +10,7 @@
 #include <cmath>
 #include <vector>
 
+#include "core/color.h"
 #include "core/rng.h"
 #include "core/sampling.h"
 #include "material/bsdf.h"
@@ -1257,6 +1258,144 @@ TEST(Bsdf, AnisotropyInputsAreClamped) {
     MetalRoughBsdf rough = make_metal_rough_bsdf(vec3(0.5f), 1.0f, 1.0f);
     set_anisotropy(rough, 1.0f);
     EXPECT_FALSE(rough.anisotropic);
+}
+
+// ---------------------------------------------------------------------------------------
+// KHR_materials_iridescence
+
+// At normal incidence through a film of the outside's own index (no first interface) and
+// thicker than the light's coherence length (no interference), the film reflects what the
+// base does: the base's IOR is recovered from its f0. (Thin, such a film still shows
+// interference of up to ~0.01: the model clamps R12 R23 to at least 1e-5.)
+TEST(Bsdf, IridescentFresnelWithoutAFilmInterfaceIsTheBase) {
+    for (float f0 : {0.02f, 0.04f, 0.3f, 0.9f}) {
+        const vec3 f = iridescent_fresnel(1.0f, 1.0f, vec3(f0), 20000.0f, 1.0f);
+        for (int c = 0; c < 3; ++c) EXPECT_NEAR(f[c], f0, 0.003f * f0 + 1e-4f) << f0;
+        const vec3 thin = iridescent_fresnel(1.0f, 1.0f, vec3(f0), 300.0f, 1.0f);
+        for (int c = 0; c < 3; ++c) EXPECT_NEAR(thin[c], f0, 0.012f) << f0;
+    }
+}
+
+// A film much thicker than the light's coherence length no longer interferes: the
+// reflectance is the incoherent sum of the film's multiple reflections,
+// R12 + T121^2 R23 / (1 - R12 R23), with Schlick at both interfaces.
+TEST(Bsdf, ThickIridescentFilmIsTheIncoherentSum) {
+    const double eta = 1.4, cos1 = 0.8;
+    const double r0 = std::pow((eta - 1.0) / (eta + 1.0), 2.0);
+    const double r12 = r0 + (1.0 - r0) * std::pow(1.0 - cos1, 5.0);
+    const double cos2 = std::sqrt(1.0 - (1.0 - cos1 * cos1) / (eta * eta));
+    const double base_ior = 1.5;  // f0 0.04 (up to the extension's 1e-4 guard)
+    const double r1 = std::pow((base_ior - eta) / (base_ior + eta), 2.0);
+    const double r23 = r1 + (1.0 - r1) * std::pow(1.0 - cos2, 5.0);
+    const double expected = r12 + (1.0 - r12) * (1.0 - r12) * r23 / (1.0 - r12 * r23);
+    const vec3 f = iridescent_fresnel(1.0f, static_cast<float>(eta), vec3(0.04f), 20000.0f,
+                                      static_cast<float>(cos1));
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(f[c], expected, 2e-3) << c;
+}
+
+// Quarter-wave coatings of green light (550 nm) at normal incidence on glass (f0 0.04,
+// n 1.5): a film of n = sqrt(1.5) is an anti-reflection coating (green reflects almost
+// nothing, and the whole film a fraction of bare glass's 4%), one of n = 2 raises the
+// reflectance toward the exact thin-film value ((1.5 - 4) / (1.5 + 4))^2 = 0.21, most in
+// green, the wavelength on the quarter wave.
+TEST(Bsdf, QuarterWaveFilmsCoatAsThinFilmOpticsSays) {
+    const float n_ar = std::sqrt(1.5f);
+    const vec3 ar = iridescent_fresnel(1.0f, n_ar, vec3(0.04f), 550.0f / (4.0f * n_ar), 1.0f);
+    EXPECT_LT(ar.y, 0.004f);
+    EXPECT_LT(luminance(ar), 0.25f * 0.04f);
+    const vec3 hi = iridescent_fresnel(1.0f, 2.0f, vec3(0.04f), 550.0f / 8.0f, 1.0f);
+    EXPECT_GT(hi.y, 0.15f);
+    EXPECT_LT(hi.y, 0.25f);
+    EXPECT_GT(hi.y, hi.z);
+    // The hue turns with the thickness: 100 nm and 400 nm films of n 1.3 differ in which
+    // channel they favour.
+    const vec3 a = iridescent_fresnel(1.0f, 1.3f, vec3(0.04f), 100.0f, 1.0f);
+    const vec3 b = iridescent_fresnel(1.0f, 1.3f, vec3(0.04f), 400.0f, 1.0f);
+    EXPECT_GT(glm::length(a / std::max(a.x, 1e-6f) - b / std::max(b.x, 1e-6f)), 0.2f);
+    // A film seen from a denser medium beyond its critical angle reflects everything.
+    EXPECT_EQ(iridescent_fresnel(1.5f, 1.0f, vec3(0.04f), 300.0f, 0.2f), vec3(1.0f));
+    // Never negative, and a perfect mirror base stays finite.
+    for (float t = 0.0f; t <= 1200.0f; t += 37.0f)
+        for (float c : {0.05f, 0.5f, 1.0f}) {
+            const vec3 f = iridescent_fresnel(1.0f, 1.3f, vec3(1.0f, 0.04f, 0.9999f), t, c);
+            ASSERT_TRUE(is_finite(f)) << t << " " << c;
+            ASSERT_GE(std::min(f.x, std::min(f.y, f.z)), 0.0f) << t << " " << c;
+        }
+}
+
+MetalRoughBsdf filmed(const vec3& c, float metallic, float roughness, float strength,
+                      float thickness) {
+    MetalRoughBsdf b = make_metal_rough_bsdf(c, metallic, roughness);
+    set_iridescence(b, strength, 1.3f, thickness);
+    return b;
+}
+
+// The extension's layering, transcribed in double precision with iridescent_fresnel
+// (tested above) as F_film: metal = specular_brdf mix(F_schlick(c), F_film(c), s);
+// dielectric = rgb_mix(c / pi, specular_brdf, mix(F_schlick(0.04), F_film(0.04), s)).
+TEST(Bsdf, IridescenceMatchesTheExtensionsLayering) {
+    Pcg32 rng(14);
+    for (int i = 0; i < 3000; ++i) {
+        const vec3 c(rng.next_float(), rng.next_float(), rng.next_float());
+        const float m = rng.next_float();
+        const float r = 0.05f + 0.95f * rng.next_float();
+        const float s = rng.next_float();
+        const float t = 1000.0f * rng.next_float();
+        const vec3 wo = sample_uniform_hemisphere(vec2(rng.next_float(), rng.next_float()));
+        const vec3 wi = sample_uniform_hemisphere(vec2(rng.next_float(), rng.next_float()));
+        if (wo.z < 1e-3f || wi.z < 1e-3f) continue;
+        const vec3 f = eval_bsdf(filmed(c, m, r, s, t), wo, wi);
+        const dvec3 v(wo), l(wi);
+        const dvec3 h = glm::normalize(v + l);
+        const float vh = static_cast<float>(glm::dot(v, h));
+        const double spec = reference_specular_term(dvec3(0.0, 0.0, 1.0), r, v, l);
+        const double w = std::pow(1.0 - std::abs(static_cast<double>(vh)), 5.0);
+        const dvec3 fm = glm::mix(dvec3(c) + (dvec3(1.0) - dvec3(c)) * w,
+                                  dvec3(iridescent_fresnel(1.0f, 1.3f, c, t, vh)), double(s));
+        const dvec3 fd = glm::mix(dvec3(0.04 + 0.96 * w),
+                                  dvec3(iridescent_fresnel(1.0f, 1.3f, vec3(0.04f), t, vh)),
+                                  double(s));
+        const double fd_max = std::max(fd.x, std::max(fd.y, fd.z));
+        const dvec3 dielectric = (1.0 - fd_max) * dvec3(c) / static_cast<double>(kPi) + fd * spec;
+        const dvec3 e = glm::mix(dielectric, spec * fm, double(m));
+        for (int k = 0; k < 3; ++k) ASSERT_NEAR(f[k], e[k], 2e-4 * e[k] + 1e-6) << i;
+    }
+}
+
+TEST(Bsdf, ZeroIridescenceIsTheCoreMaterial) {
+    expect_core_material_bits(52, [](MetalRoughBsdf& b) { set_iridescence(b, 0.0f, 1.6f, 250.0f); },
+                              false);
+}
+
+// The film changes only values: sampling still returns what eval and pdf say (with a
+// coat, anisotropy and the thin-walled BTDF too), a white filmed metal reflects at most
+// what it receives, and a smooth pane's straight transmittance loses the film's
+// reflectance.
+TEST(Bsdf, IridescenceSamplingAndEnergy) {
+    uint64_t seed = 900;
+    for (float deg : kViewThetaDeg) {
+        const vec3 wo = spherical(deg * kPi / 180.0f, 0.4f);
+        MetalRoughBsdf b = filmed(vec3(0.9f, 0.6f, 0.2f), 0.4f, 0.5f, 0.8f, 350.0f);
+        expect_samples_match_eval_and_pdf(b, wo, seed++, 300);
+        set_anisotropy(b, 0.6f);
+        set_clearcoat(b, 0.5f, 0.3f, vec3(0.0f, 0.0f, 1.0f));
+        expect_samples_match_eval_and_pdf(b, wo, seed++, 300);
+        MetalRoughBsdf glass = filmed(vec3(1.0f), 0.0f, 0.5f, 1.0f, 500.0f);
+        set_transmission(glass, 0.9f, true);
+        EXPECT_GT(expect_samples_match_eval_and_pdf(glass, wo, seed++, 300), 0);
+        for (float t : {150.0f, 300.0f, 600.0f}) {
+            const MetalRoughBsdf white = filmed(vec3(1.0f), 1.0f, 0.3f, 1.0f, t);
+            for (int ch = 0; ch < 3; ++ch) {
+                const auto [mean, err] = albedo(white, wo, 50000, seed++, ch);
+                EXPECT_LE(mean, 1.0 + 5.0 * err) << t << " " << deg << " " << ch;
+            }
+        }
+    }
+    MetalRoughBsdf pane = filmed(vec3(1.0f), 0.0f, 0.0f, 1.0f, 300.0f);
+    const vec3 up(0.0f, 0.0f, 1.0f);
+    const vec3 film = iridescent_fresnel(1.0f, 1.3f, vec3(0.04f), 300.0f, 1.0f);
+    const float f_max = std::max(film.x, std::max(film.y, film.z));
+    EXPECT_NEAR(smooth_transmittance(pane, 1.0f, up).y, 1.0f - f_max, 1e-5f);
 }
 
 }  // namespace

@@ -185,6 +185,43 @@ TEST(ShadingPoint, AnisotropyDirectionAndStrength) {
     EXPECT_FALSE(compute_shading_point(scene, textured + 1, flat_up(), up).bsdf.anisotropic);
 }
 
+// KHR_materials_iridescence: strength = factor x texture R; thickness = the maximum, or
+// mix(minimum, maximum, texture G) with a thickness texture; unlit materials get no film.
+TEST(ShadingPoint, IridescenceFactorsAndTextures) {
+    Scene scene = make_scene();
+    Material m;
+    m.iridescence_factor = 0.8f;
+    m.iridescence_ior = 1.6f;
+    m.iridescence_thickness_min = 200.0f;
+    m.iridescence_thickness_max = 700.0f;
+    scene.materials.push_back(m);
+    const auto plain = static_cast<int32_t>(scene.materials.size()) - 1;
+    m.iridescence_texture.texture = 1;            // R 0, linear
+    m.iridescence_thickness_texture.texture = 1;  // G 51, linear
+    scene.materials.push_back(m);
+    m.iridescence_texture.texture = 0;            // R 188, linear
+    scene.materials.push_back(m);
+    const auto textured = plain + 2;
+    const vec3 up(0, 0, 1);
+    const ShadingPoint a = compute_shading_point(scene, plain, flat_up(), up);
+    EXPECT_FLOAT_EQ(a.bsdf.iridescence, 0.8f);
+    EXPECT_FLOAT_EQ(a.bsdf.iridescence_ior, 1.6f);
+    EXPECT_FLOAT_EQ(a.bsdf.iridescence_thickness, 700.0f);
+    EXPECT_EQ(compute_shading_point(scene, plain + 1, flat_up(), up).bsdf.iridescence, 0.0f);
+    const ShadingPoint b = compute_shading_point(scene, textured, flat_up(), up);
+    EXPECT_NEAR(b.bsdf.iridescence, 0.8f * 188.0f / 255.0f, 1e-5f);
+    EXPECT_NEAR(b.bsdf.iridescence_thickness, 200.0f + 500.0f * 51.0f / 255.0f, 1e-3f);
+    const std::vector<MaterialTextures> bound = bind_scene_materials(scene);
+    const ShadingPoint fast = compute_shading_point(scene, scene.materials.back(),
+                                                    textures_of(bound, textured), flat_up(), up);
+    EXPECT_EQ(fast.bsdf.iridescence, b.bsdf.iridescence);
+    EXPECT_EQ(fast.bsdf.iridescence_thickness, b.bsdf.iridescence_thickness);
+    EXPECT_EQ(compute_shading_point(scene, 0, flat_up(), up).bsdf.iridescence, 0.0f);
+    m.unlit = true;
+    scene.materials.push_back(m);
+    EXPECT_EQ(compute_shading_point(scene, textured + 1, flat_up(), up).bsdf.iridescence, 0.0f);
+}
+
 // KHR_materials_clearcoat: strength = factor x texture R, roughness = factor x texture G;
 // without a clearcoat normal map the layer follows the interpolated normal, not the base
 // material's normal map.
