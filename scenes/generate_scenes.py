@@ -19,6 +19,9 @@ Scenes (named by feature, yocto-gl style):
   anisotropy    KHR_materials_anisotropy: three brushed-steel spheres with tangents
                 along the parallels: isotropic, stretched along the parallels (strength
                 0.8) and along the meridians (rotation pi/2)
+  iridescence   KHR_materials_iridescence: a near-black glossy sphere under a 300 nm
+                film, the same under a 600 nm film, and a gold sphere under a 250 nm
+                film of IOR 1.8
 """
 import base64
 import json
@@ -342,6 +345,25 @@ def anisotropy():
     b.write("anisotropy")
 
 
+def iridescence():
+    b = Builder()
+    b.gltf["extensionsUsed"] = ["KHR_materials_iridescence"]
+    pos, nrm, uv, idx = sphere(0.45, 32, 64)
+    spheres = (("film_300nm", -1.0, [0.02, 0.02, 0.02], 0.0,
+                {"iridescenceFactor": 1.0, "iridescenceThicknessMaximum": 300.0}),
+               ("film_600nm", 0.0, [0.02, 0.02, 0.02], 0.0,
+                {"iridescenceFactor": 1.0, "iridescenceThicknessMaximum": 600.0}),
+               ("gold_film_250nm", 1.0, [1.0, 0.78, 0.34], 1.0,
+                {"iridescenceFactor": 1.0, "iridescenceIor": 1.8,
+                 "iridescenceThicknessMaximum": 250.0}))
+    for name, x, base, metal, ext in spheres:
+        m = b.material(name=name, pbrMetallicRoughness={"baseColorFactor": base + [1.0],
+                                                        "metallicFactor": metal, "roughnessFactor": 0.25},
+                       extensions={"KHR_materials_iridescence": ext})
+        b.node(name=name, mesh=b.mesh(pos, nrm, idx, m, uv), translation=[x, 0.0, 0.0])
+    b.write("iridescence")
+
+
 if __name__ == "__main__":
     mr_spheres()
     furnace()
@@ -352,3 +374,4 @@ if __name__ == "__main__":
     glass()
     sheen()
     anisotropy()
+    iridescence()
