@@ -165,8 +165,12 @@ vec3 iridescent_fresnel(float outside_ior, float film_ior, const vec3& base_f0,
         cm *= root123;
         out += cm * (2.0 * film_sensitivity(m * opd, static_cast<double>(m) * phi));
     }
-    return vec3(static_cast<float>(std::max(out.x, 0.0)), static_cast<float>(std::max(out.y, 0.0)),
-                static_cast<float>(std::max(out.z, 0.0)));
+    // The extension clamps at 0 only; the two interference orders can overshoot 1 near
+    // grazing incidence (up to 1.28 for f0 0.7 under a film of IOR 1.1-1.3), which would
+    // make 1 - max(F), the weight of the light that enters, negative and a metal reflect
+    // more than it receives. A reflectance is at most 1.
+    out = glm::clamp(out, dvec3(0.0), dvec3(1.0));
+    return vec3(out);
 }
 
 namespace {
@@ -469,10 +473,12 @@ vec3 base_eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi, 
     vec3 fm = b.base_color + (vec3(1.0f) - b.base_color) * w;
     vec3 fd;
     if constexpr (kFilm) {
-        fm = glm::mix(fm, iridescent_fresnel(1.0f, b.iridescence_ior, b.base_color,
-                                             b.iridescence_thickness, v_dot_h),
-                      b.iridescence);
-        fd = filmed_dielectric_fresnel(b, w, v_dot_h);
+        // Each film only where its lobe has weight (a film costs eight cos and exp).
+        if (b.metallic > 0.0f)
+            fm = glm::mix(fm, iridescent_fresnel(1.0f, b.iridescence_ior, b.base_color,
+                                                 b.iridescence_thickness, v_dot_h),
+                          b.iridescence);
+        fd = b.metallic < 1.0f ? filmed_dielectric_fresnel(b, w, v_dot_h) : dielectric_fresnel(b, w);
     } else {
         fd = dielectric_fresnel(b, w);
     }

@@ -141,7 +141,8 @@ void set_iridescence(MetalRoughBsdf& bsdf, float strength, float film_ior, float
 // spectral integration of the first two interference orders, in linear Rec. 709 RGB):
 // a film of index film_ior and thickness thickness_nm between a medium of outside_ior
 // and a base of normal-incidence reflectance base_f0, seen at cos_theta1. 1 under
-// total internal reflection in the film; never negative.
+// total internal reflection in the film; clamped to [0, 1] (the extension clamps at 0
+// only, but its two interference orders can overshoot 1 near grazing incidence).
 vec3 iridescent_fresnel(float outside_ior, float film_ior, const vec3& base_f0,
                         float thickness_nm, float cos_theta1);
 

@@ -1323,6 +1323,76 @@ TEST(Bsdf, QuarterWaveFilmsCoatAsThinFilmOpticsSays) {
         }
 }
 
+// The extension's "Iridescence Fresnel" GLSL, transcribed line by line in float (an
+// independent reading of the spec; glint's own code works in double), plus glint's clamp
+// to [0, 1].
+vec3 spec_eval_sensitivity(float opd, const vec3& shift) {
+    const float phase = 2.0f * kPi * opd * 1.0e-9f;
+    const vec3 val(5.4856e-13f, 4.4201e-13f, 5.2481e-13f);
+    const vec3 pos(1.6810e+06f, 1.7953e+06f, 2.2084e+06f);
+    const vec3 var(4.3278e+09f, 9.3046e+09f, 6.6121e+09f);
+    vec3 xyz = val * glm::sqrt(2.0f * kPi * var) * glm::cos(pos * phase + shift) *
+               glm::exp(-(phase * phase) * var);
+    xyz.x += 9.7470e-14f * std::sqrt(2.0f * kPi * 4.5282e+09f) *
+             std::cos(2.2399e+06f * phase + shift[0]) * std::exp(-4.5282e+09f * phase * phase);
+    xyz /= 1.0685e-7f;
+    const glm::mat3 xyz_to_rec709(3.2404542f, -0.9692660f, 0.0556434f, -1.5371385f, 1.8760108f,
+                                  -0.2040259f, -0.4985314f, 0.0415560f, 1.0572252f);
+    return xyz_to_rec709 * xyz;
+}
+
+vec3 spec_iridescent_fresnel(float outside_ior, float iridescence_ior, const vec3& base_f0,
+                             float thickness, float cos_theta1) {
+    auto ior_to_f0 = [](float transmitted, float incident) {
+        return std::pow((transmitted - incident) / (transmitted + incident), 2.0f);
+    };
+    auto schlick = [](float f0, float c) { return f0 + (1.0f - f0) * std::pow(1.0f - c, 5.0f); };
+    const float r0 = ior_to_f0(iridescence_ior, outside_ior);
+    const float r12 = schlick(r0, cos_theta1);
+    const float t121 = 1.0f - r12;
+    const float sin_theta2_sq =
+        std::pow(outside_ior / iridescence_ior, 2.0f) * (1.0f - cos_theta1 * cos_theta1);
+    const float cos_theta2_sq = 1.0f - sin_theta2_sq;
+    if (cos_theta2_sq < 0.0f) return vec3(1.0f);
+    const float cos_theta2 = std::sqrt(cos_theta2_sq);
+    const vec3 sqrt_f0 = glm::sqrt(base_f0 + vec3(0.0001f));
+    const vec3 base_ior = (vec3(1.0f) + sqrt_f0) / (vec3(1.0f) - sqrt_f0);
+    vec3 r23, phi23(0.0f);
+    for (int c = 0; c < 3; ++c) {
+        r23[c] = schlick(ior_to_f0(base_ior[c], iridescence_ior), cos_theta2);
+        if (base_ior[c] < iridescence_ior) phi23[c] = kPi;
+    }
+    const float phi12 = iridescence_ior < outside_ior ? kPi : 0.0f;
+    const float phi21 = kPi - phi12;
+    const vec3 phi = vec3(phi21) + phi23;
+    const float opd = 2.0f * iridescence_ior * thickness * cos_theta2;
+    const vec3 r123 = glm::clamp(r12 * r23, vec3(1e-5f), vec3(0.9999f));
+    const vec3 root123 = glm::sqrt(r123);
+    const vec3 rs = t121 * t121 * r23 / (vec3(1.0f) - r123);
+    vec3 i = vec3(r12) + rs;
+    vec3 cm = rs - vec3(t121);
+    for (int m = 1; m <= 2; ++m) {
+        cm *= root123;
+        const vec3 sm = 2.0f * spec_eval_sensitivity(static_cast<float>(m) * opd,
+                                                     static_cast<float>(m) * phi);
+        i += cm * sm;
+    }
+    return glm::clamp(i, vec3(0.0f), vec3(1.0f));
+}
+
+TEST(Bsdf, IridescentFresnelMatchesTheExtensionsCode) {
+    Pcg32 rng(15);
+    for (int n = 0; n < 20000; ++n) {
+        const float film = 1.0f + 1.5f * rng.next_float();
+        const vec3 f0(0.998f * rng.next_float(), 0.998f * rng.next_float(), 0.998f * rng.next_float());
+        const float thickness = 1200.0f * rng.next_float();
+        const float c = rng.next_float();
+        const vec3 got = iridescent_fresnel(1.0f, film, f0, thickness, c);
+        const vec3 want = spec_iridescent_fresnel(1.0f, film, f0, thickness, c);
+        for (int k = 0; k < 3; ++k) ASSERT_NEAR(got[k], want[k], 2e-4f) << n << " channel " << k;
+    }
+}
+
 MetalRoughBsdf filmed(const vec3& c, float metallic, float roughness, float strength,
                       float thickness) {
     MetalRoughBsdf b = make_metal_rough_bsdf(c, metallic, roughness);
@@ -1362,6 +1432,60 @@ TEST(Bsdf, IridescenceMatchesTheExtensionsLayering) {
     }
 }
 
+// With KHR_materials_specular (weight 0.6, a coloured f0 and ior 1.6) the film mixes
+// with weight x Fr and starts from weight x base_f0, and the thin-walled BTDF below the
+// surface keeps 1 - max(F) of the filmed Fresnel at V.H_T.
+TEST(Bsdf, IridescenceLayersWithSpecularAndTransmission) {
+    Pcg32 rng(16);
+    const double f0_ior = std::pow(0.6 / 2.6, 2.0);
+    const dvec3 color(1.0, 0.5, 0.2);
+    const double weight = 0.6;
+    const dvec3 base_f0 = glm::min(f0_ior * color, dvec3(1.0));
+    int below = 0;
+    for (int i = 0; i < 4000; ++i) {
+        const vec3 c(rng.next_float(), rng.next_float(), rng.next_float());
+        const float r = 0.1f + 0.9f * rng.next_float();
+        const float s = rng.next_float(), t = 100.0f + 900.0f * rng.next_float();
+        const float tr = rng.next_float();
+        const vec3 wo = sample_uniform_hemisphere(vec2(rng.next_float(), rng.next_float()));
+        const vec3 wi = sample_uniform_sphere(vec2(rng.next_float(), rng.next_float()));
+        if (wo.z < 1e-3f || std::fabs(wi.z) < 1e-3f) continue;
+        MetalRoughBsdf b = make_metal_rough_bsdf(c, 0.0f, r);
+        set_dielectric_specular(b, 1.6f, vec3(color), static_cast<float>(weight));
+        set_iridescence(b, s, 1.3f, t);
+        set_transmission(b, tr, true);
+        const vec3 f = eval_bsdf(b, wo, wi);
+        const dvec3 v(wo), l(wi), n(0.0, 0.0, 1.0);
+        auto filmed_f = [&](double cos_vh) {
+            const double w = std::pow(1.0 - cos_vh, 5.0);
+            const dvec3 fr = base_f0 + (dvec3(1.0) - base_f0) * w;
+            const dvec3 film(iridescent_fresnel(1.0f, 1.3f, vec3(weight * base_f0), t,
+                                                static_cast<float>(cos_vh)));
+            return glm::mix(weight * fr, film, double(s));
+        };
+        auto max3 = [](const dvec3& x) { return std::max(x.x, std::max(x.y, x.z)); };
+        dvec3 e;
+        if (wi.z > 0.0f) {
+            const dvec3 h = glm::normalize(v + l);
+            const dvec3 fd = filmed_f(std::clamp(glm::dot(v, h), 0.0, 1.0));
+            const double spec = reference_specular_term(n, r, v, l);
+            e = (1.0 - max3(fd)) * (1.0 - tr) * dvec3(c) / static_cast<double>(kPi) + fd * spec;
+        } else {
+            ++below;
+            const double nl = l.z, nv = v.z, a = double(r) * r, a2 = a * a;
+            const dvec3 ht = glm::normalize(v - 2.0 * nl * n + l);
+            const double dd = ht.z * ht.z * (a2 - 1.0) + 1.0;
+            const double d = a2 / (kPi * dd * dd);
+            const double vt = 1.0 / ((std::abs(nl) + std::sqrt(a2 + (1.0 - a2) * nl * nl)) *
+                                     (nv + std::sqrt(a2 + (1.0 - a2) * nv * nv)));
+            const dvec3 fd = filmed_f(std::clamp(glm::dot(v, ht), 0.0, 1.0));
+            e = ht.z > 0.0 ? (1.0 - max3(fd)) * double(tr) * vt * d * dvec3(c) : dvec3(0.0);
+        }
+        for (int k = 0; k < 3; ++k) ASSERT_NEAR(f[k], e[k], 5e-4 * e[k] + 1e-6) << i;
+    }
+    EXPECT_GT(below, 1500);
+}
+
 TEST(Bsdf, ZeroIridescenceIsTheCoreMaterial) {
     expect_core_material_bits(52, [](MetalRoughBsdf& b) { set_iridescence(b, 0.0f, 1.6f, 250.0f); },
                               false);
@@ -1391,6 +1515,34 @@ TEST(Bsdf, IridescenceSamplingAndEnergy) {
             }
         }
     }
+    // A white base barely interferes (its film reflectance stays near 1); a grey one at
+    // grazing views is where the model's two interference orders overshoot 1 (1.11 red
+    // albedo before glint clamped F_film): it still reflects at most what it receives.
+    for (float deg : {80.0f, 84.0f})
+        for (float t : {440.0f, 600.0f, 800.0f}) {
+            const MetalRoughBsdf grey = filmed(vec3(0.7f), 1.0f, 0.2f, 1.0f, t);
+            for (int ch = 0; ch < 3; ++ch) {
+                const auto [mean, err] =
+                    albedo(grey, spherical(deg * kPi / 180.0f, 0.4f), 50000, seed++, ch);
+                EXPECT_LE(mean, 1.0 + 5.0 * err) << t << " " << deg << " " << ch;
+            }
+        }
+    // The light that enters is never negative: a film of IOR 1 over glass, and the
+    // default film over a base of IOR 3, on the rough BTDF and a smooth pane.
+    Pcg32 rng(17);
+    for (const vec2 iors : {vec2(1.0f, 1.5f), vec2(1.3f, 3.0f)})
+        for (int i = 0; i < 20000; ++i) {
+            MetalRoughBsdf b = make_metal_rough_bsdf(vec3(1.0f), 0.0f, 0.3f);
+            set_dielectric_specular(b, iors.y, vec3(1.0f), 1.0f);
+            set_iridescence(b, 1.0f, iors.x, 1000.0f * rng.next_float());
+            set_transmission(b, 1.0f, true);
+            const vec3 wo = sample_uniform_hemisphere(vec2(rng.next_float(), rng.next_float()));
+            const vec3 wi = sample_uniform_sphere(vec2(rng.next_float(), rng.next_float()));
+            const vec3 f = eval_bsdf(b, wo, wi);
+            ASSERT_GE(std::min(f.x, std::min(f.y, f.z)), 0.0f) << i;
+            const vec3 tt = smooth_transmittance(b, 1.0f, wo);
+            ASSERT_GE(std::min(tt.x, std::min(tt.y, tt.z)), 0.0f) << i;
+        }
     MetalRoughBsdf pane = filmed(vec3(1.0f), 0.0f, 0.0f, 1.0f, 300.0f);
     const vec3 up(0.0f, 0.0f, 1.0f);
     const vec3 film = iridescent_fresnel(1.0f, 1.3f, vec3(0.04f), 300.0f, 1.0f);
