@@ -459,6 +459,10 @@ Result<AccelScene> build_accel(const FlatScene& flat, const AccelOptions& option
         placed.world_from_object = instance.world_from_object;
         // Invertible: `placeable` said so.
         GLINT_CHECK(normal_matrix(instance.world_from_object, placed.normal_world_from_object));
+        // (M n) x (M t) = det(M) M^-T (n x t): under a mirroring placement the bitangent
+        // N x T of the transformed vectors is reversed (geom/deform.cpp flips the w of
+        // baked tangents the same way).
+        if (glm::determinant(mat3(instance.world_from_object)) < 0.0f) placed.handedness = -1.0f;
         const auto slot = static_cast<int32_t>(data.instances.size());
         if (proto.flattened) {
             for (size_t k = 0; k < proto.records.size(); ++k)
@@ -640,6 +644,11 @@ const mat4& world_from_object(const AccelScene& scene, const Hit& hit) {
 const mat3& normal_world_from_object(const AccelScene& scene, const Hit& hit) {
     const AccelInstance* instance = find_instance(scene, hit);
     return instance ? instance->normal_world_from_object : kIdentity3;
+}
+
+float tangent_handedness(const AccelScene& scene, const Hit& hit) {
+    const AccelInstance* instance = find_instance(scene, hit);
+    return instance ? instance->handedness : 1.0f;
 }
 
 }  // namespace glint

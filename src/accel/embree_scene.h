@@ -94,6 +94,9 @@ struct AccelInstance {
     int32_t flat_instance = kInvalidIndex;  // index into FlatScene::instances
     mat4 world_from_object{1.0f};
     mat3 normal_world_from_object{1.0f};  // inverse transpose of the upper 3x3
+    // -1 when world_from_object mirrors (negative determinant), else 1: the factor on
+    // TANGENT.w that keeps the bitangent w (N x T) the transformed object bitangent.
+    float handedness = 1.0f;
 };
 
 struct AccelData;  // Embree objects and id maps (embree_scene.cpp)

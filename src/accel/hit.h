@@ -48,6 +48,9 @@ uint32_t intersect_packet16(const AccelScene& scene, const Ray* rays, uint32_t c
 // Transforms of the hit's mesh: identity for baked meshes.
 const mat4& world_from_object(const AccelScene& scene, const Hit& hit);
 const mat3& normal_world_from_object(const AccelScene& scene, const Hit& hit);
+// -1 when the hit mesh's placement mirrors, else 1 (baked meshes: 1, their tangents are
+// already flipped; see AccelInstance::handedness).
+float tangent_handedness(const AccelScene& scene, const Hit& hit);
 
 // Interpolated object-space position of the hit on its triangle, carried to world
 // space. More precise than ray_point() for offsetting secondary rays. Inline: the path

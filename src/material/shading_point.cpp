@@ -190,7 +190,9 @@ namespace {
         const vec4 texel = textures.eval(bound.anisotropy(), ColorSpace::Linear);
         vec2 d(2.0f * texel.x - 1.0f, 2.0f * texel.y - 1.0f);
         const float len2 = glm::dot(d, d);
-        // A texel without a direction (RG = 0.5) keeps the tangent's (1e-20: zero).
+        // A texel without a direction keeps the tangent's (1e-20: zero; 8-bit RG of
+        // 128 is 1/255 off zero and normalises to a diagonal, as the extension's GLSL
+        // does).
         d = len2 > 1e-20f && std::isfinite(len2) ? d / std::sqrt(len2) : vec2(1.0f, 0.0f);
         direction = vec2(c * d.x - s * d.y, s * d.x + c * d.y);
         strength *= texel.z;

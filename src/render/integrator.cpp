@@ -89,8 +89,11 @@ namespace {
         const vec3 t = barycentric(vec3(t0), vec3(mesh.tangents[i1]), vec3(mesh.tangents[i2]),
                                    u, v);
         // Tangents lie in the surface: they transform with the object-to-world matrix
-        // itself, not its inverse transpose.
-        a.tangent = vec4(mat3(world_from_object(accel, hit)) * t, t0.w < 0.0f ? -1.0f : 1.0f);
+        // itself, not its inverse transpose. A mirroring placement reverses the
+        // handedness (glTF 2.0 3.7.2.1: bitangent = cross(normal, tangent.xyz) w), as
+        // geom/deform.cpp does for baked meshes.
+        a.tangent = vec4(mat3(world_from_object(accel, hit)) * t,
+                         (t0.w < 0.0f ? -1.0f : 1.0f) * tangent_handedness(accel, hit));
     }
     a.uv_count = static_cast<int>(std::min<size_t>(mesh.texcoords.size(), kMaxUvSets));
     for (int s = 0; s < a.uv_count; ++s) {

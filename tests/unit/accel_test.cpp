@@ -12,6 +12,7 @@
 #include "accel/embree_scene.h"
 #include "accel/hit.h"
 #include "glm/gtc/matrix_transform.hpp"
+#include "render/integrator.h"
 #include "tbb/global_control.h"
 
 namespace glint {
@@ -578,6 +579,50 @@ TEST(Accel, FlattenedSingleInstancesHitLikeInstances) {
         }
     EXPECT_GT(mirrored_hits, 300u);
     EXPECT_GT(hits - mirrored_hits, 300u);
+}
+
+// glTF 2.0 3.7.2.1 builds the bitangent as cross(normal, tangent.xyz) w. Under a mirroring
+// placement the transformed normal and tangent give the reversed bitangent, so the hit's
+// tangent w flips, instanced or flattened (as geom/deform.cpp flips baked tangents):
+// the world bitangent is then the transformed object bitangent, and normal maps and
+// anisotropy directions are mirrored with the mesh instead of turned inside out.
+TEST(Accel, MirroredPlacementsFlipTheTangentHandedness) {
+    FlatScene flat;
+    RenderPrototype quad;
+    RenderMesh mesh = make_quad(0, false);
+    mesh.tangents.assign(4, vec4(1, 0, 0, 1));  // bitangent +Y in object space
+    quad.primitives.push_back(mesh);
+    flat.prototypes = {quad, quad};
+    RenderInstance mirrored;
+    mirrored.prototype = 0;
+    mirrored.world_from_object = glm::translate(mat4(1.0f), vec3(0.5f, 0, -3)) *
+                                 glm::scale(mat4(1.0f), vec3(-2.0f, 1.5f, 1.0f));
+    RenderInstance turned;
+    turned.prototype = 1;
+    turned.world_from_object = glm::translate(mat4(1.0f), vec3(-2.5f, 0.25f, -6)) *
+                               glm::rotate(mat4(1.0f), 0.4f, vec3(1, 1, 0));
+    flat.instances = {mirrored, turned};
+    AccelOptions instanced_options;
+    instanced_options.flatten_single_instances = false;
+    for (const bool flatten : {true, false}) {
+        const AccelScene accel = flatten ? build(flat) : build(flat, instanced_options);
+        for (size_t i = 0; i < flat.instances.size(); ++i) {
+            const mat4& m = flat.instances[i].world_from_object;
+            const vec3 target = vec3(m * vec4(0.3f, 0.6f, 0.0f, 1.0f));
+            Hit hit;
+            ASSERT_TRUE(intersect(accel, make_ray(target + vec3(0.05f, 0.1f, 8.0f),
+                                                  -vec3(0.05f, 0.1f, 8.0f)), hit))
+                << i;
+            ASSERT_EQ(hit.instance, static_cast<int32_t>(i));
+            const SurfaceAttributes a = interpolate_hit(accel, hit);
+            EXPECT_EQ(a.tangent.w, i == 0 ? -1.0f : 1.0f) << "flatten " << flatten;
+            const vec3 b = glm::cross(glm::normalize(a.shading_normal), vec3(a.tangent)) *
+                           a.tangent.w;
+            const vec3 expected = glm::normalize(mat3(m) * vec3(0, 1, 0));
+            EXPECT_GT(glm::dot(glm::normalize(b), expected), 0.999f)
+                << "instance " << i << " flatten " << flatten;
+        }
+    }
 }
 
 // Embree errors travel through the device error callback into glint's diagnostics.

@@ -95,7 +95,7 @@ TEST(Tangents, DegenerateUvsFallBackToAPerpendicular) {
     }
 }
 
-TEST(Tangents, FlattenGeneratesThemOnlyForNormalMappedMaterials) {
+TEST(Tangents, FlattenGeneratesThemOnlyForMaterialsThatNeedThem) {
     Scene s;
     s.materials.resize(4);
     s.materials[1].normal_texture.texture = 0;
