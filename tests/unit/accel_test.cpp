@@ -521,11 +521,13 @@ TEST(Accel, HitsIdenticalForOneAndTwoBuildThreads) {
 // instance, primitive and triangle, the same t, u, v up to rounding, and the geometric
 // normal on the same (front) side, also under a mirroring transform, which reverses the
 // world-space winding.
-TEST(Accel, FlattenedSingleInstancesHitLikeInstances) {
+// Two prototypes of `mesh`, one instance each: instance 0 mirrored (x scaled by -2) at
+// z = -3, instance 1 turned and scaled by 3 around z = -6.
+FlatScene mirrored_and_turned(const RenderMesh& mesh) {
     FlatScene flat;
     RenderPrototype quad;
-    quad.primitives.push_back(make_quad(0, false));
-    flat.prototypes = {quad, quad};  // two prototypes, one instance each
+    quad.primitives.push_back(mesh);
+    flat.prototypes = {quad, quad};
     RenderInstance mirrored;
     mirrored.prototype = 0;
     mirrored.world_from_object = glm::translate(mat4(1.0f), vec3(0.5f, 0, -3)) *
@@ -536,6 +538,11 @@ TEST(Accel, FlattenedSingleInstancesHitLikeInstances) {
                                glm::rotate(mat4(1.0f), 0.4f, vec3(1, 1, 0)) *
                                glm::scale(mat4(1.0f), vec3(3.0f));
     flat.instances = {mirrored, turned};
+    return flat;
+}
+
+TEST(Accel, FlattenedSingleInstancesHitLikeInstances) {
+    const FlatScene flat = mirrored_and_turned(make_quad(0, false));
 
     AccelOptions instanced_options;
     instanced_options.flatten_single_instances = false;
@@ -587,21 +594,9 @@ TEST(Accel, FlattenedSingleInstancesHitLikeInstances) {
 // the world bitangent is then the transformed object bitangent, and normal maps and
 // anisotropy directions are mirrored with the mesh instead of turned inside out.
 TEST(Accel, MirroredPlacementsFlipTheTangentHandedness) {
-    FlatScene flat;
-    RenderPrototype quad;
     RenderMesh mesh = make_quad(0, false);
     mesh.tangents.assign(4, vec4(1, 0, 0, 1));  // bitangent +Y in object space
-    quad.primitives.push_back(mesh);
-    flat.prototypes = {quad, quad};
-    RenderInstance mirrored;
-    mirrored.prototype = 0;
-    mirrored.world_from_object = glm::translate(mat4(1.0f), vec3(0.5f, 0, -3)) *
-                                 glm::scale(mat4(1.0f), vec3(-2.0f, 1.5f, 1.0f));
-    RenderInstance turned;
-    turned.prototype = 1;
-    turned.world_from_object = glm::translate(mat4(1.0f), vec3(-2.5f, 0.25f, -6)) *
-                               glm::rotate(mat4(1.0f), 0.4f, vec3(1, 1, 0));
-    flat.instances = {mirrored, turned};
+    const FlatScene flat = mirrored_and_turned(mesh);
     AccelOptions instanced_options;
     instanced_options.flatten_single_instances = false;
     for (const bool flatten : {true, false}) {
@@ -609,10 +604,10 @@ TEST(Accel, MirroredPlacementsFlipTheTangentHandedness) {
         for (size_t i = 0; i < flat.instances.size(); ++i) {
             const mat4& m = flat.instances[i].world_from_object;
             const vec3 target = vec3(m * vec4(0.3f, 0.6f, 0.0f, 1.0f));
+            // From just in front of the quad, so that the other one cannot be in the way.
+            const vec3 n = glm::normalize(glm::transpose(glm::inverse(mat3(m))) * vec3(0, 0, 1));
             Hit hit;
-            ASSERT_TRUE(intersect(accel, make_ray(target + vec3(0.05f, 0.1f, 8.0f),
-                                                  -vec3(0.05f, 0.1f, 8.0f)), hit))
-                << i;
+            ASSERT_TRUE(intersect(accel, make_ray(target + 0.25f * n, -n), hit)) << i;
             ASSERT_EQ(hit.instance, static_cast<int32_t>(i));
             const SurfaceAttributes a = interpolate_hit(accel, hit);
             EXPECT_EQ(a.tangent.w, i == 0 ? -1.0f : 1.0f) << "flatten " << flatten;
