@@ -682,7 +682,8 @@ vec3 eval_bsdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi) {
 
 namespace {
 
-// eval_bsdf_pdf of a material with a sheen layer or anisotropy, out of line.
+// eval_bsdf_pdf of a material with a sheen layer, anisotropy or a film (extended()), out
+// of line.
 [[gnu::noinline]] vec3 extended_eval_bsdf_pdf(const MetalRoughBsdf& b, const vec3& wo,
                                            const vec3& wi, float* pdf) {
     return eval_and_pdf<true>(b, wo, wi, coat_probability(b, wo), sheen_lobe_probability(b, wo),
