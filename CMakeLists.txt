@@ -83,6 +83,16 @@ if(GLINT_BUILD_FUZZ)
   add_compile_definitions(GLINT_SANITIZED=1)
 endif()
 
+# -fno-math-errno: glint never reads errno after a math function, and without it GCC
+# follows every sqrtf with a test and a call to libm for negative inputs (126 such calls
+# in the x86-64-v3 glint), which also pins registers around them. The results are the
+# same floats (sqrt is correctly rounded either way), so images stay bit-identical;
+# DamagedHelmet white renders 1.5-3% faster (interleaved runs). For every target, so
+# that all units and the LTO link agree on it.
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  add_compile_options(-fno-math-errno)
+endif()
+
 # --- The library -------------------------------------------------------------------------
 file(GLOB_RECURSE GLINT_LIB_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
 list(FILTER GLINT_LIB_SOURCES EXCLUDE REGEX "/src/apps/")
