@@ -33,6 +33,15 @@ struct Pose {
     std::vector<mat4> world_from_node;           // every node, in or out of the scene
     std::vector<std::vector<float>> morph_weights;  // per node with a mesh; may be empty
     std::vector<bool> in_scene;                  // node reachable from the scene's roots
+    // KHR_animation_pointer's material, light and camera values at time_s, in channel
+    // order; apply_animated_properties() writes them into a Scene.
+    struct PropertyValue {
+        AnimatedProperty property = AnimatedProperty::BaseColorFactor;
+        TextureSlot slot = TextureSlot::None;
+        int32_t target = kInvalidIndex;  // material, light or camera index
+        float value[4] = {0.0f, 0.0f, 0.0f, 0.0f};
+    };
+    std::vector<PropertyValue> properties;
 };
 
 // Resolves a user's selection: an index ("2"), an animation name, or "none" (rest
@@ -54,5 +63,14 @@ Result<int32_t> find_animation(const Scene& scene, const std::string& selector);
 //  - Thread-safe and allocation-only: no global state.
 Pose evaluate_pose(const Scene& scene, const PoseOptions& options,
                    Diagnostics& diagnostics);
+
+// Writes the pose's animated material, light and camera properties into `scene`, which
+// the renderer then reads like static values (KHR_animation_pointer; glTF 2.0, 3.11:
+// an animated property takes the sampler's value, the rest keep theirs). Values are
+// held to the ranges the importer enforces on static ones (factors in [0, 1], no
+// negative emission, IOR 0 or at least 1, ...); a property of the wrong kind of light
+// or camera is left alone. Call it with the scene the pose was evaluated on; a
+// turntable calls it for every frame's pose.
+void apply_animated_properties(const Pose& pose, Scene& scene);
 
 }  // namespace glint

@@ -256,7 +256,26 @@ struct Skin {
 // Animations (glTF 2.0 section 3.11)
 
 enum class Interpolation { Step, Linear, CubicSpline };
-enum class AnimationPath { Translation, Rotation, Scale, Weights };
+// Property: a KHR_animation_pointer target other than a node's TRS or weights (a
+// material, light or camera property; see AnimatedProperty).
+enum class AnimationPath { Translation, Rotation, Scale, Weights, Property };
+
+// The material, light and camera properties glint animates through KHR_animation_pointer
+// (pointer names in gltf/import.cpp). Texture* are KHR_texture_transform's offset,
+// rotation and scale of the texture slot AnimationChannel::slot names.
+enum class AnimatedProperty : uint8_t {
+    BaseColorFactor, MetallicFactor, RoughnessFactor, EmissiveFactor, EmissiveStrength,
+    AlphaCutoff, NormalScale, OcclusionStrength, Ior, SpecularFactor, SpecularColorFactor,
+    ClearcoatFactor, ClearcoatRoughnessFactor, SheenColorFactor, SheenRoughnessFactor,
+    AnisotropyStrength, AnisotropyRotation, IridescenceFactor, IridescenceIor,
+    IridescenceThicknessMinimum, IridescenceThicknessMaximum, TransmissionFactor,
+    TextureOffset, TextureRotation, TextureScale,
+    LightColor, LightIntensity, LightRange, LightInnerConeAngle, LightOuterConeAngle,
+    CameraYfov, CameraAspectRatio, CameraZnear, CameraZfar, CameraXmag, CameraYmag,
+};
+
+// The texture slots whose KHR_texture_transform can be animated.
+enum class TextureSlot : uint8_t { None, BaseColor, MetallicRoughness, Normal, Occlusion, Emissive };
 
 struct AnimationSampler {
     std::vector<float> times;   // seconds, strictly increasing after validation
@@ -268,8 +287,10 @@ struct AnimationSampler {
 
 struct AnimationChannel {
     int32_t sampler = kInvalidIndex;
-    int32_t node = kInvalidIndex;
+    int32_t node = kInvalidIndex;  // also the material, light or camera of a Property
     AnimationPath path = AnimationPath::Translation;
+    AnimatedProperty property = AnimatedProperty::BaseColorFactor;  // path == Property
+    TextureSlot slot = TextureSlot::None;  // for the Texture* properties
 };
 
 struct Animation {

@@ -29,6 +29,7 @@ const char* path_name(AnimationPath path) {
         case AnimationPath::Rotation: return "rotation";
         case AnimationPath::Scale: return "scale";
         case AnimationPath::Weights: return "weights";
+        case AnimationPath::Property: return "pointer";
     }
     return "?";
 }
@@ -152,6 +153,28 @@ Pose evaluate_pose(const Scene& scene, const PoseOptions& options,
             const AnimationChannel& ch = anim.channels[c];
             const std::string channel = where + ".channels (kept channel " +
                                         std::to_string(c) + ", " + path_name(ch.path) + ")";
+            if (ch.path == AnimationPath::Property) {
+                // A material, light or camera value (KHR_animation_pointer): kept for
+                // apply_animated_properties(), which checks the target against the scene.
+                if (ch.sampler < 0 || ch.sampler >= static_cast<int32_t>(anim.samplers.size()) ||
+                    anim.samplers[ch.sampler].components < 1 ||
+                    anim.samplers[ch.sampler].components > 4) {
+                    diagnostics.warn(channel + ": sampler index or width out of range; "
+                                     "channel ignored");
+                    continue;
+                }
+                Pose::PropertyValue v;
+                v.property = ch.property;
+                v.slot = ch.slot;
+                v.target = ch.node;
+                if (!eval_sampler(anim.samplers[ch.sampler], pose.time_s, false, v.value)) {
+                    diagnostics.warn(channel + ": no finite value at t = " +
+                                     std::to_string(pose.time_s) + " s; static value kept");
+                    continue;
+                }
+                pose.properties.push_back(v);
+                continue;
+            }
             if (ch.sampler < 0 || ch.sampler >= static_cast<int32_t>(anim.samplers.size()) ||
                 ch.node < 0 || ch.node >= static_cast<int32_t>(node_count)) {
                 diagnostics.warn(channel + ": sampler or node index out of range; channel ignored");
@@ -209,6 +232,7 @@ Pose evaluate_pose(const Scene& scene, const PoseOptions& options,
                     std::copy_n(value.begin(), std::min(value.size(), w.size()), w.begin());
                     break;
                 }
+                case AnimationPath::Property: break;  // handled above
             }
         }
     }
@@ -276,6 +300,150 @@ Pose evaluate_pose(const Scene& scene, const PoseOptions& options,
         }
     }
     return pose;
+}
+
+namespace {
+
+float unit(float v) { return std::clamp(v, 0.0f, 1.0f); }
+
+TextureRef* texture_slot(Material& m, TextureSlot slot) {
+    switch (slot) {
+        case TextureSlot::BaseColor: return &m.base_color_texture;
+        case TextureSlot::MetallicRoughness: return &m.metallic_roughness_texture;
+        case TextureSlot::Normal: return &m.normal_texture;
+        case TextureSlot::Occlusion: return &m.occlusion_texture;
+        case TextureSlot::Emissive: return &m.emissive_texture;
+        case TextureSlot::None: break;
+    }
+    return nullptr;
+}
+
+// One material value, held to the importer's ranges for the static one
+// (gltf/import.cpp, read_materials and the read_* of each extension).
+void apply_to_material(const Pose::PropertyValue& p, Material& m) {
+    const float* v = p.value;
+    switch (p.property) {
+        case AnimatedProperty::BaseColorFactor:
+            m.base_color_factor = glm::clamp(vec4(v[0], v[1], v[2], v[3]), 0.0f, 1.0f);
+            break;
+        case AnimatedProperty::MetallicFactor: m.metallic_factor = unit(v[0]); break;
+        case AnimatedProperty::RoughnessFactor: m.roughness_factor = unit(v[0]); break;
+        case AnimatedProperty::EmissiveFactor:
+            m.emissive_factor = glm::max(vec3(v[0], v[1], v[2]), vec3(0.0f));
+            break;
+        case AnimatedProperty::EmissiveStrength: m.emissive_strength = std::max(0.0f, v[0]); break;
+        case AnimatedProperty::AlphaCutoff: m.alpha_cutoff = std::max(0.0f, v[0]); break;
+        case AnimatedProperty::NormalScale: m.normal_texture.scale = v[0]; break;
+        case AnimatedProperty::OcclusionStrength: m.occlusion_texture.scale = unit(v[0]); break;
+        case AnimatedProperty::Ior:
+            if (v[0] == 0.0f || v[0] >= 1.0f) m.ior = v[0];
+            break;
+        case AnimatedProperty::SpecularFactor: m.specular_factor = unit(v[0]); break;
+        case AnimatedProperty::SpecularColorFactor:
+            m.specular_color_factor = glm::max(vec3(v[0], v[1], v[2]), vec3(0.0f));
+            break;
+        case AnimatedProperty::ClearcoatFactor: m.clearcoat_factor = unit(v[0]); break;
+        case AnimatedProperty::ClearcoatRoughnessFactor:
+            m.clearcoat_roughness_factor = unit(v[0]);
+            break;
+        case AnimatedProperty::SheenColorFactor:
+            m.sheen_color_factor = glm::clamp(vec3(v[0], v[1], v[2]), 0.0f, 1.0f);
+            break;
+        case AnimatedProperty::SheenRoughnessFactor: m.sheen_roughness_factor = unit(v[0]); break;
+        case AnimatedProperty::AnisotropyStrength: m.anisotropy_strength = unit(v[0]); break;
+        case AnimatedProperty::AnisotropyRotation: m.anisotropy_rotation = v[0]; break;
+        case AnimatedProperty::IridescenceFactor: m.iridescence_factor = unit(v[0]); break;
+        case AnimatedProperty::IridescenceIor:
+            if (v[0] >= 1.0f) m.iridescence_ior = v[0];
+            break;
+        case AnimatedProperty::IridescenceThicknessMinimum:
+            if (v[0] >= 0.0f) m.iridescence_thickness_min = v[0];
+            break;
+        case AnimatedProperty::IridescenceThicknessMaximum:
+            if (v[0] >= 0.0f) m.iridescence_thickness_max = v[0];
+            break;
+        case AnimatedProperty::TransmissionFactor: m.transmission_factor = unit(v[0]); break;
+        case AnimatedProperty::TextureOffset:
+        case AnimatedProperty::TextureRotation:
+        case AnimatedProperty::TextureScale:
+            if (TextureRef* t = texture_slot(m, p.slot)) {
+                // KHR_texture_transform: an animated transform applies even where the
+                // asset gave the texture none (its defaults are the identity).
+                t->transform.present = true;
+                if (p.property == AnimatedProperty::TextureOffset)
+                    t->transform.offset = vec2(v[0], v[1]);
+                else if (p.property == AnimatedProperty::TextureRotation)
+                    t->transform.rotation = v[0];
+                else
+                    t->transform.scale = vec2(v[0], v[1]);
+            }
+            break;
+        default: break;
+    }
+}
+
+// Light and camera values, with read_cameras_lights' ranges.
+void apply_to_light(const Pose::PropertyValue& p, Light& l) {
+    const float* v = p.value;
+    switch (p.property) {
+        case AnimatedProperty::LightColor:
+            l.color = glm::max(vec3(v[0], v[1], v[2]), vec3(0.0f));
+            break;
+        case AnimatedProperty::LightIntensity: l.intensity = std::max(0.0f, v[0]); break;
+        case AnimatedProperty::LightRange: l.range = std::max(0.0f, v[0]); break;
+        case AnimatedProperty::LightInnerConeAngle:
+        case AnimatedProperty::LightOuterConeAngle:
+            if (l.type != LightType::Spot) break;
+            if (p.property == AnimatedProperty::LightOuterConeAngle)
+                l.outer_cone_angle = glm::clamp(v[0], 1e-4f, kPi / 2.0f);
+            else
+                l.inner_cone_angle = v[0];
+            l.inner_cone_angle = glm::clamp(l.inner_cone_angle, 0.0f, l.outer_cone_angle * 0.9999f);
+            break;
+        default: break;
+    }
+}
+
+void apply_to_camera(const Pose::PropertyValue& p, Camera& c) {
+    const float v = p.value[0];
+    const bool perspective = c.type == CameraType::Perspective;
+    switch (p.property) {
+        case AnimatedProperty::CameraYfov:
+            if (perspective && v > 1e-4f && v < kPi - 1e-4f) c.yfov_rad = v;
+            break;
+        case AnimatedProperty::CameraAspectRatio:
+            if (perspective) c.aspect_ratio = std::max(0.0f, v);
+            break;
+        case AnimatedProperty::CameraZnear:
+            if (perspective ? v > 0.0f : v >= 0.0f) c.znear = v;
+            break;
+        case AnimatedProperty::CameraZfar:
+            if (v >= 0.0f) c.zfar = v;
+            break;
+        case AnimatedProperty::CameraXmag:
+            if (!perspective && v != 0.0f) c.xmag = v;
+            break;
+        case AnimatedProperty::CameraYmag:
+            if (!perspective && v != 0.0f) c.ymag = v;
+            break;
+        default: break;
+    }
+}
+
+}  // namespace
+
+void apply_animated_properties(const Pose& pose, Scene& scene) {
+    for (const Pose::PropertyValue& p : pose.properties) {
+        if (p.target < 0) continue;
+        const auto i = static_cast<size_t>(p.target);
+        if (p.property >= AnimatedProperty::CameraYfov) {
+            if (i < scene.cameras.size()) apply_to_camera(p, scene.cameras[i]);
+        } else if (p.property >= AnimatedProperty::LightColor) {
+            if (i < scene.lights.size()) apply_to_light(p, scene.lights[i]);
+        } else if (i < scene.materials.size()) {
+            apply_to_material(p, scene.materials[i]);
+        }
+    }
 }
 
 }  // namespace glint

@@ -37,8 +37,18 @@ const char* path_name(AnimationPath p) {
         case AnimationPath::Rotation: return "rotation";
         case AnimationPath::Scale: return "scale";
         case AnimationPath::Weights: return "weights";
+        case AnimationPath::Property: return "property";
     }
     return "?";
+}
+
+// A channel's kind for the per-path counts: its core path, or what its
+// KHR_animation_pointer property belongs to.
+const char* channel_kind(const AnimationChannel& c) {
+    if (c.path != AnimationPath::Property) return path_name(c.path);
+    if (c.property >= AnimatedProperty::CameraYfov) return "camera";
+    if (c.property >= AnimatedProperty::LightColor) return "light";
+    return "material";
 }
 
 const char* alpha_name(AlphaMode m) {
@@ -171,7 +181,7 @@ json describe(const Scene& scene, const GeometrySummary& rest, const Diagnostics
         std::map<std::string, int> by_path;
         std::set<std::string> interps;
         for (const AnimationChannel& c : a.channels) {
-            by_path[path_name(c.path)]++;
+            by_path[channel_kind(c)]++;
             interps.insert(interpolation_name(a.samplers[static_cast<size_t>(c.sampler)].interpolation));
         }
         animations.push_back({{"name", a.name},

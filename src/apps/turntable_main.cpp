@@ -296,6 +296,9 @@ int turntable_main(int argc, char** argv) {
         settings.camera = camera;
         settings.camera.azimuth_deg = azimuths[static_cast<size_t>(i)];
         const Pose pose = animate ? pose_at(times[static_cast<size_t>(i)]) : asset->pose;
+        // This frame's animated material and light values (the loaded pose's are
+        // already in the scene).
+        if (animate) apply_animated_properties(pose, asset->scene);
         std::string error;
         Result<RenderResult> result = render_frame(asset->scene, pose, settings, diagnostics);
         for (const std::string& w : diagnostics.warnings) {

@@ -19,6 +19,7 @@
 #include <optional>
 #include <set>
 #include <string_view>
+#include <tuple>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -54,6 +55,181 @@ bool parse_animation_pointer(const std::string& pointer, const char* collection,
         std::strcmp(name, collection) != 0)
         return false;
     *property = prop;
+    return true;
+}
+
+// KHR_animation_pointer's material, light and camera targets: what a pointer animates
+// and the values per key it needs.
+struct PropertyPointer {
+    AnimatedProperty property = AnimatedProperty::BaseColorFactor;
+    TextureSlot slot = TextureSlot::None;
+    int32_t target = kInvalidIndex;
+    int components = 0;
+};
+
+struct PropertyName {
+    const char* name;  // the pointer's part after the object's index
+    AnimatedProperty property;
+    int components;
+};
+
+// The material properties glint renders (glTF 2.0 3.9 and the KHR_materials_* it
+// supports), by their JSON paths inside the material object.
+constexpr PropertyName kMaterialProperties[] = {
+    {"pbrMetallicRoughness/baseColorFactor", AnimatedProperty::BaseColorFactor, 4},
+    {"pbrMetallicRoughness/metallicFactor", AnimatedProperty::MetallicFactor, 1},
+    {"pbrMetallicRoughness/roughnessFactor", AnimatedProperty::RoughnessFactor, 1},
+    {"emissiveFactor", AnimatedProperty::EmissiveFactor, 3},
+    {"alphaCutoff", AnimatedProperty::AlphaCutoff, 1},
+    {"normalTexture/scale", AnimatedProperty::NormalScale, 1},
+    {"occlusionTexture/strength", AnimatedProperty::OcclusionStrength, 1},
+    {"extensions/KHR_materials_emissive_strength/emissiveStrength",
+     AnimatedProperty::EmissiveStrength, 1},
+    {"extensions/KHR_materials_ior/ior", AnimatedProperty::Ior, 1},
+    {"extensions/KHR_materials_specular/specularFactor", AnimatedProperty::SpecularFactor, 1},
+    {"extensions/KHR_materials_specular/specularColorFactor",
+     AnimatedProperty::SpecularColorFactor, 3},
+    {"extensions/KHR_materials_clearcoat/clearcoatFactor", AnimatedProperty::ClearcoatFactor, 1},
+    {"extensions/KHR_materials_clearcoat/clearcoatRoughnessFactor",
+     AnimatedProperty::ClearcoatRoughnessFactor, 1},
+    {"extensions/KHR_materials_sheen/sheenColorFactor", AnimatedProperty::SheenColorFactor, 3},
+    {"extensions/KHR_materials_sheen/sheenRoughnessFactor",
+     AnimatedProperty::SheenRoughnessFactor, 1},
+    {"extensions/KHR_materials_anisotropy/anisotropyStrength",
+     AnimatedProperty::AnisotropyStrength, 1},
+    {"extensions/KHR_materials_anisotropy/anisotropyRotation",
+     AnimatedProperty::AnisotropyRotation, 1},
+    {"extensions/KHR_materials_iridescence/iridescenceFactor",
+     AnimatedProperty::IridescenceFactor, 1},
+    {"extensions/KHR_materials_iridescence/iridescenceIor", AnimatedProperty::IridescenceIor, 1},
+    {"extensions/KHR_materials_iridescence/iridescenceThicknessMinimum",
+     AnimatedProperty::IridescenceThicknessMinimum, 1},
+    {"extensions/KHR_materials_iridescence/iridescenceThicknessMaximum",
+     AnimatedProperty::IridescenceThicknessMaximum, 1},
+    {"extensions/KHR_materials_transmission/transmissionFactor",
+     AnimatedProperty::TransmissionFactor, 1},
+};
+
+// Texture slots whose KHR_texture_transform may be animated, and its three properties.
+struct TextureSlotName {
+    const char* name;
+    TextureSlot slot;
+};
+constexpr TextureSlotName kTextureSlots[] = {
+    {"pbrMetallicRoughness/baseColorTexture", TextureSlot::BaseColor},
+    {"pbrMetallicRoughness/metallicRoughnessTexture", TextureSlot::MetallicRoughness},
+    {"normalTexture", TextureSlot::Normal},
+    {"occlusionTexture", TextureSlot::Occlusion},
+    {"emissiveTexture", TextureSlot::Emissive},
+};
+constexpr PropertyName kTransformProperties[] = {
+    {"offset", AnimatedProperty::TextureOffset, 2},
+    {"rotation", AnimatedProperty::TextureRotation, 1},
+    {"scale", AnimatedProperty::TextureScale, 2},
+};
+
+// KHR_lights_punctual light properties, and camera properties by camera type.
+constexpr PropertyName kLightProperties[] = {
+    {"color", AnimatedProperty::LightColor, 3},
+    {"intensity", AnimatedProperty::LightIntensity, 1},
+    {"range", AnimatedProperty::LightRange, 1},
+    {"spot/innerConeAngle", AnimatedProperty::LightInnerConeAngle, 1},
+    {"spot/outerConeAngle", AnimatedProperty::LightOuterConeAngle, 1},
+};
+constexpr PropertyName kPerspectiveProperties[] = {
+    {"perspective/yfov", AnimatedProperty::CameraYfov, 1},
+    {"perspective/aspectRatio", AnimatedProperty::CameraAspectRatio, 1},
+    {"perspective/znear", AnimatedProperty::CameraZnear, 1},
+    {"perspective/zfar", AnimatedProperty::CameraZfar, 1},
+};
+constexpr PropertyName kOrthographicProperties[] = {
+    {"orthographic/xmag", AnimatedProperty::CameraXmag, 1},
+    {"orthographic/ymag", AnimatedProperty::CameraYmag, 1},
+    {"orthographic/znear", AnimatedProperty::CameraZnear, 1},
+    {"orthographic/zfar", AnimatedProperty::CameraZfar, 1},
+};
+
+template <size_t N>
+const PropertyName* find_property(const PropertyName (&table)[N], const std::string& name) {
+    for (const PropertyName& p : table)
+        if (name == p.name) return &p;
+    return nullptr;
+}
+
+// Splits "<prefix><index>/<rest>" (the index in decimal, without sign or leading zeros,
+// as JSON pointers write array indices). False when `pointer` does not start so.
+bool split_indexed_pointer(const std::string& pointer, const std::string& prefix,
+                           size_t* index, std::string* rest) {
+    if (pointer.compare(0, prefix.size(), prefix) != 0) return false;
+    size_t i = prefix.size(), value = 0;
+    const size_t first = i;
+    while (i < pointer.size() && pointer[i] >= '0' && pointer[i] <= '9' && i - first < 9)
+        value = value * 10 + static_cast<size_t>(pointer[i++] - '0');
+    if (i == first || i >= pointer.size() || pointer[i] != '/' ||
+        (pointer[first] == '0' && i - first > 1))
+        return false;
+    *index = value;
+    *rest = pointer.substr(i + 1);
+    return true;
+}
+
+// KHR_animation_pointer: a material, light or camera property glint animates. True with
+// *out filled; false with *problem set when the pointer names such an object but not a
+// property glint can animate (or an object that does not exist); false with *problem
+// empty when it names something else (nodes, meshes, ...).
+bool parse_property_pointer(const std::string& pointer, const Scene& scene,
+                            PropertyPointer* out, std::string* problem) {
+    problem->clear();
+    size_t index = 0;
+    std::string rest;
+    const PropertyName* found = nullptr;
+    if (split_indexed_pointer(pointer, "/materials/", &index, &rest)) {
+        if (index >= scene.materials.size()) {
+            *problem = fmt::format("material {} does not exist", index);
+            return false;
+        }
+        found = find_property(kMaterialProperties, rest);
+        if (!found) {
+            for (const TextureSlotName& t : kTextureSlots) {
+                const std::string prefix = std::string(t.name) + "/extensions/KHR_texture_transform/";
+                if (rest.compare(0, prefix.size(), prefix) == 0) {
+                    found = find_property(kTransformProperties, rest.substr(prefix.size()));
+                    out->slot = t.slot;
+                    break;
+                }
+            }
+        }
+    } else if (split_indexed_pointer(pointer, "/extensions/KHR_lights_punctual/lights/", &index,
+                                     &rest)) {
+        if (index >= scene.lights.size()) {
+            *problem = fmt::format("light {} does not exist", index);
+            return false;
+        }
+        found = find_property(kLightProperties, rest);
+    } else if (split_indexed_pointer(pointer, "/cameras/", &index, &rest)) {
+        if (index >= scene.cameras.size()) {
+            *problem = fmt::format("camera {} does not exist", index);
+            return false;
+        }
+        const bool perspective = scene.cameras[index].type == CameraType::Perspective;
+        found = perspective ? find_property(kPerspectiveProperties, rest)
+                            : find_property(kOrthographicProperties, rest);
+        if (!found && (perspective ? find_property(kOrthographicProperties, rest)
+                                   : find_property(kPerspectiveProperties, rest))) {
+            *problem = fmt::format("camera {} is {}", index,
+                                   perspective ? "perspective" : "orthographic");
+            return false;
+        }
+    } else {
+        return false;
+    }
+    if (!found) {
+        *problem = "'" + rest + "' is not a property glint animates";
+        return false;
+    }
+    out->property = found->property;
+    out->components = found->components;
+    out->target = static_cast<int32_t>(index);
     return true;
 }
 
@@ -385,7 +561,8 @@ Status Importer::read_extensions() {
         warn("extensionsUsed",
              fmt::format("unsupported or partly supported extension(s) {}",
                          fmt::join(unsupported_used, ", ")),
-             "their data is ignored (see `glint inspect` for what each means)");
+             "what glint does not render of them is ignored (see `glint inspect` for what "
+             "each means)");
     return Status::success();
 }
 
@@ -1630,6 +1807,8 @@ void Importer::read_animations() {
     constexpr size_t kMaxExpandedChannels = size_t(1) << 20;
     for (size_t i = 0; i < animations.size(); ++i) {
         std::set<size_t> pointed_meshes;  // meshes whose weights this animation drives
+        // Material, light and camera properties this animation drives.
+        std::set<std::tuple<AnimatedProperty, TextureSlot, int32_t>> pointed_properties;
         const std::string where = index_path("animations", i);
         const json& a = animations[i];
         Animation out;
@@ -1680,13 +1859,29 @@ void Importer::read_animations() {
             // mesh N uses unless it sets node.weights (glTF 2.0, 5.25 "node.weights":
             // they take the place of the mesh's), so it becomes a weights channel of each
             // such node.
+            PropertyPointer property;
+            bool is_property = false;  // a material, light or camera pointer
             if (path_name == "pointer") {
                 const std::string pw = cw + ".target.extensions.KHR_animation_pointer.pointer";
                 const json* ptr = extension(*target, "KHR_animation_pointer");
                 const std::string pointer = ptr ? string(*ptr, "pointer") : "";
                 unsigned long nn = 0;
                 std::string prop;
-                if (parse_animation_pointer(pointer, "nodes", &nn, &prop) &&
+                std::string problem;
+                if (parse_property_pointer(pointer, scene_, &property, &problem)) {
+                    is_property = true;
+                    node = property.target;
+                    const auto key = std::make_tuple(property.property, property.slot,
+                                                     property.target);
+                    if (pointed_properties.count(key)) {
+                        warn(pw, "'" + pointer + "' is animated twice",
+                             "channel ignored (glTF 2.0, 3.11)");
+                        continue;
+                    }
+                } else if (!problem.empty()) {
+                    warn(pw, "'" + pointer + "': " + problem, "channel ignored");
+                    continue;
+                } else if (parse_animation_pointer(pointer, "nodes", &nn, &prop) &&
                     nn < scene_.nodes.size()) {
                     node = static_cast<int32_t>(nn);
                     path_name = prop;
@@ -1726,8 +1921,8 @@ void Importer::read_animations() {
                     also.erase(also.begin());
                 } else {
                     warn(pw,
-                         "'" + pointer + "' is not a node translation/rotation/scale/weights "
-                         "or mesh weights pointer",
+                         "'" + pointer + "' is not a node translation/rotation/scale/weights, "
+                         "mesh weights, material, light or camera pointer",
                          "channel ignored");
                     continue;
                 }
@@ -1739,7 +1934,8 @@ void Importer::read_animations() {
             }
             AnimationPath path;
             int comps = 0;
-            if (path_name == "translation") { path = AnimationPath::Translation; comps = 3; }
+            if (is_property) { path = AnimationPath::Property; comps = property.components; }
+            else if (path_name == "translation") { path = AnimationPath::Translation; comps = 3; }
             else if (path_name == "rotation") { path = AnimationPath::Rotation; comps = 4; }
             else if (path_name == "scale") { path = AnimationPath::Scale; comps = 3; }
             else if (path_name == "weights") {
@@ -1763,8 +1959,11 @@ void Importer::read_animations() {
             }
             // Nodes with a matrix cannot be animated (glTF 2.0, 3.11); decompose so that
             // the channel still applies, with a warning.
-            Node& nd = scene_.nodes[static_cast<size_t>(node)];
-            if (nd.has_matrix && path != AnimationPath::Weights) {
+            Node* animated_node = path == AnimationPath::Property
+                                      ? nullptr
+                                      : &scene_.nodes[static_cast<size_t>(node)];
+            if (animated_node && animated_node->has_matrix && path != AnimationPath::Weights) {
+                Node& nd = *animated_node;
                 vec3 skew;
                 vec4 persp;
                 quat q;
@@ -1836,7 +2035,11 @@ void Importer::read_animations() {
             const AnimationSampler& as = out.samplers[static_cast<size_t>(found->second)];
             tmin = std::min(tmin, as.times.front());
             tmax = std::max(tmax, as.times.back());
-            out.channels.push_back(AnimationChannel{found->second, node, path});
+            out.channels.push_back(AnimationChannel{found->second, node, path,
+                                                    property.property, property.slot});
+            if (path == AnimationPath::Property)
+                pointed_properties.insert(
+                    std::make_tuple(property.property, property.slot, property.target));
             for (const int32_t n : also) out.channels.push_back(AnimationChannel{found->second, n, path});
             if (pointed_mesh != SIZE_MAX) {  // counted only once the channel is valid
                 pointed_meshes.insert(pointed_mesh);

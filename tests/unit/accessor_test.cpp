@@ -1776,7 +1776,7 @@ TEST(ImportReferences, AnimationPointersToNodesAndMeshWeights) {
             {"channels", {{{"sampler", 0}, {"target", pointer_target("/meshes/0/weights")}},
                           {{"sampler", 1}, {"target", pointer_target("/nodes/0/translation")}},
                           {{"sampler", 0}, {"target", pointer_target("/meshes/7/weights")}},
-                          {{"sampler", 0}, {"target", pointer_target("/materials/0/alphaCutoff")}},
+                          {{"sampler", 0}, {"target", pointer_target("/skins/0/skeleton")}},
                           {{"sampler", 0}, {"target", pointer_target("/meshes/0/weights")}}}}});
     // Animation 1: a node's own weights channel beats the mesh pointer for that node,
     // and a mesh pointer dropped for its bad sampler does not count as the mesh's one.
@@ -1800,7 +1800,7 @@ TEST(ImportReferences, AnimationPointersToNodesAndMeshWeights) {
     EXPECT_WARNING(r.diag, "pointer.gltf: animations[0].channels[2].target.extensions."
                            "KHR_animation_pointer.pointer: '/meshes/7/weights' is not a node");
     EXPECT_WARNING(r.diag, "animations[0].channels[3].target.extensions.KHR_animation_pointer."
-                           "pointer: '/materials/0/alphaCutoff' is not a node", "channel ignored");
+                           "pointer: '/skins/0/skeleton' is not a node", "channel ignored");
     EXPECT_WARNING(r.diag, "animations[0].channels[4].target.extensions.KHR_animation_pointer."
                            "pointer: mesh 0's weights are animated twice", "channel ignored");
 
@@ -1820,6 +1820,119 @@ TEST(ImportReferences, AnimationPointersToNodesAndMeshWeights) {
     EXPECT_EQ(pose.morph_weights[1], std::vector<float>{0.25f});  // its own weights
     EXPECT_EQ(pose.morph_weights[2], std::vector<float>{0.75f});
     EXPECT_EQ(pose.world_from_node[0][3].x, 2.0f);
+}
+
+// KHR_animation_pointer: material, light and camera properties. Posing samples them
+// and apply_animated_properties() writes them into the scene, held to the importer's
+// ranges; pointers to missing objects, unknown properties, the other camera type and a
+// second channel on one property are dropped with a warning naming the pointer.
+TEST(ImportReferences, AnimationPointersToMaterialsLightsAndCameras) {
+    const fs::path dir = test_dir();
+    GltfFixture f = triangle_fixture();
+    f.doc["materials"] = json::array({{{"pbrMetallicRoughness", {{"roughnessFactor", 0.5}}}}});
+    f.doc["meshes"][0]["primitives"][0]["material"] = 0;
+    f.doc["extensions"]["KHR_lights_punctual"]["lights"] =
+        json::array({{{"type", "point"}, {"intensity", 2.0}},
+                     {{"type", "spot"}, {"spot", {{"innerConeAngle", 0.1}, {"outerConeAngle", 0.5}}}}});
+    f.doc["cameras"] = json::array({{{"type", "perspective"}, {"perspective", {{"yfov", 0.5}, {"znear", 0.1}}}},
+                                    {{"type", "orthographic"},
+                                     {"orthographic", {{"xmag", 1}, {"ymag", 1}, {"znear", 0}, {"zfar", 10}}}}});
+    const int in = f.add_accessor(f.add_view_of(std::vector<float>{0, 1}), kGlFloat, 2, "SCALAR");
+    auto output = [&](const std::vector<float>& v, const char* type, size_t count) {
+        return f.add_accessor(f.add_view_of(v), kGlFloat, count, type);
+    };
+    const int colour = output({1, 0, 0, 1, 0, 0, 1, 1}, "VEC4", 2);
+    const int emissive = output({0, 0, 0, 2, 4, 6}, "VEC3", 2);
+    const int scalar = output({0.2f, 1.8f}, "SCALAR", 2);
+    const int offset = output({0, 0, 0.5f, -1}, "VEC2", 2);
+    auto pointer_target = [](const std::string& p) {
+        return json{{"path", "pointer"}, {"extensions", {{"KHR_animation_pointer", {{"pointer", p}}}}}};
+    };
+    auto channel = [&](int sampler, const std::string& p) {
+        return json{{"sampler", sampler}, {"target", pointer_target(p)}};
+    };
+    f.push("animations",
+           {{"samplers", {{{"input", in}, {"output", colour}},
+                          {{"input", in}, {"output", emissive}},
+                          {{"input", in}, {"output", scalar}},
+                          {{"input", in}, {"output", offset}}}},
+            {"channels",
+             {channel(0, "/materials/0/pbrMetallicRoughness/baseColorFactor"),
+              channel(1, "/materials/0/emissiveFactor"),
+              channel(2, "/materials/0/pbrMetallicRoughness/roughnessFactor"),
+              channel(2, "/materials/0/extensions/KHR_materials_emissive_strength/emissiveStrength"),
+              channel(3, "/materials/0/pbrMetallicRoughness/baseColorTexture/extensions/"
+                         "KHR_texture_transform/offset"),
+              channel(2, "/extensions/KHR_lights_punctual/lights/0/intensity"),
+              channel(2, "/extensions/KHR_lights_punctual/lights/1/spot/outerConeAngle"),
+              channel(2, "/cameras/0/perspective/yfov"),
+              channel(2, "/cameras/1/perspective/yfov"),
+              channel(1, "/materials/3/emissiveFactor"),
+              channel(2, "/materials/0/doubleSided"),
+              channel(1, "/materials/0/emissiveFactor"),
+              channel(2, "/materials/0/extensions/KHR_materials_specular/specularColorFactor"),
+              channel(2, "/materials/00/alphaCutoff")}}});
+    f.doc["extensionsUsed"] = {"KHR_animation_pointer", "KHR_lights_punctual"};
+    Imported r = import(f.write_gltf(dir, "property_pointer"));
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    const Animation& a = r.scene->animations.at(0);
+    ASSERT_EQ(a.channels.size(), 8u) << all_warnings(r.diag);
+    EXPECT_EQ(a.channels[0].path, AnimationPath::Property);
+    EXPECT_EQ(a.channels[0].property, AnimatedProperty::BaseColorFactor);
+    EXPECT_EQ(a.channels[0].node, 0);
+    EXPECT_EQ(a.channels[4].property, AnimatedProperty::TextureOffset);
+    EXPECT_EQ(a.channels[4].slot, TextureSlot::BaseColor);
+    EXPECT_EQ(a.channels[7].property, AnimatedProperty::CameraYfov);
+    const std::string ptr = "property_pointer.gltf: animations[0].channels[";
+    const std::string at = "].target.extensions.KHR_animation_pointer.pointer: ";
+    EXPECT_WARNING(r.diag, ptr + "8" + at + "'/cameras/1/perspective/yfov': camera 1 is orthographic",
+                   "; channel ignored");
+    EXPECT_WARNING(r.diag, ptr + "9" + at + "'/materials/3/emissiveFactor': material 3 does not exist");
+    EXPECT_WARNING(r.diag, ptr + "10" + at + "'/materials/0/doubleSided': 'doubleSided' is not a "
+                                             "property glint animates");
+    EXPECT_WARNING(r.diag, ptr + "11" + at + "'/materials/0/emissiveFactor' is animated twice");
+    // A SCALAR output for a VEC3 property has too few values for its keys.
+    EXPECT_WARNING(r.diag, "animations[0].samplers[2]: output has 2 values, expected 6 (2 keys x 3)",
+                   "; channel 12 ignored");
+    EXPECT_WARNING(r.diag, ptr + "13" + at + "'/materials/00/alphaCutoff' is not a node");
+
+    PoseOptions options;
+    options.time_s = 0.25f;
+    Diagnostics pd;
+    Pose pose = evaluate_pose(*r.scene, options, pd);
+    EXPECT_TRUE(pd.empty()) << all_warnings(pd);
+    ASSERT_EQ(pose.properties.size(), 8u);
+    Scene posed = *r.scene;
+    apply_animated_properties(pose, posed);
+    const Material& m = posed.materials.at(0);
+    EXPECT_EQ(m.base_color_factor, vec4(0.75f, 0.0f, 0.25f, 1.0f));
+    EXPECT_EQ(m.emissive_factor, vec3(0.5f, 1.0f, 1.5f));
+    EXPECT_FLOAT_EQ(m.roughness_factor, 0.6f);
+    EXPECT_FLOAT_EQ(m.emissive_strength, 0.6f);
+    EXPECT_TRUE(m.base_color_texture.transform.present);
+    EXPECT_EQ(m.base_color_texture.transform.offset, vec2(0.125f, -0.25f));
+    EXPECT_FLOAT_EQ(posed.lights.at(0).intensity, 0.6f);
+    EXPECT_FLOAT_EQ(posed.lights.at(1).outer_cone_angle, 0.6f);
+    EXPECT_FLOAT_EQ(posed.lights.at(1).inner_cone_angle, 0.1f);
+    EXPECT_FLOAT_EQ(posed.cameras.at(0).yfov_rad, 0.6f);
+    EXPECT_EQ(posed.cameras.at(1).xmag, 1.0f);  // untouched
+
+    // At t = 1 the sampled 1.8 is out of range for the factor and the cone: clamped as
+    // the importer clamps static values; the inner cone stays inside the outer one.
+    options.time_s = 1.0f;
+    pose = evaluate_pose(*r.scene, options, pd);
+    apply_animated_properties(pose, posed);
+    EXPECT_EQ(posed.materials[0].roughness_factor, 1.0f);
+    EXPECT_FLOAT_EQ(posed.lights[1].outer_cone_angle, kPi / 2.0f);
+    EXPECT_FLOAT_EQ(posed.lights[1].inner_cone_angle, 0.1f);
+    EXPECT_FLOAT_EQ(posed.cameras[0].yfov_rad, 1.8f);
+    EXPECT_EQ(posed.materials[0].base_color_factor, vec4(0.0f, 0.0f, 1.0f, 1.0f));
+    // The rest pose animates nothing: the scene keeps the values it was given.
+    Scene rest = *r.scene;
+    options.animation = kRestPose;
+    apply_animated_properties(evaluate_pose(*r.scene, options, pd), rest);
+    EXPECT_EQ(rest.materials[0].roughness_factor, 0.5f);
+    EXPECT_EQ(rest.lights[0].intensity, 2.0f);
 }
 
 TEST(ImportReferences, NormalizedShortRotationOutputIsDequantized) {

@@ -108,6 +108,82 @@ TEST(TurntableCli, AnimateCoversOneLoop) {
         EXPECT_NEAR(lines[i]["time"].get<double>(), duration * double(i) / 4.0, 1e-5);
 }
 
+// The cube with a KHR_animation_pointer animation of its material's base colour: red
+// at t = 0 to blue at t = 1 (LINEAR), in a second data: buffer.
+json colour_animated_cube() {
+    json g = one_cube();
+    const std::vector<float> keys = {0, 1, 0.8f, 0.05f, 0.05f, 1, 0.05f, 0.05f, 0.8f, 1};
+    const std::string bin(reinterpret_cast<const char*>(keys.data()), keys.size() * 4);
+    g["buffers"].push_back({{"byteLength", bin.size()},
+                            {"uri", "data:application/octet-stream;base64," + base64(bin)}});
+    const size_t buffer = g["buffers"].size() - 1, view = g["bufferViews"].size();
+    g["bufferViews"].push_back({{"buffer", buffer}, {"byteOffset", 0}, {"byteLength", 8}});
+    g["bufferViews"].push_back({{"buffer", buffer}, {"byteOffset", 8}, {"byteLength", 32}});
+    const size_t accessor = g["accessors"].size();
+    g["accessors"].push_back({{"bufferView", view}, {"componentType", 5126}, {"count", 2},
+                              {"type", "SCALAR"}, {"min", {0}}, {"max", {1}}});
+    g["accessors"].push_back({{"bufferView", view + 1}, {"componentType", 5126}, {"count", 2},
+                              {"type", "VEC4"}});
+    g["animations"] = json::array(
+        {{{"samplers", {{{"input", accessor}, {"output", accessor + 1}}}},
+          {"channels",
+           {{{"sampler", 0},
+             {"target", {{"path", "pointer"},
+                         {"extensions", {{"KHR_animation_pointer",
+                                          {{"pointer", "/materials/0/pbrMetallicRoughness/"
+                                                       "baseColorFactor"}}}}}}}}}}}});
+    g["extensionsUsed"] = {"KHR_animation_pointer"};
+    return g;
+}
+
+// Mean red and blue over the covered pixels of a PNG.
+std::pair<double, double> mean_red_blue(const fs::path& png) {
+    Result<FloatImage> img = read_image(png.string());
+    if (!img) return {0.0, 0.0};
+    double r = 0, b = 0;
+    int n = 0;
+    for (int y = 0; y < img->height; ++y)
+        for (int x = 0; x < img->width; ++x)
+            if (img->at(x, y, 3) > 0.5f) {
+                r += img->at(x, y, 0);
+                b += img->at(x, y, 2);
+                ++n;
+            }
+    return n > 0 ? std::make_pair(r / n, b / n) : std::make_pair(0.0, 0.0);
+}
+
+// KHR_animation_pointer material values follow the animation time: a turntable with
+// --animate shows the colour of each frame's time, and `render --time` that of its time.
+TEST(TurntableCli, AnimatedMaterialColourFollowsTheFrameTime) {
+    const fs::path dir = scratch("turntable_material_pointer");
+    write_json(dir / "cube.gltf", colour_animated_cube());
+    CliRun r = run_glint(dir, "turntable cube.gltf -o tt --frames 4 --size 32 --spp 4 --animate");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    // Frames at t = 0, 0.25, 0.5, 0.75: base colours from (0.8, 0.05, 0.05) toward
+    // (0.05, 0.05, 0.8). Each frame sees another face under the studio lights, so the
+    // frames are compared by their share of blue, not by brightness.
+    std::vector<std::pair<double, double>> rb;
+    for (int i = 0; i < 4; ++i) {
+        char name[32];
+        std::snprintf(name, sizeof name, "frame_%04d.png", i);
+        rb.push_back(mean_red_blue(dir / "tt" / name));
+    }
+    EXPECT_GT(rb[0].first, 3.0 * rb[0].second);   // red
+    EXPECT_GT(rb[3].second, 1.5 * rb[3].first);   // mostly blue
+    auto blue_share = [](const std::pair<double, double>& c) {
+        return c.second / (c.first + c.second);
+    };
+    for (size_t i = 1; i < 4; ++i) EXPECT_GT(blue_share(rb[i]), blue_share(rb[i - 1]) + 0.05) << i;
+    r = run_glint(dir, "render cube.gltf -o blue.png --width 32 --height 32 --spp 4 --time 1");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto blue = mean_red_blue(dir / "blue.png");
+    EXPECT_GT(blue.second, 3.0 * blue.first);
+    r = run_glint(dir, "render cube.gltf -o red.png --width 32 --height 32 --spp 4 --time 0");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto red = mean_red_blue(dir / "red.png");
+    EXPECT_GT(red.first, 3.0 * red.second);
+}
+
 }  // namespace
 }  // namespace glint::jobs_test
 

@@ -82,6 +82,7 @@ Result<LoadedAsset> load_posed_asset(const std::string& file, const PoseArgs& ar
     exit_status = exit_code::kError;
     t0 = Clock::now();
     asset.pose = evaluate_pose(scene, pose, diagnostics);
+    apply_animated_properties(asset.pose, asset.scene);  // KHR_animation_pointer values
     asset.timings.pose_s = seconds_since(t0);
     t0 = Clock::now();
     if (Result<std::string> hex = digest.get()) asset.sha256 = *hex;
