@@ -67,10 +67,11 @@ Pose evaluate_pose(const Scene& scene, const PoseOptions& options,
 // Writes the pose's animated material, light and camera properties into `scene`, which
 // the renderer then reads like static values (KHR_animation_pointer; glTF 2.0, 3.11:
 // an animated property takes the sampler's value, the rest keep theirs). Values are
-// held to the ranges the importer enforces on static ones (factors in [0, 1], no
-// negative emission, IOR 0 or at least 1, ...); a property of the wrong kind of light
-// or camera is left alone. Call it with the scene the pose was evaluated on; a
-// turntable calls it for every frame's pose.
+// held to the rules the importer applies to static ones (factors clamped to [0, 1], no
+// negative emission, the importer's default for an invalid IOR or field of view, ...),
+// so each written value depends only on its sampled value: applying the poses of a
+// turntable's frames one after another gives each frame what its pose alone gives.
+// Call it with the scene the pose was evaluated on.
 void apply_animated_properties(const Pose& pose, Scene& scene);
 
 }  // namespace glint

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include <glm/gtc/matrix_transform.hpp>
@@ -334,10 +335,8 @@ void apply_to_material(const Pose::PropertyValue& p, Material& m) {
         case AnimatedProperty::EmissiveStrength: m.emissive_strength = std::max(0.0f, v[0]); break;
         case AnimatedProperty::AlphaCutoff: m.alpha_cutoff = std::max(0.0f, v[0]); break;
         case AnimatedProperty::NormalScale: m.normal_texture.scale = v[0]; break;
-        case AnimatedProperty::OcclusionStrength: m.occlusion_texture.scale = unit(v[0]); break;
-        case AnimatedProperty::Ior:
-            if (v[0] == 0.0f || v[0] >= 1.0f) m.ior = v[0];
-            break;
+        case AnimatedProperty::OcclusionStrength: m.occlusion_texture.scale = v[0]; break;
+        case AnimatedProperty::Ior: m.ior = v[0] == 0.0f || v[0] >= 1.0f ? v[0] : 1.5f; break;
         case AnimatedProperty::SpecularFactor: m.specular_factor = unit(v[0]); break;
         case AnimatedProperty::SpecularColorFactor:
             m.specular_color_factor = glm::max(vec3(v[0], v[1], v[2]), vec3(0.0f));
@@ -353,14 +352,12 @@ void apply_to_material(const Pose::PropertyValue& p, Material& m) {
         case AnimatedProperty::AnisotropyStrength: m.anisotropy_strength = unit(v[0]); break;
         case AnimatedProperty::AnisotropyRotation: m.anisotropy_rotation = v[0]; break;
         case AnimatedProperty::IridescenceFactor: m.iridescence_factor = unit(v[0]); break;
-        case AnimatedProperty::IridescenceIor:
-            if (v[0] >= 1.0f) m.iridescence_ior = v[0];
-            break;
+        case AnimatedProperty::IridescenceIor: m.iridescence_ior = v[0] >= 1.0f ? v[0] : 1.3f; break;
         case AnimatedProperty::IridescenceThicknessMinimum:
-            if (v[0] >= 0.0f) m.iridescence_thickness_min = v[0];
+            m.iridescence_thickness_min = v[0] >= 0.0f ? v[0] : 100.0f;
             break;
         case AnimatedProperty::IridescenceThicknessMaximum:
-            if (v[0] >= 0.0f) m.iridescence_thickness_max = v[0];
+            m.iridescence_thickness_max = v[0] >= 0.0f ? v[0] : 400.0f;
             break;
         case AnimatedProperty::TransmissionFactor: m.transmission_factor = unit(v[0]); break;
         case AnimatedProperty::TextureOffset:
@@ -390,41 +387,46 @@ void apply_to_light(const Pose::PropertyValue& p, Light& l) {
             l.color = glm::max(vec3(v[0], v[1], v[2]), vec3(0.0f));
             break;
         case AnimatedProperty::LightIntensity: l.intensity = std::max(0.0f, v[0]); break;
-        case AnimatedProperty::LightRange: l.range = std::max(0.0f, v[0]); break;
+        // A range is positive (KHR_lights_punctual); 0 would mean glint's "unlimited",
+        // so a range animated down to 0 (or below) keeps the least positive one: the
+        // light reaches nothing, as the fade toward it says.
+        case AnimatedProperty::LightRange:
+            l.range = std::max(v[0], std::numeric_limits<float>::min());
+            break;
+        // The cones are each clamped to [0, pi/2] alone; the inner one is held inside the
+        // outer one where the light is made (make_punctual_light), so the result does not
+        // depend on the order of the channels or on values applied before.
         case AnimatedProperty::LightInnerConeAngle:
+            l.inner_cone_angle = glm::clamp(v[0], 0.0f, kPi / 2.0f);
+            break;
         case AnimatedProperty::LightOuterConeAngle:
-            if (l.type != LightType::Spot) break;
-            if (p.property == AnimatedProperty::LightOuterConeAngle)
-                l.outer_cone_angle = glm::clamp(v[0], 1e-4f, kPi / 2.0f);
-            else
-                l.inner_cone_angle = v[0];
-            l.inner_cone_angle = glm::clamp(l.inner_cone_angle, 0.0f, l.outer_cone_angle * 0.9999f);
+            l.outer_cone_angle = glm::clamp(v[0], 1e-4f, kPi / 2.0f);
             break;
         default: break;
     }
 }
 
+// The importer substitutes its defaults for invalid static values; so does this, so
+// that a frame's camera depends only on its own sampled values.
 void apply_to_camera(const Pose::PropertyValue& p, Camera& c) {
     const float v = p.value[0];
     const bool perspective = c.type == CameraType::Perspective;
     switch (p.property) {
         case AnimatedProperty::CameraYfov:
-            if (perspective && v > 1e-4f && v < kPi - 1e-4f) c.yfov_rad = v;
+            if (perspective) c.yfov_rad = v > 1e-4f && v < kPi - 1e-4f ? v : 0.8f;
             break;
         case AnimatedProperty::CameraAspectRatio:
             if (perspective) c.aspect_ratio = std::max(0.0f, v);
             break;
         case AnimatedProperty::CameraZnear:
-            if (perspective ? v > 0.0f : v >= 0.0f) c.znear = v;
+            c.znear = perspective ? (v > 0.0f ? v : 0.01f) : std::max(0.0f, v);
             break;
-        case AnimatedProperty::CameraZfar:
-            if (v >= 0.0f) c.zfar = v;
-            break;
+        case AnimatedProperty::CameraZfar: c.zfar = perspective ? std::max(0.0f, v) : v; break;
         case AnimatedProperty::CameraXmag:
-            if (!perspective && v != 0.0f) c.xmag = v;
+            if (!perspective) c.xmag = v != 0.0f ? v : 1.0f;
             break;
         case AnimatedProperty::CameraYmag:
-            if (!perspective && v != 0.0f) c.ymag = v;
+            if (!perspective) c.ymag = v != 0.0f ? v : 1.0f;
             break;
         default: break;
     }

@@ -206,6 +206,12 @@ bool parse_property_pointer(const std::string& pointer, const Scene& scene,
             return false;
         }
         found = find_property(kLightProperties, rest);
+        if (found && (found->property == AnimatedProperty::LightInnerConeAngle ||
+                      found->property == AnimatedProperty::LightOuterConeAngle) &&
+            scene.lights[index].type != LightType::Spot) {
+            *problem = fmt::format("light {} is not a spot light", index);
+            return false;
+        }
     } else if (split_indexed_pointer(pointer, "/cameras/", &index, &rest)) {
         if (index >= scene.cameras.size()) {
             *problem = fmt::format("camera {} does not exist", index);

@@ -1871,12 +1871,15 @@ TEST(ImportReferences, AnimationPointersToMaterialsLightsAndCameras) {
               channel(2, "/materials/0/doubleSided"),
               channel(1, "/materials/0/emissiveFactor"),
               channel(2, "/materials/0/extensions/KHR_materials_specular/specularColorFactor"),
-              channel(2, "/materials/00/alphaCutoff")}}});
+              channel(2, "/materials/00/alphaCutoff"),
+              channel(2, "/materials/0/extensions/KHR_materials_ior/ior"),
+              channel(2, "/extensions/KHR_lights_punctual/lights/1/spot/innerConeAngle"),
+              channel(2, "/extensions/KHR_lights_punctual/lights/0/spot/innerConeAngle")}}});
     f.doc["extensionsUsed"] = {"KHR_animation_pointer", "KHR_lights_punctual"};
     Imported r = import(f.write_gltf(dir, "property_pointer"));
     ASSERT_TRUE(r.scene) << r.scene.error().message;
     const Animation& a = r.scene->animations.at(0);
-    ASSERT_EQ(a.channels.size(), 8u) << all_warnings(r.diag);
+    ASSERT_EQ(a.channels.size(), 10u) << all_warnings(r.diag);
     EXPECT_EQ(a.channels[0].path, AnimationPath::Property);
     EXPECT_EQ(a.channels[0].property, AnimatedProperty::BaseColorFactor);
     EXPECT_EQ(a.channels[0].node, 0);
@@ -1895,13 +1898,15 @@ TEST(ImportReferences, AnimationPointersToMaterialsLightsAndCameras) {
     EXPECT_WARNING(r.diag, "animations[0].samplers[2]: output has 2 values, expected 6 (2 keys x 3)",
                    "; channel 12 ignored");
     EXPECT_WARNING(r.diag, ptr + "13" + at + "'/materials/00/alphaCutoff' is not a node");
+    EXPECT_WARNING(r.diag, ptr + "16" + at + "'/extensions/KHR_lights_punctual/lights/0/spot/"
+                                             "innerConeAngle': light 0 is not a spot light");
 
     PoseOptions options;
     options.time_s = 0.25f;
     Diagnostics pd;
     Pose pose = evaluate_pose(*r.scene, options, pd);
     EXPECT_TRUE(pd.empty()) << all_warnings(pd);
-    ASSERT_EQ(pose.properties.size(), 8u);
+    ASSERT_EQ(pose.properties.size(), 10u);
     Scene posed = *r.scene;
     apply_animated_properties(pose, posed);
     const Material& m = posed.materials.at(0);
@@ -1913,20 +1918,38 @@ TEST(ImportReferences, AnimationPointersToMaterialsLightsAndCameras) {
     EXPECT_EQ(m.base_color_texture.transform.offset, vec2(0.125f, -0.25f));
     EXPECT_FLOAT_EQ(posed.lights.at(0).intensity, 0.6f);
     EXPECT_FLOAT_EQ(posed.lights.at(1).outer_cone_angle, 0.6f);
-    EXPECT_FLOAT_EQ(posed.lights.at(1).inner_cone_angle, 0.1f);
+    EXPECT_FLOAT_EQ(posed.lights.at(1).inner_cone_angle, 0.6f);  // held inside by the light
+    EXPECT_EQ(m.ior, 1.5f);  // 0.6 is no IOR: the importer's default
     EXPECT_FLOAT_EQ(posed.cameras.at(0).yfov_rad, 0.6f);
     EXPECT_EQ(posed.cameras.at(1).xmag, 1.0f);  // untouched
 
-    // At t = 1 the sampled 1.8 is out of range for the factor and the cone: clamped as
-    // the importer clamps static values; the inner cone stays inside the outer one.
+    // At t = 1 the sampled 1.8 is out of range for the factor and the cones: clamped as
+    // the importer clamps static values.
     options.time_s = 1.0f;
     pose = evaluate_pose(*r.scene, options, pd);
     apply_animated_properties(pose, posed);
     EXPECT_EQ(posed.materials[0].roughness_factor, 1.0f);
     EXPECT_FLOAT_EQ(posed.lights[1].outer_cone_angle, kPi / 2.0f);
-    EXPECT_FLOAT_EQ(posed.lights[1].inner_cone_angle, 0.1f);
+    EXPECT_FLOAT_EQ(posed.lights[1].inner_cone_angle, kPi / 2.0f);
     EXPECT_FLOAT_EQ(posed.cameras[0].yfov_rad, 1.8f);
+    EXPECT_EQ(posed.materials[0].ior, 1.8f);
     EXPECT_EQ(posed.materials[0].base_color_factor, vec4(0.0f, 0.0f, 1.0f, 1.0f));
+    // What a frame gets does not depend on the frames applied before it (a turntable
+    // applies every frame's pose to one scene): t = 1 alone gives the same scene.
+    Scene alone = *r.scene;
+    apply_animated_properties(pose, alone);
+    for (size_t i = 0; i < alone.materials.size(); ++i) {
+        EXPECT_EQ(alone.materials[i].base_color_factor, posed.materials[i].base_color_factor);
+        EXPECT_EQ(alone.materials[i].roughness_factor, posed.materials[i].roughness_factor);
+        EXPECT_EQ(alone.materials[i].ior, posed.materials[i].ior);
+        EXPECT_EQ(alone.materials[i].emissive_strength, posed.materials[i].emissive_strength);
+    }
+    for (size_t i = 0; i < alone.lights.size(); ++i) {
+        EXPECT_EQ(alone.lights[i].inner_cone_angle, posed.lights[i].inner_cone_angle);
+        EXPECT_EQ(alone.lights[i].outer_cone_angle, posed.lights[i].outer_cone_angle);
+        EXPECT_EQ(alone.lights[i].intensity, posed.lights[i].intensity);
+    }
+    EXPECT_EQ(alone.cameras[0].yfov_rad, posed.cameras[0].yfov_rad);
     // The rest pose animates nothing: the scene keeps the values it was given.
     Scene rest = *r.scene;
     options.animation = kRestPose;

@@ -172,7 +172,10 @@ TEST_P(ImportAsset, LoadsSelfConsistent) {
     for (const Animation& a : s.animations)
         for (const AnimationChannel& c : a.channels) {
             ASSERT_LT(c.sampler, static_cast<int32_t>(a.samplers.size()));
-            EXPECT_LT(c.node, static_cast<int32_t>(s.nodes.size()));
+            // A property channel's `node` is its material, light or camera.
+            if (c.path != AnimationPath::Property) {
+                EXPECT_LT(c.node, static_cast<int32_t>(s.nodes.size()));
+            }
         }
 }
 
@@ -420,7 +423,7 @@ TEST_P(ImportAsset, MatchesTinygltf) {
         for (size_t c = 0; c < ta.channels.size(); ++c) {
             const tinygltf::AnimationChannel& tc = ta.channels[c];
             EXPECT_EQ(a.channels[c].node, tc.target_node);
-            static const char* kPaths[] = {"translation", "rotation", "scale", "weights"};
+            static const char* kPaths[] = {"translation", "rotation", "scale", "weights", "pointer"};
             EXPECT_EQ(kPaths[int(a.channels[c].path)], tc.target_path);
             const tinygltf::AnimationSampler& ts = ta.samplers[size_t(tc.sampler)];
             const AnimationSampler& as = a.samplers[size_t(a.channels[c].sampler)];
@@ -703,7 +706,7 @@ size_t max_joints_of_skins(const Scene& s) {
 }
 
 std::set<std::string> channel_paths(const Animation& a) {
-    static const char* kPaths[] = {"translation", "rotation", "scale", "weights"};
+    static const char* kPaths[] = {"translation", "rotation", "scale", "weights", "pointer"};
     std::set<std::string> out;
     for (const AnimationChannel& c : a.channels) out.insert(kPaths[int(c.path)]);
     return out;
