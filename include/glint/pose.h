@@ -49,6 +49,15 @@ struct Pose {
 // has none. Error when nothing matches.
 Result<int32_t> find_animation(const Scene& scene, const std::string& selector);
 
+// KHR_materials_variants: the variant `selector` names (an index or a variant name);
+// kInvalidIndex for an empty selector (the default materials). Error when nothing
+// matches, listing the asset's variants.
+Result<int32_t> find_material_variant(const Scene& scene, const std::string& selector);
+// Gives every primitive that maps `variant` that variant's material (the extension's
+// "mappings"); the others keep theirs. kInvalidIndex changes nothing. Call it once,
+// on the imported scene, before decoding its images.
+void select_material_variant(Scene& scene, int32_t variant);
+
 // Evaluates the pose. Invalid channels were already dropped by the importer; any
 // non-finite result is replaced by the rest value with a warning.
 // Details (glTF 2.0 3.11 and Appendix C, and where the spec leaves a choice):

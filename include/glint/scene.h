@@ -177,6 +177,13 @@ struct Primitive {
     std::vector<uint32_t> indices;              // 3 per triangle, each < positions.size()
     std::vector<MorphTarget> targets;
     int32_t material = kInvalidIndex;           // kInvalidIndex: the spec's default material
+    // KHR_materials_variants: the material of each variant that maps one (Scene::variants
+    // index); a variant without a mapping keeps `material`.
+    struct VariantMaterial {
+        int32_t variant = kInvalidIndex;
+        int32_t material = kInvalidIndex;
+    };
+    std::vector<VariantMaterial> variant_materials;
     PrimitiveMode source_mode = PrimitiveMode::Triangles;
 
     size_t vertex_count() const { return positions.size(); }
@@ -337,6 +344,8 @@ struct Scene {
     std::vector<Skin> skins;
     std::vector<Animation> animations;
     std::vector<ExtensionUse> extensions;  // extensionsUsed, with support status
+    // KHR_materials_variants: the variant names, by index (select_material_variant).
+    std::vector<std::string> variants;
     // Each distinct uri read from disk, in the order first read; empty unless
     // ImportOptions::hash_external_files.
     std::vector<ExternalFile> external_files;

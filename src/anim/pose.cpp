@@ -68,31 +68,71 @@ quat unit_or_identity(const quat& q) {
 
 }  // namespace
 
-Result<int32_t> find_animation(const Scene& scene, const std::string& selector) {
-    const int32_t count = static_cast<int32_t>(scene.animations.size());
-    if (selector.empty()) return count > 0 ? 0 : kRestPose;
-    if (selector == "none") return kRestPose;
-    const bool digits = std::all_of(selector.begin(), selector.end(),
+namespace {
+
+// The index `selector` names among `count` objects: a decimal index below count, else
+// the first whose name is `selector`; -1 for none.
+template <typename NameOf>
+int32_t index_or_name(const std::string& selector, int32_t count, NameOf name_of) {
+    const bool digits = !selector.empty() &&
+                        std::all_of(selector.begin(), selector.end(),
                                     [](unsigned char ch) { return std::isdigit(ch) != 0; });
     if (digits && selector.size() <= 9) {
         const int32_t index = static_cast<int32_t>(std::stol(selector));
         if (index < count) return index;
     }
     for (int32_t i = 0; i < count; ++i)
-        if (scene.animations[i].name == selector) return i;
-    std::string message = asset_name(scene) + ": animations: no animation '" + selector +
-                          "'; the asset has " + std::to_string(count);
-    if (count > 0) {
-        message += " (";
-        for (int32_t i = 0; i < count; ++i) {
-            if (i > 0) message += ", ";
-            message += std::to_string(i);
-            if (!scene.animations[i].name.empty())
-                message += " '" + scene.animations[i].name + "'";
-        }
-        message += ")";
+        if (name_of(i) == selector) return i;
+    return -1;
+}
+
+// "N (0 'a', 1, 2 'c')": the count and each index with its name, for error messages.
+template <typename NameOf>
+std::string list_named(int32_t count, NameOf name_of) {
+    std::string text = std::to_string(count);
+    if (count == 0) return text;
+    text += " (";
+    for (int32_t i = 0; i < count; ++i) {
+        if (i > 0) text += ", ";
+        text += std::to_string(i);
+        if (!name_of(i).empty()) text += " '" + name_of(i) + "'";
     }
-    return Error{message + ", or use 'none' for the rest pose"};
+    return text + ")";
+}
+
+}  // namespace
+
+Result<int32_t> find_animation(const Scene& scene, const std::string& selector) {
+    const int32_t count = static_cast<int32_t>(scene.animations.size());
+    if (selector.empty()) return count > 0 ? 0 : kRestPose;
+    if (selector == "none") return kRestPose;
+    const auto name_of = [&](int32_t i) -> const std::string& { return scene.animations[i].name; };
+    const int32_t found = index_or_name(selector, count, name_of);
+    if (found >= 0) return found;
+    return Error{asset_name(scene) + ": animations: no animation '" + selector +
+                 "'; the asset has " + list_named(count, name_of) +
+                 ", or use 'none' for the rest pose"};
+}
+
+Result<int32_t> find_material_variant(const Scene& scene, const std::string& selector) {
+    if (selector.empty()) return kInvalidIndex;
+    const int32_t count = static_cast<int32_t>(scene.variants.size());
+    const auto name_of = [&](int32_t i) -> const std::string& { return scene.variants[i]; };
+    const int32_t found = index_or_name(selector, count, name_of);
+    if (found >= 0) return found;
+    return Error{asset_name(scene) + ": extensions.KHR_materials_variants.variants: no variant '" +
+                 selector + "'; the asset has " + list_named(count, name_of)};
+}
+
+void select_material_variant(Scene& scene, int32_t variant) {
+    if (variant < 0) return;
+    for (Mesh& mesh : scene.meshes)
+        for (Primitive& p : mesh.primitives)
+            for (const Primitive::VariantMaterial& m : p.variant_materials)
+                if (m.variant == variant) {
+                    p.material = m.material;
+                    break;
+                }
 }
 
 Pose evaluate_pose(const Scene& scene, const PoseOptions& options,

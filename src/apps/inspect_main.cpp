@@ -95,6 +95,7 @@ json describe(const Scene& scene, const GeometrySummary& rest, const Diagnostics
     j["images"] = scene.images.size();
     j["cameras"] = scene.cameras.size();
     j["lights"] = scene.lights.size();
+    j["variants"] = scene.variants;  // KHR_materials_variants names, by index
 
     json scenes = json::array();
     for (const SceneRoot& s : scene.scenes) scenes.push_back({{"name", s.name}, {"nodes", s.nodes}});
@@ -323,6 +324,12 @@ void print_text(const json& j) {
         line(fmt::format("    [{}] \"{}\": {:.4g} s, {} channel(s) ({}) {}", mi++,
                          a["name"].get<std::string>(), a["duration"].get<float>(),
                          a["channels"].get<size_t>(), paths, interps));
+    }
+    if (!j["variants"].empty()) {
+        line(fmt::format("  variants    {}", j["variants"].size()));
+        mi = 0;
+        for (const json& v : j["variants"])
+            line(fmt::format("    [{}] \"{}\"", mi++, v.get<std::string>()));
     }
     line(fmt::format("  skins       {}", j["skins"].get<size_t>()));
     mi = 0;

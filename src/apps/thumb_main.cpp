@@ -284,11 +284,11 @@ std::string canonical_settings(const ThumbConfig& cfg, const std::string& env_sh
     const RenderArgs& a = cfg.render;
     return fmt::format(
         "glint {}|size {}|{}|timeout {}|az {}|el {}|fill {}|fov {}|anim {}|time {}|loop {}|"
-        "scene {}|fdo {}",
+        "scene {}|variant {}|fdo {}",
         GLINT_VERSION, cfg.size, canonical_render_args(a, env_sha),
         a.time_budget_s > 0 ? 0.0 : cfg.timeout_s, cfg.azimuth_deg, cfg.elevation_deg,
         cfg.fill, cfg.yfov_deg, cfg.pose.animation, cfg.pose.time_s, cfg.pose.loop,
-        cfg.pose.scene, cfg.freedesktop);
+        cfg.pose.scene, cfg.pose.variant, cfg.freedesktop);
 }
 
 std::string job_settings_sha(const ThumbConfig& cfg, const ThumbJob& job) {

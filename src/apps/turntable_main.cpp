@@ -235,10 +235,11 @@ int turntable_main(int argc, char** argv) {
     // framing inputs, and the frame's own azimuth and time.
     const std::string orbit_settings = fmt::format(
         "glint {}|turntable|size {}|{}|frames {}|el {}|fov {}|fill {}|start {}|anim {}|"
-        "time {}|loop {}|scene {}|animate {}|duration {}",
+        "time {}|loop {}|scene {}|variant {}|animate {}|duration {}",
         GLINT_VERSION, size, canonical_render_args(render_args, *env_sha), frames,
         camera.elevation_deg, camera.yfov_deg, camera.fill, start_azimuth, pose_args.animation,
-        pose_args.time_s, pose_args.loop, pose_args.scene, animate, duration_s);
+        pose_args.time_s, pose_args.loop, pose_args.scene, pose_args.variant, animate,
+        duration_s);
     auto frame_settings_sha = [&](int i) {
         return sha256_hex(orbit_settings + fmt::format("|frame {}|az {}|t {}", i,
                                                        azimuths[static_cast<size_t>(i)],

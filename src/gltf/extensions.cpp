@@ -37,7 +37,8 @@ const std::vector<ExtensionSupport>& known_extensions() {
          "anisotropic GGX (strength, rotation, direction texture) for the specular and "
          "thin-walled transmission lobes"},
         {"KHR_materials_dispersion", SupportLevel::Ignored, "core material rendered"},
-        {"KHR_materials_variants", SupportLevel::Ignored, "default materials rendered"},
+        {"KHR_materials_variants", SupportLevel::Full,
+         "default materials rendered; --variant NAME|INDEX selects a variant's"},
         {"KHR_materials_pbrSpecularGlossiness", SupportLevel::Ignored,
          "archived extension; metallic-roughness fallback rendered"},
         {"KHR_xmp_json_ld", SupportLevel::Ignored, "metadata only"},

@@ -410,6 +410,8 @@ private:
     void read_images();
     void read_samplers_textures();
     void read_materials();
+    void read_variants();
+    void read_variant_mappings(const json& p, const std::string& where, Primitive& out);
     TextureRef read_texture_ref(const json& o, const char* key, const std::string& where);
     void read_ior(const json& ext, const std::string& where, Material& out);
     void read_specular(const json& ext, const std::string& where, Material& out);
@@ -1095,6 +1097,60 @@ void Importer::read_materials() {
     }
 }
 
+// KHR_materials_variants: the root's list of variants (each with a name).
+void Importer::read_variants() {
+    const json* ext = extension(root_, "KHR_materials_variants");
+    if (!ext) return;
+    const std::string where = "extensions.KHR_materials_variants";
+    const json& variants = array_of(*ext, "variants");
+    for (size_t i = 0; i < variants.size(); ++i) {
+        std::string name = string(variants[i], "name");
+        if (name.empty())
+            warn(where + index_path(".variants", i), "has no name",
+                 fmt::format("it can be selected as --variant {}", i));
+        scene_.variants.push_back(std::move(name));
+    }
+}
+
+// KHR_materials_variants on a primitive: "mappings", each a material and the variants
+// that use it. A mapping with a bad material or variant index is skipped; a variant
+// mapped twice keeps its first material (the extension allows one per primitive).
+void Importer::read_variant_mappings(const json& p, const std::string& where, Primitive& out) {
+    const json* ext = extension(p, "KHR_materials_variants");
+    if (!ext) return;
+    const std::string ewhere = where + ".extensions.KHR_materials_variants";
+    const json& mappings = array_of(*ext, "mappings");
+    std::set<int32_t> mapped;
+    for (size_t m = 0; m < mappings.size(); ++m) {
+        const std::string mwhere = ewhere + index_path(".mappings", m);
+        const json& mapping = mappings[m];
+        const int32_t material = ref(mapping, "material", scene_.materials.size(), mwhere,
+                                     "material", "mapping ignored");
+        if (material < 0) {
+            if (!member(mapping, "material")) warn(mwhere, "has no material", "mapping ignored");
+            continue;
+        }
+        const json& variants = array_of(mapping, "variants");
+        for (size_t v = 0; v < variants.size(); ++v) {
+            const std::string vwhere = mwhere + index_path(".variants", v);
+            const json& variant = variants[v];
+            if (!variant.is_number_integer() || variant.get<int64_t>() < 0 ||
+                variant.get<int64_t>() >= static_cast<int64_t>(scene_.variants.size())) {
+                warn(vwhere, fmt::format("is not a variant index below {}", scene_.variants.size()),
+                     "ignored");
+                continue;
+            }
+            const auto index = static_cast<int32_t>(variant.get<int64_t>());
+            if (!mapped.insert(index).second) {
+                warn(vwhere, fmt::format("variant {} is mapped twice", index),
+                     "the first mapping's material is used");
+                continue;
+            }
+            out.variant_materials.push_back({index, material});
+        }
+    }
+}
+
 Result<std::vector<float>> Importer::read_float_accessor(int accessor,
                                                          const gltf::DracoPrimitive* draco,
                                                          const std::string& semantic,
@@ -1162,6 +1218,7 @@ bool Importer::read_primitive(const json& p, const std::string& where, Primitive
     }
     out.material = ref(p, "material", scene_.materials.size(), where, "material",
                        "the default material is used");
+    read_variant_mappings(p, where, out);
 
     // KHR_draco_mesh_compression: decode first; accessors then describe the result.
     std::optional<gltf::DracoPrimitive> draco;
@@ -2100,6 +2157,7 @@ Result<Scene> Importer::run() {
     read_images();
     read_samplers_textures();
     read_materials();
+    read_variants();
     if (Status s = read_meshes(); !s) return s.error();
     read_cameras_lights();
     read_skins();

@@ -1958,6 +1958,53 @@ TEST(ImportReferences, AnimationPointersToMaterialsLightsAndCameras) {
     EXPECT_EQ(rest.lights[0].intensity, 2.0f);
 }
 
+// KHR_materials_variants: the root's variant names and each primitive's mappings; bad
+// material or variant indices and a variant mapped twice are skipped with a warning.
+// Selecting a variant gives the mapped primitives its material, the others keep theirs.
+TEST(ImportReferences, MaterialVariantsMapAndSelect) {
+    const fs::path dir = test_dir();
+    GltfFixture f = triangle_fixture();
+    f.doc["materials"] = json::array({{{"name", "default"}}, {{"name", "red"}}, {{"name", "blue"}}});
+    json& prim = f.doc["meshes"][0]["primitives"][0];
+    prim["material"] = 0;
+    prim["extensions"]["KHR_materials_variants"]["mappings"] =
+        json::array({{{"material", 1}, {"variants", {0}}},
+                     {{"material", 2}, {"variants", {0, 1, 7}}},
+                     {{"material", 9}, {"variants", {1}}}});
+    f.doc["extensions"]["KHR_materials_variants"]["variants"] =
+        json::array({{{"name", "Crimson"}}, json::object()});
+    f.doc["extensionsUsed"] = {"KHR_materials_variants"};
+    Imported r = import(f.write_gltf(dir, "variants"));
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    EXPECT_EQ(r.scene->variants, (std::vector<std::string>{"Crimson", ""}));
+    const Primitive& p = r.scene->meshes.at(0).primitives.at(0);
+    ASSERT_EQ(p.variant_materials.size(), 2u) << all_warnings(r.diag);
+    EXPECT_EQ(p.variant_materials[0].variant, 0);
+    EXPECT_EQ(p.variant_materials[0].material, 1);
+    EXPECT_EQ(p.variant_materials[1].variant, 1);
+    EXPECT_EQ(p.variant_materials[1].material, 2);
+    const std::string m = "variants.gltf: meshes[0].primitives[0].extensions.KHR_materials_variants.";
+    EXPECT_WARNING(r.diag, m + "mappings[1].variants[0]: variant 0 is mapped twice",
+                   "; the first mapping's material is used");
+    EXPECT_WARNING(r.diag, m + "mappings[1].variants[2]: is not a variant index below 2", "; ignored");
+    EXPECT_WARNING(r.diag, m + "mappings[2].material: material 9 does not exist", "; mapping ignored");
+    EXPECT_WARNING(r.diag, "extensions.KHR_materials_variants.variants[1]: has no name",
+                   "; it can be selected as --variant 1");
+
+    EXPECT_EQ(*find_material_variant(*r.scene, ""), kInvalidIndex);
+    EXPECT_EQ(*find_material_variant(*r.scene, "Crimson"), 0);
+    EXPECT_EQ(*find_material_variant(*r.scene, "1"), 1);
+    const Result<int32_t> missing = find_material_variant(*r.scene, "Teal");
+    ASSERT_FALSE(missing);
+    EXPECT_NE(missing.error().message.find("no variant 'Teal'; the asset has 2 (0 'Crimson', 1)"),
+              std::string::npos) << missing.error().message;
+    Scene chosen = *r.scene;
+    select_material_variant(chosen, kInvalidIndex);
+    EXPECT_EQ(chosen.meshes[0].primitives[0].material, 0);
+    select_material_variant(chosen, 1);
+    EXPECT_EQ(chosen.meshes[0].primitives[0].material, 2);
+}
+
 TEST(ImportReferences, NormalizedShortRotationOutputIsDequantized) {
     // KHR_mesh_quantization / glTF 2.0, 3.11: rotation outputs may be normalized
     // SHORT; 32767 is 1.0.

@@ -184,6 +184,56 @@ TEST(TurntableCli, AnimatedMaterialColourFollowsTheFrameTime) {
     EXPECT_GT(red.first, 3.0 * red.second);
 }
 
+// KHR_materials_variants: --variant gives render, thumb and turntable the variant's
+// materials; thumb's up-to-date check tells variants apart; an unknown variant is a
+// usage error naming the asset's variants.
+TEST(VariantsCli, RenderThumbAndTurntableUseTheChosenVariant) {
+    const fs::path dir = scratch("variants_cli");
+    json g = one_cube();  // material 0 red (0.8, 0.1, 0.1), material 1 grey
+    g["materials"].push_back({{"name", "Blue"},
+                              {"pbrMetallicRoughness",
+                               {{"baseColorFactor", {0.1, 0.1, 0.8, 1.0}}, {"metallicFactor", 0.0}}}});
+    g["meshes"][0]["primitives"][0]["extensions"]["KHR_materials_variants"]["mappings"] =
+        json::array({{{"material", 2}, {"variants", {1}}}});
+    g["extensions"]["KHR_materials_variants"]["variants"] =
+        json::array({{{"name", "Red"}}, {{"name", "Blue"}}});
+    g["extensionsUsed"] = {"KHR_materials_variants"};
+    write_json(dir / "cube.gltf", g);
+    const std::string small = " --width 32 --height 32 --spp 4";
+    CliRun r = run_glint(dir, "render cube.gltf -o default.png" + small);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto def = mean_red_blue(dir / "default.png");
+    EXPECT_GT(def.first, 3.0 * def.second);
+    r = run_glint(dir, "render cube.gltf -o blue.png --variant Blue" + small);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto blue = mean_red_blue(dir / "blue.png");
+    EXPECT_GT(blue.second, 3.0 * blue.first);
+    r = run_glint(dir, "render cube.gltf -o red.png --variant 0" + small);  // maps nothing
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_GT(mean_red_blue(dir / "red.png").first, 3.0 * mean_red_blue(dir / "red.png").second);
+    r = run_glint(dir, "render cube.gltf -o x.png --variant Teal" + small);
+    EXPECT_EQ(r.exit_code, 3);
+    EXPECT_NE(r.err.find("no variant 'Teal'; the asset has 2 (0 'Red', 1 'Blue')"),
+              std::string::npos) << r.err;
+
+    r = run_glint(dir, "thumb cube.gltf -o thumb.png --size 32 --spp 4");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_GT(mean_red_blue(dir / "thumb.png").first, 3.0 * mean_red_blue(dir / "thumb.png").second);
+    r = run_glint(dir, "thumb cube.gltf -o thumb.png --size 32 --spp 4 --variant Blue");
+    ASSERT_EQ(r.exit_code, 0) << r.err;  // not "up to date": another variant
+    EXPECT_GT(mean_red_blue(dir / "thumb.png").second, 3.0 * mean_red_blue(dir / "thumb.png").first);
+
+    r = run_glint(dir, "turntable cube.gltf -o tt --frames 2 --size 32 --spp 4 --variant Blue");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const auto frame = mean_red_blue(dir / "tt" / "frame_0001.png");
+    EXPECT_GT(frame.second, 3.0 * frame.first);
+
+    r = run_glint(dir, "inspect cube.gltf");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("variants    2"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("[1] \"Blue\""), std::string::npos) << r.out;
+}
+
 }  // namespace
 }  // namespace glint::jobs_test
 

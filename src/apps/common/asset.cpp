@@ -24,6 +24,9 @@ void add_pose_options(CLI::App& app, PoseArgs& args) {
     app.add_flag("--loop", args.loop,
                  "wrap the time modulo the animation's duration (default: clamp to the keys)");
     app.add_option("--scene", args.scene, "scene index (default: the asset's scene)");
+    app.add_option("--variant", args.variant,
+                   "KHR_materials_variants variant, by index or name (default: the default "
+                   "materials)");
 }
 
 Result<LoadedAsset> load_posed_asset(const std::string& file, const PoseArgs& args,
@@ -44,6 +47,14 @@ Result<LoadedAsset> load_posed_asset(const std::string& file, const PoseArgs& ar
     if (!imported) return imported.error();
     LoadedAsset asset;
     asset.scene = std::move(*imported);
+    // KHR_materials_variants: the chosen variant's materials, before the decode so that
+    // exactly the images they use are decoded.
+    Result<int32_t> variant = find_material_variant(asset.scene, args.variant);
+    if (!variant) {
+        exit_status = exit_code::kUsage;
+        return Error{fmt::format("{}: --variant: {}", file, variant.error().message)};
+    }
+    select_material_variant(asset.scene, *variant);
     asset.timings.import_s = seconds_since(t0);
     // The file's digest (for the output's metadata) is computed on its own thread while
     // the textures decode: it only reads the file, which import just accepted. Under

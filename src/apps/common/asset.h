@@ -20,12 +20,13 @@
 
 namespace glint::apps {
 
-// --animation, --time, --loop, --scene
+// --animation, --time, --loop, --scene, --variant
 struct PoseArgs {
     std::string animation;  // index, name or "none"; empty: the first animation
     double time_s = 0.0;
     bool loop = false;
     int scene = -1;
+    std::string variant;    // KHR_materials_variants index or name; empty: the defaults
 };
 void add_pose_options(CLI::App& app, PoseArgs& args);
 
