@@ -18,6 +18,7 @@
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
 
 #include "common/asset.h"
@@ -164,6 +165,13 @@ std::vector<std::string> compare_structure(const Scene& a, const Scene& b) {
             if (p.indices != q.indices) parts.push_back("indices");
             if (p.targets.size() != q.targets.size()) parts.push_back("morph targets");
             if (p.material != q.material) parts.push_back("material");
+            const auto mapping = [](const Primitive::VariantMaterial& v) {
+                return std::make_pair(v.variant, v.material);
+            };
+            if (!std::equal(p.variant_materials.begin(), p.variant_materials.end(),
+                            q.variant_materials.begin(), q.variant_materials.end(),
+                            [&](const auto& u, const auto& v) { return mapping(u) == mapping(v); }))
+                parts.push_back("variant mappings");
             if (parts.empty()) continue;
             std::string list;
             for (const std::string& s : parts) list += (list.empty() ? "" : ", ") + s;
@@ -272,6 +280,10 @@ std::vector<std::string> compare_structure(const Scene& a, const Scene& b) {
     counts("cameras", a.cameras.size(), b.cameras.size());
     counts("lights", a.lights.size(), b.lights.size());
     counts("skins", a.skins.size(), b.skins.size());
+    // KHR_materials_variants: the variants by index (what --variant N selects).
+    if (a.variants != b.variants)
+        out.push_back(fmt::format("variants [{}] -> [{}]", fmt::join(a.variants, ", "),
+                                  fmt::join(b.variants, ", ")));
     return out;
 }
 

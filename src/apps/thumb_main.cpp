@@ -73,6 +73,8 @@ struct ThumbJob {
     double time_s = 0.0;
     bool has_animation = false;
     std::string animation;
+    bool has_variant = false;
+    std::string variant;  // KHR_materials_variants name or index
     json camera;  // null / "auto" / glTF camera index / {azimuth, elevation, fill, fov}
     std::string settings_sha256;
 };
@@ -181,6 +183,7 @@ json render_one(const ThumbJob& job, const ThumbConfig& cfg) {
     PoseArgs pose = cfg.pose;
     if (job.has_time) pose.time_s = job.time_s;
     if (job.has_animation) pose.animation = job.animation;
+    if (job.has_variant) pose.variant = job.variant;
     Diagnostics diagnostics;
     ImportOptions import;
     import.limits = cfg.limits;
@@ -295,6 +298,7 @@ std::string job_settings_sha(const ThumbConfig& cfg, const ThumbJob& job) {
     std::string s = cfg.base_settings;
     if (job.has_time) s += fmt::format("|job time {}", job.time_s);
     if (job.has_animation) s += "|job anim " + job.animation;
+    if (job.has_variant) s += "|job variant " + job.variant;
     if (!job.camera.is_null()) s += "|job camera " + job.camera.dump();
     return sha256_hex(s);
 }
@@ -345,13 +349,16 @@ bool read_manifest(const std::string& path, const std::string& out_dir,
                 job.time_s = j["time"].get<double>();
             }
         }
-        if (j.contains("animation")) {
-            job.has_animation = true;
-            if (j["animation"].is_string()) job.animation = j["animation"].get<std::string>();
-            else if (j["animation"].is_number_integer())
-                job.animation = std::to_string(j["animation"].get<long long>());
-            else job.error = where + ": \"animation\" must be a name or an index";
-        }
+        // "animation" and "variant": a name or an index.
+        auto name_or_index = [&](const char* key, bool& has, std::string& value) {
+            if (!j.contains(key)) return;
+            has = true;
+            if (j[key].is_string()) value = j[key].get<std::string>();
+            else if (j[key].is_number_integer()) value = std::to_string(j[key].get<long long>());
+            else job.error = where + ": \"" + key + "\" must be a name or an index";
+        };
+        name_or_index("animation", job.has_animation, job.animation);
+        name_or_index("variant", job.has_variant, job.variant);
         if (j.contains("camera")) job.camera = j["camera"];
         jobs.push_back(job);
     }
@@ -403,7 +410,7 @@ int thumb_main(int argc, char** argv) {
     app.add_option("--jobs,-j", jobs_n, "assets rendered at the same time (worker processes)")
         ->capture_default_str();
     app.add_option("--manifest", manifest,
-                   "JSONL file: one {\"input\", \"output\"?, \"time\"?, \"animation\"?, "
+                   "JSONL file: one {\"input\", \"output\"?, \"time\"?, \"animation\"?, \"variant\"?, "
                    "\"camera\"?} per line (inputs relative to the manifest)");
     app.add_option("--report", report_path,
                    "JSONL report: one line per input (status, output, seconds, triangles, "

@@ -38,7 +38,7 @@ const std::vector<ExtensionSupport>& known_extensions() {
          "thin-walled transmission lobes"},
         {"KHR_materials_dispersion", SupportLevel::Ignored, "core material rendered"},
         {"KHR_materials_variants", SupportLevel::Full,
-         "default materials rendered; --variant NAME|INDEX selects a variant's"},
+         "default materials rendered; --variant NAME|INDEX renders a variant's materials"},
         {"KHR_materials_pbrSpecularGlossiness", SupportLevel::Ignored,
          "archived extension; metallic-roughness fallback rendered"},
         {"KHR_xmp_json_ld", SupportLevel::Ignored, "metadata only"},

@@ -1119,6 +1119,10 @@ void Importer::read_variant_mappings(const json& p, const std::string& where, Pr
     const json* ext = extension(p, "KHR_materials_variants");
     if (!ext) return;
     const std::string ewhere = where + ".extensions.KHR_materials_variants";
+    if (const json* given = member(*ext, "mappings"); !given || !given->is_array()) {
+        warn(ewhere + ".mappings", "is not an array", "the primitive has no variants");
+        return;
+    }
     const json& mappings = array_of(*ext, "mappings");
     std::set<int32_t> mapped;
     for (size_t m = 0; m < mappings.size(); ++m) {
@@ -1130,17 +1134,23 @@ void Importer::read_variant_mappings(const json& p, const std::string& where, Pr
             if (!member(mapping, "material")) warn(mwhere, "has no material", "mapping ignored");
             continue;
         }
+        if (const json* given = member(mapping, "variants"); !given || !given->is_array()) {
+            warn(mwhere + ".variants", "is not an array", "mapping ignored");
+            continue;
+        }
         const json& variants = array_of(mapping, "variants");
         for (size_t v = 0; v < variants.size(); ++v) {
             const std::string vwhere = mwhere + index_path(".variants", v);
+            // An index, as JSON integers are read elsewhere: 2.0 counts, 2.5 does not.
             const json& variant = variants[v];
-            if (!variant.is_number_integer() || variant.get<int64_t>() < 0 ||
-                variant.get<int64_t>() >= static_cast<int64_t>(scene_.variants.size())) {
+            const double d = variant.is_number() ? variant.get<double>() : -1.0;
+            if (!(d >= 0.0 && d < static_cast<double>(scene_.variants.size()) &&
+                  d == std::floor(d))) {
                 warn(vwhere, fmt::format("is not a variant index below {}", scene_.variants.size()),
                      "ignored");
                 continue;
             }
-            const auto index = static_cast<int32_t>(variant.get<int64_t>());
+            const auto index = static_cast<int32_t>(d);
             if (!mapped.insert(index).second) {
                 warn(vwhere, fmt::format("variant {} is mapped twice", index),
                      "the first mapping's material is used");

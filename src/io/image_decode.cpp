@@ -92,7 +92,16 @@ void decode_images(Scene& scene, const ImageDecodeOptions& options,
             if (image >= 0 && static_cast<size_t>(image) < count)
                 rendered[static_cast<size_t>(image)] = 1;
         };
-        for (const Material& m : scene.materials) {
+        // Only the materials some primitive uses: a KHR_materials_variants asset lists
+        // every variant's materials, and the ones not selected are never sampled.
+        std::vector<char> used(scene.materials.size(), 0);
+        for (const Mesh& mesh : scene.meshes)
+            for (const Primitive& p : mesh.primitives)
+                if (p.material >= 0 && static_cast<size_t>(p.material) < used.size())
+                    used[static_cast<size_t>(p.material)] = 1;
+        for (size_t mi = 0; mi < scene.materials.size(); ++mi) {
+            if (!used[mi]) continue;
+            const Material& m = scene.materials[mi];
             mark(m.base_color_texture);
             mark(m.metallic_roughness_texture);
             mark(m.normal_texture);

@@ -435,10 +435,11 @@ TEST(DecodeImages, OversizeDeclaredDimensionsRejectedFromTheHeader) {
     EXPECT_TRUE(scene.images[0].decode_failed);
 }
 
-// Renders decode only what they sample: an occlusion-only image and an image no
-// material uses stay encoded and undecoded, with no warning; an image shared by the occlusion and
-// metallic-roughness slots (a packed ORM map) is decoded, and so are the sheen's. Without
-// the option, all are.
+// Renders decode only what they sample: an occlusion-only image, an image no material
+// uses and the images of a material no primitive uses (a KHR_materials_variants variant
+// not selected) stay encoded and undecoded, with no warning; an image shared by the
+// occlusion and metallic-roughness slots (a packed ORM map) is decoded, and so are the
+// sheen's. Without the option, all are.
 TEST(DecodeImages, OnlyRenderedImagesSkipsOcclusionAndUnusedImages) {
     const std::vector<uint8_t> png = make_png(2, 2, 2, 8, std::vector<int>(12, 50));
     auto make_scene = [&] {
@@ -472,6 +473,21 @@ TEST(DecodeImages, OnlyRenderedImagesSkipsOcclusionAndUnusedImages) {
         sheen.sheen_color_texture.texture = 5;
         sheen.sheen_roughness_texture.texture = 6;
         scene.materials.push_back(sheen);
+        // images[8]: the base colour of material 3, which no primitive uses.
+        scene.images.push_back(scene.images[5]);
+        Texture unused;
+        unused.image = 8;
+        scene.textures.push_back(unused);
+        Material variant;
+        variant.base_color_texture.texture = 7;
+        scene.materials.push_back(variant);
+        Mesh mesh;
+        for (int32_t material : {0, 1, 2, 1}) {
+            Primitive p;
+            p.material = material;
+            mesh.primitives.push_back(p);
+        }
+        scene.meshes.push_back(mesh);
         return scene;
     };
     Scene scene = make_scene();
@@ -480,8 +496,8 @@ TEST(DecodeImages, OnlyRenderedImagesSkipsOcclusionAndUnusedImages) {
     Diagnostics diagnostics;
     decode_images(scene, options, diagnostics);
     EXPECT_TRUE(diagnostics.empty());
-    const bool expected[] = {true, false, true, true, true, false, true, true};
-    for (size_t i = 0; i < 8; ++i) {
+    const bool expected[] = {true, false, true, true, true, false, true, true, false};
+    for (size_t i = 0; i < 9; ++i) {
         EXPECT_EQ(scene.images[i].decoded(), expected[i]) << i;
         EXPECT_FALSE(scene.images[i].decode_failed) << i;
         // Decoded images release their bytes; skipped ones keep them (glint diff).
@@ -489,7 +505,7 @@ TEST(DecodeImages, OnlyRenderedImagesSkipsOcclusionAndUnusedImages) {
     }
     Scene all = make_scene();
     decode_images(all, ImageDecodeOptions{}, diagnostics);
-    for (size_t i = 0; i < 8; ++i) EXPECT_TRUE(all.images[i].decoded()) << i;
+    for (size_t i = 0; i < 9; ++i) EXPECT_TRUE(all.images[i].decoded()) << i;
 }
 
 TEST(DecodeImages, TotalBudgetCountsInImageOrder) {

@@ -232,6 +232,25 @@ TEST(VariantsCli, RenderThumbAndTurntableUseTheChosenVariant) {
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(r.out.find("variants    2"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("[1] \"Blue\""), std::string::npos) << r.out;
+
+    // A thumb manifest line picks its own variant.
+    {
+        std::ofstream(dir / "jobs.jsonl") << R"({"input": "cube.gltf", "output": "m.png", "variant": "Blue"})"
+                                          << "\n";
+    }
+    r = run_glint(dir, "thumb --manifest jobs.jsonl --size 32 --spp 4");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_GT(mean_red_blue(dir / "m.png").second, 3.0 * mean_red_blue(dir / "m.png").first);
+
+    // diff reports a remapped variant even where the default materials render the same.
+    json remapped = g;
+    remapped["meshes"][0]["primitives"][0]["extensions"]["KHR_materials_variants"]["mappings"][0]
+            ["material"] = 0;
+    remapped["extensions"]["KHR_materials_variants"]["variants"][1]["name"] = "Navy";
+    write_json(dir / "remapped.gltf", remapped);
+    r = run_glint(dir, "diff cube.gltf remapped.gltf --views front --size 16 --spp 2");
+    EXPECT_NE(r.out.find("primitive 0: variant mappings changed"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("variants [Red, Blue] -> [Red, Navy]"), std::string::npos) << r.out;
 }
 
 }  // namespace

@@ -508,6 +508,53 @@ def pointer_amplification(a):
 simple("anim_pointer_mesh_weights_amplification", pointer_amplification, "render",
        "over the limit of 1048576 for mesh weights pointers", only=["inspect", "pose", "render"])
 
+
+def pointer_properties_hostile(a):
+    """KHR_animation_pointer material, light and camera pointers that name nothing:
+    indices past 2^32, negative, empty, cut short, objects that do not exist, and one
+    valid pointer whose values are far out of range (clamped, not rejected)."""
+    a.doc["materials"] = [{}]
+    a.prim()["material"] = 0
+    t = a.floats([0.0, 1.0], "SCALAR", min=[0.0], max=[1.0])
+    v4 = a.floats([1e30, -1e30, 0.5, 1.0, -5.0, 7.0, 0.5, 1.0], "VEC4")
+    v3 = a.floats([1.0, 2.0, 3.0, 4.0, 5.0, 6.0], "VEC3")
+    pointers = ["/materials/4294967296/emissiveFactor", "/materials/0/", "/materials/",
+                "/materials/-1/emissiveFactor", "/materials/1/emissiveFactor",
+                "/extensions/KHR_lights_punctual/lights/0/color", "/cameras/0/perspective/yfov",
+                "/materials/0/pbrMetallicRoughness/baseColorFactor/0", "",
+                "/materials/0/emissiveFactor"]
+    channels = [{"sampler": 1, "target": {"path": "pointer", "extensions": {
+        "KHR_animation_pointer": {"pointer": p}}}} for p in pointers]
+    channels.append({"sampler": 0, "target": {"path": "pointer", "extensions": {
+        "KHR_animation_pointer": {"pointer": "/materials/0/pbrMetallicRoughness/baseColorFactor"}}}})
+    a.doc["animations"] = [{"samplers": [{"input": t, "output": v4}, {"input": t, "output": v3}],
+                            "channels": channels}]
+    a.doc["extensionsUsed"] = ["KHR_animation_pointer"]
+
+
+simple("anim_pointer_properties_hostile", pointer_properties_hostile, "render",
+       "'/materials/1/emissiveFactor': material 1 does not exist")
+
+
+def variants_hostile(a):
+    """KHR_materials_variants mappings of every wrong shape: not an array, entries that
+    are not objects, variant lists that are not arrays, indices negative, fractional or
+    past 2^63, a missing material, and a variant mapped twice."""
+    a.doc["materials"] = [{}, {}]
+    a.prim()["material"] = 0
+    a.prim()["extensions"] = {"KHR_materials_variants": {"mappings": [
+        5, {"material": 1}, {"material": 1, "variants": 3},
+        {"material": 1, "variants": [-1, 0.5, 2**64, "0", 9, 0, 0]}, {"variants": [0]},
+        {"material": 7, "variants": [0]}]}}
+    a.doc["extensions"] = {"KHR_materials_variants": {"variants": [{"name": "a"}, 5]}}
+    a.doc["extensionsUsed"] = ["KHR_materials_variants"]
+    a.doc["meshes"].append({"primitives": [{"attributes": a.prim()["attributes"], "extensions": {
+        "KHR_materials_variants": {"mappings": {"material": 0}}}}]})
+
+
+simple("variants_mappings_hostile", variants_hostile, "render",
+       "variant 0 is mapped twice")
+
 # --- NaN / Inf and degenerate transforms -------------------------------------------------
 
 files, file = with_doc(lambda a: None, setup_asset=None)
@@ -670,6 +717,8 @@ def many_images():
     a.doc["materials"] = [{"pbrMetallicRoughness": {"baseColorTexture": {"index": 0}},
                            "emissiveTexture": {"index": i}} for i in range(9)]
     a.triangle(material=0)
+    # One primitive per material: only the materials that primitives use are decoded.
+    a.doc["meshes"][0]["primitives"] = [dict(a.prim(), material=i) for i in range(9)]
     files = a.gltf()
     for i in range(9):
         files["big%d.png" % i] = png(8000, 8000, header_only=True)
