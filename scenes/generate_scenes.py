@@ -22,6 +22,8 @@ Scenes (named by feature, yocto-gl style):
   iridescence   KHR_materials_iridescence: a near-black glossy sphere under a 300 nm
                 film, the same under a 600 nm film, and a gold sphere under a 250 nm
                 film of IOR 1.8
+  volume        KHR_materials_volume: a clear glass ball (IOR 1.5) and an amber one
+                that absorbs over 0.25 m, in front of coloured stripes on a grey floor
 """
 import base64
 import json
@@ -364,6 +366,41 @@ def iridescence():
     b.write("iridescence")
 
 
+def volume():
+    b = Builder()
+    b.gltf["extensionsUsed"] = ["KHR_materials_transmission", "KHR_materials_volume",
+                                "KHR_materials_ior"]
+    down = math.sin(math.radians(-90) / 2), math.cos(math.radians(-90) / 2)
+    fpos, fnrm, fuv, fidx = quad(3.0, 2.6)
+    floor = b.material(name="floor", pbrMetallicRoughness={"baseColorFactor": [0.6, 0.6, 0.6, 1],
+                                                           "metallicFactor": 0.0, "roughnessFactor": 0.9})
+    b.node(name="floor", mesh=b.mesh(fpos, fnrm, fidx, floor, fuv), translation=[0.0, 0.0, -0.4],
+           rotation=[r(down[0]), 0.0, 0.0, r(down[1])])
+    # Vertical stripes behind the balls: the lens effect flips and shrinks them.
+    spos, snrm, suv, sidx = quad(0.3, 1.2)
+    for k, color in enumerate(([0.8, 0.1, 0.08], [0.9, 0.9, 0.9], [0.1, 0.2, 0.8], [0.9, 0.75, 0.1],
+                               [0.8, 0.1, 0.08], [0.9, 0.9, 0.9], [0.1, 0.2, 0.8], [0.9, 0.75, 0.1])):
+        m = b.material(name="stripe%d" % k, pbrMetallicRoughness={"baseColorFactor": color + [1],
+                                                                  "metallicFactor": 0.0,
+                                                                  "roughnessFactor": 0.8})
+        b.node(name="stripe%d" % k, mesh=b.mesh(spos, snrm, sidx, m, suv),
+               translation=[r(-1.05 + 0.3 * k), 0.6, -1.2])
+    pos, nrm, uv, idx = sphere(0.4, 48, 96)
+    for name, x, volume_ext in (
+            ("clear_glass", -0.5, {"thicknessFactor": 0.8}),
+            ("amber_glass", 0.5, {"thicknessFactor": 0.8, "attenuationDistance": 0.25,
+                                  "attenuationColor": [0.95, 0.55, 0.15]})):
+        # Single-sided: doubleSided has no effect on volume boundaries.
+        m = b.material(name=name,
+                       extensions={"KHR_materials_transmission": {"transmissionFactor": 1.0},
+                                   "KHR_materials_volume": volume_ext,
+                                   "KHR_materials_ior": {"ior": 1.5}},
+                       pbrMetallicRoughness={"baseColorFactor": [1, 1, 1, 1], "metallicFactor": 0.0,
+                                             "roughnessFactor": 0.0})
+        b.node(name=name, mesh=b.mesh(pos, nrm, idx, m, uv), translation=[x, 0.4, 0.0])
+    b.write("volume")
+
+
 if __name__ == "__main__":
     mr_spheres()
     furnace()
@@ -375,3 +412,4 @@ if __name__ == "__main__":
     sheen()
     anisotropy()
     iridescence()
+    volume()

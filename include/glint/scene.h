@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -140,6 +141,16 @@ struct Material {
     // re-emitted (factor x texture R, linear, in [0, 1]).
     float transmission_factor = 0.0f;
     TextureRef transmission_texture;
+    // KHR_materials_volume: thicknessFactor > 0 makes the surface the boundary of a
+    // homogeneous medium (the mesh must be closed) instead of a thin wall: rays refract
+    // through it by the IOR, and inside they lose exp(-sigma d) over a distance d with
+    // sigma = -ln(attenuationColor) / attenuationDistance (per channel; the default
+    // distance, +inf, absorbs nothing). The thickness value itself (and its texture) is
+    // a rasteriser's stand-in for the distance a path tracer measures, so only its sign
+    // matters here. See is_volume_boundary().
+    float thickness_factor = 0.0f;
+    float attenuation_distance = std::numeric_limits<float>::infinity();
+    vec3 attenuation_color{1.0f};
     AlphaMode alpha_mode = AlphaMode::Opaque;
     float alpha_cutoff = 0.5f;
     bool double_sided = false;
@@ -147,6 +158,14 @@ struct Material {
     // Material extensions present on this material that glint does not render; the
     // core material is used instead and a warning names them.
     std::vector<std::string> unsupported_extensions;
+
+    // KHR_materials_volume only acts with transmission (the extension's "light enters
+    // the volume through transmission"): a surface is a volume boundary when it has a
+    // thickness and a transmission factor, and is not unlit. doubleSided does not apply
+    // to volume boundaries (the extension: "The doubleSided property has no effect").
+    bool is_volume_boundary() const {
+        return thickness_factor > 0.0f && transmission_factor > 0.0f && !unlit;
+    }
 };
 
 // ---------------------------------------------------------------------------------------
@@ -276,6 +295,7 @@ enum class AnimatedProperty : uint8_t {
     ClearcoatFactor, ClearcoatRoughnessFactor, SheenColorFactor, SheenRoughnessFactor,
     AnisotropyStrength, AnisotropyRotation, IridescenceFactor, IridescenceIor,
     IridescenceThicknessMinimum, IridescenceThicknessMaximum, TransmissionFactor,
+    ThicknessFactor, AttenuationDistance, AttenuationColor,
     TextureOffset, TextureRotation, TextureScale,
     LightColor, LightIntensity, LightRange, LightInnerConeAngle, LightOuterConeAngle,
     CameraYfov, CameraAspectRatio, CameraZnear, CameraZfar, CameraXmag, CameraYmag,

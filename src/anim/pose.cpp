@@ -400,6 +400,15 @@ void apply_to_material(const Pose::PropertyValue& p, Material& m) {
             m.iridescence_thickness_max = v[0] >= 0.0f ? v[0] : 400.0f;
             break;
         case AnimatedProperty::TransmissionFactor: m.transmission_factor = unit(v[0]); break;
+        case AnimatedProperty::ThicknessFactor:
+            m.thickness_factor = v[0] >= 0.0f ? v[0] : 0.0f;
+            break;
+        case AnimatedProperty::AttenuationDistance:
+            m.attenuation_distance = v[0] > 0.0f ? v[0] : std::numeric_limits<float>::infinity();
+            break;
+        case AnimatedProperty::AttenuationColor:
+            m.attenuation_color = glm::clamp(vec3(v[0], v[1], v[2]), 0.0f, 1.0f);
+            break;
         case AnimatedProperty::TextureOffset:
         case AnimatedProperty::TextureRotation:
         case AnimatedProperty::TextureScale:

@@ -1,5 +1,6 @@
 // glint inspect FILE [--json]: what a glTF/GLB asset holds, for people and for scripts.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <set>
@@ -143,6 +144,14 @@ json describe(const Scene& scene, const GeometrySummary& rest, const Diagnostics
                              {"clearcoatFactor", m.clearcoat_factor},
                              {"clearcoatRoughnessFactor", m.clearcoat_roughness_factor},
                              {"transmissionFactor", m.transmission_factor},
+                             {"thicknessFactor", m.thickness_factor},
+                             // null: +inf, the default (JSON has no infinity)
+                             {"attenuationDistance", std::isfinite(m.attenuation_distance)
+                                                         ? json(m.attenuation_distance)
+                                                         : json(nullptr)},
+                             {"attenuationColor", {m.attenuation_color.x, m.attenuation_color.y,
+                                                   m.attenuation_color.z}},
+                             {"volumeBoundary", m.is_volume_boundary()},
                              {"sheenColorFactor", {m.sheen_color_factor.x,
                                                    m.sheen_color_factor.y,
                                                    m.sheen_color_factor.z}},

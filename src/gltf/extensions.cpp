@@ -21,8 +21,9 @@ const std::vector<ExtensionSupport>& known_extensions() {
          "no KTX2/Basis decoder in Debian 12; the fallback image or the factor is used"},
         {"KHR_materials_transmission", SupportLevel::Full,
          "thin-walled GGX transmission; smooth surfaces pass rays and shadow rays straight"},
-        {"KHR_materials_volume", SupportLevel::Ignored,
-         "surfaces stay thin-walled: no refraction or attenuation inside"},
+        {"KHR_materials_volume", SupportLevel::Partial,
+         "smooth boundaries refract, media absorb (attenuation); rough ones transmit "
+         "thin-walled, with the absorption"},
         {"KHR_materials_ior", SupportLevel::Full, "dielectric Fresnel f0 from the ior"},
         {"KHR_materials_specular", SupportLevel::Full,
          "dielectric specular strength and F0 colour, factors and textures"},

@@ -108,6 +108,10 @@ constexpr PropertyName kMaterialProperties[] = {
      AnimatedProperty::IridescenceThicknessMaximum, 1},
     {"extensions/KHR_materials_transmission/transmissionFactor",
      AnimatedProperty::TransmissionFactor, 1},
+    {"extensions/KHR_materials_volume/thicknessFactor", AnimatedProperty::ThicknessFactor, 1},
+    {"extensions/KHR_materials_volume/attenuationDistance",
+     AnimatedProperty::AttenuationDistance, 1},
+    {"extensions/KHR_materials_volume/attenuationColor", AnimatedProperty::AttenuationColor, 3},
 };
 
 // Texture slots whose KHR_texture_transform may be animated, and its three properties.
@@ -420,6 +424,7 @@ private:
     void read_anisotropy(const json& ext, const std::string& where, Material& out);
     void read_iridescence(const json& ext, const std::string& where, Material& out);
     void read_transmission(const json& ext, const std::string& where, Material& out);
+    void read_volume(const json& ext, const std::string& where, Material& out);
     float unit_factor(const json& ext, const char* key, float fallback, const std::string& where);
     Status read_meshes();
     bool read_primitive(const json& p, const std::string& where, Primitive& out);
@@ -1032,6 +1037,38 @@ void Importer::read_transmission(const json& ext, const std::string& where, Mate
     out.transmission_texture = read_texture_ref(ext, "transmissionTexture", where);
 }
 
+// KHR_materials_volume: thicknessFactor (default 0, at least 0), attenuationDistance
+// (default +inf, above 0) and attenuationColor (default white, components in [0, 1]).
+// thicknessTexture is not read: glint measures the distance inside the mesh.
+void Importer::read_volume(const json& ext, const std::string& where, Material& out) {
+    const float thickness = number_f(ext, "thicknessFactor", 0.0f, where);
+    if (thickness >= 0.0f) {
+        out.thickness_factor = thickness;
+    } else {
+        warn(json_path(where, "thicknessFactor"), fmt::format("{} is negative", thickness),
+             "0 used: the surface stays thin-walled");
+    }
+    // Absent: +inf (JSON has no infinity). A malformed value is reported by number_f.
+    if (const json* d = member(ext, "attenuationDistance")) {
+        const float distance = number_f(ext, "attenuationDistance", 0.0f, where);
+        if (distance > 0.0f) {
+            out.attenuation_distance = distance;
+        } else if (d->is_number()) {
+            warn(json_path(where, "attenuationDistance"),
+                 fmt::format("{} is not above 0", distance),
+                 "+inf used: the medium absorbs nothing");
+        }
+    }
+    floats(ext, "attenuationColor", &out.attenuation_color.x, 3, where);
+    const vec3 given = out.attenuation_color;
+    out.attenuation_color = glm::clamp(given, vec3(0.0f), vec3(1.0f));
+    if (!(given == out.attenuation_color))
+        warn(json_path(where, "attenuationColor"),
+             fmt::format("[{}, {}, {}] is outside [0, 1]", given.x, given.y, given.z),
+             fmt::format("[{}, {}, {}] used", out.attenuation_color.x,
+                         out.attenuation_color.y, out.attenuation_color.z));
+}
+
 void Importer::read_materials() {
     const json& materials = array_of(root_, "materials");
     for (size_t i = 0; i < materials.size(); ++i) {
@@ -1084,6 +1121,8 @@ void Importer::read_materials() {
                     read_iridescence(it.value(), where + ".extensions." + name, out);
                 } else if (name == "KHR_materials_transmission") {
                     read_transmission(it.value(), where + ".extensions." + name, out);
+                } else if (name == "KHR_materials_volume") {
+                    read_volume(it.value(), where + ".extensions." + name, out);
                 } else {
                     out.unsupported_extensions.push_back(name);
                 }

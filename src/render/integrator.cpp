@@ -53,8 +53,44 @@ float max_component(const vec3& v) { return std::max(v.x, std::max(v.y, v.z)); }
 
 // glTF 2.0, 3.9.5: single-sided materials are invisible from behind (back-face
 // culling); `ng` is the geometric normal by winding, `wo` points back along the ray.
+// KHR_materials_volume: doubleSided has no effect on volume boundaries, which rays
+// leave from inside.
 bool culled(const Material& material, const vec3& ng, const vec3& wo) {
-    return !material.double_sided && glm::dot(ng, wo) < 0.0f;
+    return !material.double_sided && glm::dot(ng, wo) < 0.0f && !material.is_volume_boundary();
+}
+
+// KHR_materials_volume: the absorption coefficient of the medium behind a volume
+// boundary, sigma = -ln(attenuationColor) / attenuationDistance per channel (0 for the
+// default infinite distance; +inf for a black channel).
+vec3 medium_sigma(const Material& material) {
+    vec3 sigma(0.0f);
+    if (!std::isfinite(material.attenuation_distance)) return sigma;
+    for (int c = 0; c < 3; ++c) {
+        const float color = material.attenuation_color[c];
+        sigma[c] = color < 1.0f ? -std::log(color) / material.attenuation_distance : 0.0f;
+    }
+    return sigma;
+}
+
+// Beer-Lambert: what passes `distance` (>= 0, may be +inf) through a medium of
+// absorption `sigma`.
+vec3 medium_transmittance(const vec3& sigma, float distance) {
+    vec3 t(1.0f);
+    for (int c = 0; c < 3; ++c)
+        if (sigma[c] > 0.0f && distance > 0.0f) t[c] = std::exp(-sigma[c] * distance);
+    return t;
+}
+
+// KHR_materials_volume: the direction in which a ray of direction d (unit) leaves a
+// smooth volume boundary it passes: refracted by Snell's law about the shading normal n
+// (unit, on the incoming side: dot(d, n) < 0) for eta = n_incident / n_transmitted, or
+// with total internal reflection mirrored (*refracted false).
+vec3 refract_through(const vec3& d, const vec3& n, float eta, bool* refracted) {
+    const float cos_i = std::min(1.0f, -glm::dot(d, n));
+    const float k = 1.0f - eta * eta * std::max(0.0f, 1.0f - cos_i * cos_i);
+    *refracted = k >= 0.0f;
+    if (!*refracted) return d + 2.0f * cos_i * n;
+    return glm::normalize(eta * d + (eta * cos_i - std::sqrt(k)) * n);
 }
 
 template <typename T>
@@ -138,7 +174,10 @@ ShadingPoint shade(const IntegratorContext& ctx, const Material& material, const
         Hit hit;
         if (!intersect(accel, shadow, hit)) return throughput;
         const Material& material = material_or_default(*ctx.scene, hit.mesh->material);
-        if (!(material.transmission_factor > 0.0f) || material.unlit) return vec3(0.0f);
+        // A volume boundary refracts: no straight line passes it.
+        if (!(material.transmission_factor > 0.0f) || material.unlit ||
+            material.is_volume_boundary())
+            return vec3(0.0f);
         const SurfaceAttributes attributes = interpolate_hit(accel, hit);
         // The back face of single-sided glass lets light through as it lets paths
         // through (glTF 2.0, 3.9.5 culling), so that light sampling and the path loop
@@ -222,6 +261,10 @@ FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
     // record prefetched) when the ray was set up, so that an escape does not wait for
     // memory. Only maps locate; a uniform environment's eval ignores the texel.
     EnvironmentTexel escape_texel;
+    // KHR_materials_volume: the absorption of the medium the ray travels in (0 outside
+    // every volume; nested volumes are not tracked: leaving one means being outside).
+    vec3 sigma(0.0f);
+    bool in_medium = false;
 
     for (int bounce = 0;;) {
         Hit hit;
@@ -234,6 +277,10 @@ FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
             ++counters.segments;
             found = intersect(accel, ray, hit);
         }
+        if (in_medium)
+            beta *= medium_transmittance(
+                sigma, found ? hit.t * glm::length(ray.direction)
+                             : std::numeric_limits<float>::infinity());
         if (!found) {
             // Escaped: the environment. Seen directly it is background, not part of the
             // beauty (transparent background; the caller composites it if asked).
@@ -323,7 +370,38 @@ FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
                                                           ctx.seed ^ (0x7feb352du * crossing)),
                                     beta)) {
                 if (++passes > kMaxPassThrough) break;
-                step_through(ray, p, attributes.geometric_normal, hit.t);
+                if (material.is_volume_boundary()) {
+                    // KHR_materials_volume: the boundary refracts (or, past the critical
+                    // angle, reflects): a delta event, so what the new ray reaches is not
+                    // weighted against light sampling, which cannot pass a boundary.
+                    const bool entering = glm::dot(attributes.geometric_normal, wo) > 0.0f;
+                    const float ior = std::max(material.ior, 1.0f);
+                    const vec3 d = glm::normalize(ray.direction);
+                    bool refracted = false;
+                    vec3 dir = refract_through(d, sp.frame.n, entering ? 1.0f / ior : ior,
+                                               &refracted);
+                    // The new direction must be on the geometric side it should be on
+                    // (the shading normal can tilt it across); else the ray goes straight.
+                    const float side = glm::dot(dir, attributes.geometric_normal);
+                    const float through = glm::dot(d, attributes.geometric_normal);
+                    if (refracted ? !(side * through > 0.0f) : !(side * through < 0.0f)) {
+                        dir = d;
+                        refracted = true;
+                    }
+                    if (refracted) {
+                        in_medium = entering;
+                        sigma = entering ? medium_sigma(material) : vec3(0.0f);
+                    }
+                    ray = Ray{};
+                    ray.origin = offset_origin(p, attributes.geometric_normal, dir);
+                    ray.direction = dir;
+                    if (ctx.ray_seeds)
+                        ray.seed = hash_u32(px, py, sample_index,
+                                            ctx.seed ^ (0x2c1b3c6du * crossing));
+                    scattered = false;
+                } else {
+                    step_through(ray, p, attributes.geometric_normal, hit.t);
+                }
                 // What lies behind is seen through the surface: part of the image, not
                 // the background.
                 camera_ray = false;
@@ -362,7 +440,15 @@ FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
                         hash_u32(px, py, sample_index,
                                  ctx.seed ^ (0x9e3779b9u + static_cast<uint32_t>(bounce)));
                 ++counters.shadow_rays;
-                const vec3 arriving = shadow_transmittance(ctx, shadow, counters);
+                vec3 arriving = shadow_transmittance(ctx, shadow, counters);
+                // Absorbed by the medium the shadow ray crosses: the path's, or behind
+                // a rough volume boundary the light is sampled through.
+                if (material.is_volume_boundary() && light_side < 0.0f) {
+                    if (glm::dot(attributes.geometric_normal, wo) > 0.0f)
+                        arriving *= medium_transmittance(medium_sigma(material), ls.distance);
+                } else if (in_medium) {
+                    arriving *= medium_transmittance(sigma, ls.distance);
+                }
                 if (arriving.x > 0.0f || arriving.y > 0.0f || arriving.z > 0.0f) {
                     const float w =
                         ls.delta ? 1.0f : power_heuristic(1.0f, ls.pdf, 1.0f, bsdf_pdf);
@@ -382,6 +468,13 @@ FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
         // would leak light through it (or block transmitted light).
         const float wi_side = glm::dot(wi, ng);
         if (bs.wi.z > 0.0f ? !(wi_side > 0.0f) : !(wi_side < 0.0f)) break;
+        // A rough volume boundary's transmission lobe (thin-walled: not bent) still
+        // crosses into or out of the medium.
+        if (bs.wi.z < 0.0f && material.is_volume_boundary()) {
+            const bool entering = glm::dot(attributes.geometric_normal, wo) > 0.0f;
+            in_medium = entering;
+            sigma = entering ? medium_sigma(material) : vec3(0.0f);
+        }
         beta *= bs.weight;
         prev_bsdf_pdf = bs.pdf;
         prev_point = p;

@@ -57,7 +57,8 @@ struct IntegratorContext {
     // Rays carry a seed only for the stochastic alpha test in traversal; without
     // alpha-tested geometry nothing reads it, and the hashes are skipped.
     bool ray_seeds = true;
-    // Some material is KHR_materials_transmission: shadow rays that Embree's any-hit
+    // Some material is thin-walled KHR_materials_transmission (volume boundaries block
+    // shadow rays: they refract): shadow rays that Embree's any-hit
     // query finds blocked then look for smooth transmissive surfaces to pass through
     // (ShadingPoint::transmittance).
     bool transmissive_materials = false;

@@ -342,7 +342,7 @@ Result<RenderResult> render_frame(const Scene& scene, const Pose& pose,
     ctx.ray_seeds = accel->stats().alpha_tested_geometries > 0;
     ctx.transmissive_materials =
         std::any_of(scene.materials.begin(), scene.materials.end(), [](const Material& m) {
-            return m.transmission_factor > 0.0f && !m.unlit;
+            return m.transmission_factor > 0.0f && !m.unlit && !m.is_volume_boundary();
         });
 
     const int w = settings.width, h = settings.height;

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <numeric>
 #include <vector>
 
@@ -845,6 +846,177 @@ TEST(Transmission, GlassRendersBitIdenticallyOnAnyThreadCount) {
     EXPECT_EQ(std::memcmp(one.image.data.data(), two.image.data.data(),
                           one.image.data.size() * sizeof(float)),
               0);
+}
+
+// ---------------------------------------------------------------------------------------
+// KHR_materials_volume
+
+// Smooth glass that bounds a volume; single-sided, since doubleSided has no effect on
+// volume boundaries (rays leave through the back faces).
+Material volume_glass(float ior, const vec3& attenuation_color = vec3(1.0f),
+                      float attenuation_distance = std::numeric_limits<float>::infinity()) {
+    Material m = make_material(vec4(1.0f), 0.0f, 0.0f);
+    m.transmission_factor = 1.0f;
+    m.ior = ior;
+    m.thickness_factor = 1.0f;
+    m.attenuation_color = attenuation_color;
+    m.attenuation_distance = attenuation_distance;
+    return m;
+}
+
+// A closed box of half-extents h at the origin, faces outward (counter-clockwise seen
+// from outside).
+std::vector<Primitive> make_box(const vec3& h, int32_t material) {
+    std::vector<Primitive> faces;
+    for (int axis = 0; axis < 3; ++axis)
+        for (const float sign : {1.0f, -1.0f}) {
+            vec3 n(0.0f), a(0.0f), b(0.0f);
+            n[axis] = sign * h[axis];
+            // u x v must point along n: (axis+1, axis+2) is right-handed for +.
+            a[(axis + 1) % 3] = 2.0f * h[(axis + 1) % 3];
+            b[(axis + 2) % 3] = 2.0f * h[(axis + 2) % 3];
+            faces.push_back(sign > 0.0f ? make_quad(n, a, b, material) : make_quad(n, b, a, material));
+        }
+    return faces;
+}
+
+void add_box(SceneBuilder& b, const vec3& h, int32_t material, const vec3& at = vec3(0.0f)) {
+    for (Primitive& face : make_box(h, material)) b.add_mesh(std::move(face), at);
+}
+
+// A smooth, clear glass ball under a uniform white environment reflects and refracts
+// every ray out again (a sphere has no total internal reflection): it must vanish into
+// the furnace, back faces and all, exactly as the thin pane does.
+TEST(Volume, ClearGlassBallVanishesInAWhiteFurnace) {
+    SceneBuilder b;
+    b.add_mesh(make_uv_sphere(1.0f, 96, 48, b.add_material(volume_glass(1.5f))));
+    RenderSettings s = look_at(24, 64, vec3(0.0f, 0.0f, 4.0f), vec3(0.0f), 10.0f);
+    s.environment.mode = EnvironmentMode::Uniform;
+    s.environment.color = vec3(1.0f);
+    const RenderResult r = render_or_die(b.scene, s);
+    ASSERT_FALSE(r.image.empty());
+    const Channels c(r.image);
+    const Estimate e = region_mean(r.image, [&](int x, int y) { return r.image.at(x, y, c.a) == 1.0f; },
+                                   [&](int x, int y) { return pixel_luminance(r.image, c, x, y); });
+    ASSERT_EQ(e.pixels, 24u * 24u);  // 10 degrees at distance 4 see only the ball
+    std::printf("clear glass ball in a white furnace: %.5f +- %.5f\n", e.mean, e.stderr_);
+    EXPECT_NEAR(e.mean, 1.0, 4.0 * e.stderr_ + 2e-3);
+}
+
+// Light crossing a slab of thickness d keeps exp(-sigma d) with sigma = -ln(c) / D for
+// attenuationColor c and attenuationDistance D: at d = D exactly c. IOR 1 bends and
+// reflects nothing at normal incidence, so the view through the slab's centre is the
+// white environment times c. A thin-walled slab (thickness 0) absorbs nothing.
+TEST(Volume, AbsorptionFollowsBeerLambert) {
+    const vec3 color(0.5f, 0.25f, 0.9f);
+    for (const bool volume : {true, false}) {
+        SceneBuilder b;
+        Material glass = volume_glass(1.0f, color, 0.5f);
+        if (!volume) glass.thickness_factor = 0.0f;
+        add_box(b, vec3(1.0f, 1.0f, 0.25f), b.add_material(glass));
+        RenderSettings s = look_at(16, 16, vec3(0.0f, 0.0f, 4.0f), vec3(0.0f), 4.0f);
+        s.environment.mode = EnvironmentMode::Uniform;
+        s.environment.color = vec3(1.0f);
+        const RenderResult r = render_or_die(b.scene, s);
+        ASSERT_FALSE(r.image.empty());
+        const Channels c(r.image);
+        // The pass-or-reflect choice at each face is noise common to the channels:
+        // the luminance carries it (checked against its own standard error), the
+        // channels' ratios to it do not.
+        const vec3 expected = volume ? color : vec3(1.0f);
+        const double expected_y = luminance(expected.x, expected.y, expected.z);
+        const auto all = [](int, int) { return true; };
+        const Estimate y = region_mean(r.image, all, [&](int x, int yy) { return pixel_luminance(r.image, c, x, yy); });
+        std::printf("slab %s: luminance %.5f +- %.5f, expected %.5f\n", volume ? "volume" : "thin",
+                    y.mean, y.stderr_, expected_y);
+        // Schlick's (1 - cos)^5 at the view's 2 degrees off the normal: < 1e-6.
+        EXPECT_NEAR(y.mean, expected_y, 4.0 * y.stderr_ + 1e-4);
+        const int chans[] = {c.r, c.g, c.b};
+        for (int k = 0; k < 3; ++k) {
+            const Estimate e = region_mean(r.image, all, [&](int x, int yy) { return r.image.at(x, yy, chans[k]); });
+            std::printf("  channel %d / luminance: %.5f, expected %.5f\n", k, e.mean / y.mean,
+                        expected[k] / expected_y);
+            EXPECT_NEAR(e.mean / y.mean, expected[k] / expected_y, 1e-3) << "channel " << k;
+        }
+    }
+}
+
+// A glass ball is a lens: rays through its upper half leave it heading down, so under
+// a sky that is bright above the horizon and black below, the ball shows the sky in
+// its lower half and black in its upper half, the reverse of a thin-walled ball (which
+// passes the camera's rays straight on, slightly upward through its upper half).
+TEST(Volume, GlassBallTurnsTheSkyUpsideDown) {
+    constexpr int kW = 64, kH = 32;
+    FloatImage sky(kW, kH, {"R", "G", "B"});
+    for (int y = 0; y < kH; ++y)
+        for (int x = 0; x < kW; ++x)
+            for (int ch = 0; ch < 3; ++ch) sky.at(x, y, ch) = y < kH / 2 ? 1.0f : 0.0f;
+    constexpr int kSize = 32;
+    auto halves = [&](bool volume, double* upper, double* lower) {
+        SceneBuilder b;
+        Material glass = volume_glass(1.5f);
+        if (!volume) {
+            glass.thickness_factor = 0.0f;
+            glass.double_sided = true;
+        }
+        b.add_mesh(make_uv_sphere(1.0f, 96, 48, b.add_material(glass)));
+        // The ball fills 2 / (2 * 4 tan(20 deg)) = 69% of the view.
+        RenderSettings s = look_at(kSize, 64, vec3(0.0f, 0.0f, 4.0f), vec3(0.0f), 40.0f);
+        s.environment.mode = EnvironmentMode::Map;
+        s.environment.map = &sky;
+        const RenderResult r = render_or_die(b.scene, s);
+        ASSERT_FALSE(r.image.empty());
+        const Channels c(r.image);
+        // The ball's inner part (within 60% of its radius on screen, away from the
+        // grazing rim where Fresnel reflection of the sky dominates), above and below
+        // its centre row.
+        const float radius_px = 0.69f * kSize / 2.0f, centre = 0.5f * kSize;
+        auto inner = [&](int x, int y, bool top) {
+            const float dx = static_cast<float>(x) + 0.5f - centre;
+            const float dy = static_cast<float>(y) + 0.5f - centre;
+            return std::sqrt(dx * dx + dy * dy) < 0.6f * radius_px && (top ? dy < -1.0f : dy > 1.0f);
+        };
+        auto lum = [&](int x, int y) { return pixel_luminance(r.image, c, x, y); };
+        *upper = region_mean(r.image, [&](int x, int y) { return inner(x, y, true); }, lum).mean;
+        *lower = region_mean(r.image, [&](int x, int y) { return inner(x, y, false); }, lum).mean;
+        std::printf("%s ball: upper half %.4f, lower half %.4f\n", volume ? "volume" : "thin",
+                    *upper, *lower);
+    };
+    double up = 0.0, down = 0.0, thin_up = 0.0, thin_down = 0.0;
+    halves(true, &up, &down);
+    halves(false, &thin_up, &thin_down);
+    // Bright means the sky came through (1 - F of it, twice: above 0.85); dark means
+    // only the front face's reflection (F below 0.1 away from the rim).
+    EXPECT_LT(up, 0.15);
+    EXPECT_GT(down, 0.8);
+    EXPECT_GT(thin_up, 0.8);
+    EXPECT_LT(thin_down, 0.15);
+}
+
+// A volume boundary bends light, so no straight shadow ray passes it: under a sun (a
+// delta light, which only shadow rays can reach) a glass block casts a full shadow, where
+// thin-walled glass lets 1 - f0 = 0.96 through
+// (Transmission.SmoothGlassTintsTheShadowInsteadOfBlockingIt).
+TEST(Volume, BoundariesBlockShadowRays) {
+    const RenderResult open = render_shadow_scene(nullptr);
+    const Material solid = make_material(vec4(1.0f), 0.0f, 1.0f);
+    const RenderResult shadowed = render_shadow_scene(&solid);
+    const Material glass = volume_glass(1.5f);
+    const RenderResult through = render_shadow_scene(&glass);
+    ASSERT_FALSE(open.image.empty());
+    const Channels c(open.image);
+    auto in_umbra = [&](int x, int y) {
+        return open.image.at(x, y, c.a) == 1.0f &&
+               pixel_luminance(shadowed.image, c, x, y) < 0.1 * pixel_luminance(open.image, c, x, y);
+    };
+    auto lum = [&](const RenderResult& r) {
+        return region_mean(r.image, in_umbra, [&](int x, int y) { return pixel_luminance(r.image, c, x, y); });
+    };
+    const Estimate lit = lum(open), glass_shadow = lum(through);
+    ASSERT_GT(lit.pixels, 30u);
+    std::printf("umbra under a volume boundary: %.5f of the open floor\n", glass_shadow.mean / lit.mean);
+    // What remains is floor light the pane's underside mirrors back (F ~ 0.04-0.1).
+    EXPECT_LT(glass_shadow.mean, 0.1 * lit.mean);
 }
 
 // ---------------------------------------------------------------------------------------

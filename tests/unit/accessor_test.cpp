@@ -412,6 +412,64 @@ TEST(AccessorImport, MaterialTransmissionIsRead) {
     EXPECT_FALSE(m[3].transmission_texture.valid());
 }
 
+// KHR_materials_volume: thickness, attenuation distance and colour with the
+// extension's defaults (thin-walled, +inf, white) and range warnings; a volume boundary
+// needs a thickness and transmission.
+TEST(AccessorImport, MaterialVolumeIsRead) {
+    const fs::path dir = test_dir();
+    GltfFixture f;
+    const int a = add_triangle_positions(f);
+    f.add_mesh({{"POSITION", a}});
+    const json transmission = {{"transmissionFactor", 1.0}};
+    f.doc["materials"] = json::array({
+        {{"extensions",
+          {{"KHR_materials_transmission", transmission},
+           {"KHR_materials_volume",
+            {{"thicknessFactor", 0.5},
+             {"attenuationDistance", 2.0},
+             {"attenuationColor", {0.5, 0.25, 1.0}}}}}}},
+        {{"extensions",
+          {{"KHR_materials_transmission", transmission},
+           {"KHR_materials_volume",
+            {{"thicknessFactor", -1.0},
+             {"attenuationDistance", 0.0},
+             {"attenuationColor", {1.5, -0.5, 0.5}}}}}}},
+        {{"extensions", {{"KHR_materials_transmission", transmission},
+                         {"KHR_materials_volume", json::object()}}}},
+        // Without transmission the volume has no effect (light cannot enter it).
+        {{"extensions", {{"KHR_materials_volume", {{"thicknessFactor", 1.0}}}}}},
+        {{"extensions", {{"KHR_materials_volume", {{"attenuationDistance", "far"}}}}}}});
+    Imported r = import(f.write_gltf(dir, "volume"));
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    const std::vector<Material>& m = r.scene->materials;
+    ASSERT_EQ(m.size(), 5u);
+    EXPECT_FLOAT_EQ(m[0].thickness_factor, 0.5f);
+    EXPECT_FLOAT_EQ(m[0].attenuation_distance, 2.0f);
+    EXPECT_EQ(m[0].attenuation_color, vec3(0.5f, 0.25f, 1.0f));
+    EXPECT_TRUE(m[0].unsupported_extensions.empty());
+    EXPECT_TRUE(m[0].is_volume_boundary());
+
+    EXPECT_EQ(m[1].thickness_factor, 0.0f);
+    EXPECT_WARNING(r.diag, "materials[1].extensions.KHR_materials_volume.thicknessFactor",
+                   "is negative", "thin-walled");
+    EXPECT_TRUE(std::isinf(m[1].attenuation_distance));
+    EXPECT_WARNING(r.diag, "materials[1].extensions.KHR_materials_volume.attenuationDistance",
+                   "not above 0", "+inf used");
+    EXPECT_EQ(m[1].attenuation_color, vec3(1.0f, 0.0f, 0.5f));
+    EXPECT_WARNING(r.diag, "materials[1].extensions.KHR_materials_volume.attenuationColor",
+                   "outside [0, 1]", "[1, 0, 0.5] used");
+    EXPECT_FALSE(m[1].is_volume_boundary());
+
+    EXPECT_EQ(m[2].thickness_factor, 0.0f);  // the extension's defaults
+    EXPECT_TRUE(std::isinf(m[2].attenuation_distance));
+    EXPECT_EQ(m[2].attenuation_color, vec3(1.0f));
+    EXPECT_FALSE(m[2].is_volume_boundary());
+    EXPECT_FALSE(m[3].is_volume_boundary());
+    EXPECT_TRUE(std::isinf(m[4].attenuation_distance));
+    EXPECT_WARNING(r.diag, "materials[4].extensions.KHR_materials_volume.attenuationDistance",
+                   "is not a finite number", "default used");
+}
+
 // ---------------------------------------------------------------------------------------
 // Component types and normalization (glTF 2.0, 3.11 "Animations" dequantization table,
 // also KHR_mesh_quantization): signed f = max(c / (2^(n-1) - 1), -1), unsigned
@@ -1956,6 +2014,56 @@ TEST(ImportReferences, AnimationPointersToMaterialsLightsAndCameras) {
     apply_animated_properties(evaluate_pose(*r.scene, options, pd), rest);
     EXPECT_EQ(rest.materials[0].roughness_factor, 0.5f);
     EXPECT_EQ(rest.lights[0].intensity, 2.0f);
+}
+
+// KHR_animation_pointer on KHR_materials_volume: the thickness (which makes the surface
+// a volume boundary or a thin wall), the attenuation distance and colour, held to the
+// importer's ranges.
+TEST(ImportReferences, AnimationPointersToVolumeProperties) {
+    const fs::path dir = test_dir();
+    GltfFixture f = triangle_fixture();
+    f.doc["materials"] = json::array({{{"extensions",
+                                        {{"KHR_materials_transmission", {{"transmissionFactor", 1.0}}},
+                                         {"KHR_materials_volume", {{"thicknessFactor", 1.0}}}}}}});
+    f.doc["meshes"][0]["primitives"][0]["material"] = 0;
+    const int in = f.add_accessor(f.add_view_of(std::vector<float>{0, 1}), kGlFloat, 2, "SCALAR");
+    const int scalar = f.add_accessor(f.add_view_of(std::vector<float>{-1.0f, 2.0f}), kGlFloat, 2, "SCALAR");
+    const int colour = f.add_accessor(f.add_view_of(std::vector<float>{1, 1, 1, 0, 0.5f, 2}), kGlFloat, 2, "VEC3");
+    auto channel = [](int sampler, const std::string& p) {
+        return json{{"sampler", sampler},
+                    {"target", {{"path", "pointer"}, {"extensions", {{"KHR_animation_pointer", {{"pointer", p}}}}}}}};
+    };
+    f.push("animations",
+           {{"samplers", {{{"input", in}, {"output", scalar}}, {{"input", in}, {"output", colour}}}},
+            {"channels",
+             {channel(0, "/materials/0/extensions/KHR_materials_volume/thicknessFactor"),
+              channel(0, "/materials/0/extensions/KHR_materials_volume/attenuationDistance"),
+              channel(1, "/materials/0/extensions/KHR_materials_volume/attenuationColor")}}});
+    f.doc["extensionsUsed"] = {"KHR_animation_pointer", "KHR_materials_volume"};
+    Imported r = import(f.write_gltf(dir, "volume_pointer"));
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    ASSERT_EQ(r.scene->animations.at(0).channels.size(), 3u) << all_warnings(r.diag);
+    PoseOptions options;
+    Diagnostics pd;
+    auto posed_at = [&](float t) {
+        options.time_s = t;
+        Scene s = *r.scene;
+        apply_animated_properties(evaluate_pose(*r.scene, options, pd), s);
+        return s.materials.at(0);
+    };
+    // t = 0: a negative thickness and distance are no values: thin-walled, no absorption.
+    const Material m0 = posed_at(0.0f);
+    EXPECT_EQ(m0.thickness_factor, 0.0f);
+    EXPECT_FALSE(m0.is_volume_boundary());
+    EXPECT_TRUE(std::isinf(m0.attenuation_distance));
+    EXPECT_EQ(m0.attenuation_color, vec3(1.0f));
+    // t = 1: a volume boundary again, the colour clamped to [0, 1].
+    const Material m1 = posed_at(1.0f);
+    EXPECT_EQ(m1.thickness_factor, 2.0f);
+    EXPECT_TRUE(m1.is_volume_boundary());
+    EXPECT_EQ(m1.attenuation_distance, 2.0f);
+    EXPECT_EQ(m1.attenuation_color, vec3(0.0f, 0.5f, 1.0f));
+    EXPECT_TRUE(pd.empty()) << all_warnings(pd);
 }
 
 // KHR_materials_variants: the root's variant names and each primitive's mappings; bad

@@ -555,6 +555,35 @@ def variants_hostile(a):
 simple("variants_mappings_hostile", variants_hostile, "render",
        "variant 0 is mapped twice")
 
+def volume_hostile(a):
+    """KHR_materials_volume with values of every wrong kind: a negative and a huge
+    thickness, zero, negative and string attenuation distances, colours outside [0, 1],
+    of the wrong length or not numbers, and the extension as a non-object; one material
+    a real volume boundary with a black attenuation colour (an infinite coefficient) on
+    an open mesh (a triangle: rays that enter never leave)."""
+    trans = {"transmissionFactor": 1.0}
+    a.doc["materials"] = [
+        {"extensions": {"KHR_materials_transmission": trans, "KHR_materials_volume": {
+            "thicknessFactor": 1.0, "attenuationDistance": 0.001, "attenuationColor": [0, 0, 0]}}},
+        {"extensions": {"KHR_materials_transmission": trans, "KHR_materials_volume": {
+            "thicknessFactor": -2.0, "attenuationDistance": 0, "attenuationColor": [2, -1, 0.5]}}},
+        {"extensions": {"KHR_materials_transmission": trans, "KHR_materials_volume": {
+            "thicknessFactor": 1e300, "attenuationDistance": -5, "attenuationColor": [1, 1]}}},
+        {"extensions": {"KHR_materials_volume": {
+            "thicknessFactor": "thick", "attenuationDistance": "far",
+            "attenuationColor": ["red", 0, 0]}}},
+        {"extensions": {"KHR_materials_volume": 7}}]
+    a.prim()["material"] = 0
+    for m in range(1, 5):
+        a.doc["meshes"].append({"primitives": [{"attributes": a.prim()["attributes"], "material": m}]})
+        a.doc["nodes"].append({"mesh": len(a.doc["meshes"]) - 1})
+        a.doc["scenes"][0]["nodes"].append(len(a.doc["nodes"]) - 1)
+    a.doc["extensionsUsed"] = ["KHR_materials_transmission", "KHR_materials_volume"]
+
+
+simple("material_volume_hostile", volume_hostile, "render",
+       "attenuationDistance: 0 is not above 0")
+
 # --- NaN / Inf and degenerate transforms -------------------------------------------------
 
 files, file = with_doc(lambda a: None, setup_asset=None)
