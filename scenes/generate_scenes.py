@@ -22,8 +22,10 @@ Scenes (named by feature, yocto-gl style):
   iridescence   KHR_materials_iridescence: a near-black glossy sphere under a 300 nm
                 film, the same under a 600 nm film, and a gold sphere under a 250 nm
                 film of IOR 1.8
-  volume        KHR_materials_volume: a clear glass ball (IOR 1.5) and an amber one
-                that absorbs over 0.25 m, in front of coloured stripes on a grey floor
+  volume        KHR_materials_volume: a clear, dispersive glass ball (IOR 1.5, Abbe
+                number 20, KHR_materials_dispersion), a frosted one
+                (roughness 0.3) and an amber one that absorbs over 0.25 m, in front of
+                coloured stripes on a grey floor
 """
 import base64
 import json
@@ -369,7 +371,7 @@ def iridescence():
 def volume():
     b = Builder()
     b.gltf["extensionsUsed"] = ["KHR_materials_transmission", "KHR_materials_volume",
-                                "KHR_materials_ior"]
+                                "KHR_materials_ior", "KHR_materials_dispersion"]
     down = math.sin(math.radians(-90) / 2), math.cos(math.radians(-90) / 2)
     fpos, fnrm, fuv, fidx = quad(3.0, 2.6)
     floor = b.material(name="floor", pbrMetallicRoughness={"baseColorFactor": [0.6, 0.6, 0.6, 1],
@@ -386,17 +388,20 @@ def volume():
         b.node(name="stripe%d" % k, mesh=b.mesh(spos, snrm, sidx, m, suv),
                translation=[r(-1.05 + 0.3 * k), 0.6, -1.2])
     pos, nrm, uv, idx = sphere(0.4, 48, 96)
-    for name, x, volume_ext in (
-            ("clear_glass", -0.5, {"thicknessFactor": 0.8}),
-            ("amber_glass", 0.5, {"thicknessFactor": 0.8, "attenuationDistance": 0.25,
-                                  "attenuationColor": [0.95, 0.55, 0.15]})):
+    for name, x, rough, volume_ext in (
+            ("clear_glass", -0.9, 0.0, {"thicknessFactor": 0.8, "dispersion": 1.0}),
+            ("frosted_glass", 0.0, 0.3, {"thicknessFactor": 0.8}),
+            ("amber_glass", 0.9, 0.0, {"thicknessFactor": 0.8, "attenuationDistance": 0.25,
+                                       "attenuationColor": [0.95, 0.55, 0.15]})):
         # Single-sided: doubleSided has no effect on volume boundaries.
-        m = b.material(name=name,
-                       extensions={"KHR_materials_transmission": {"transmissionFactor": 1.0},
-                                   "KHR_materials_volume": volume_ext,
-                                   "KHR_materials_ior": {"ior": 1.5}},
+        ext = {"KHR_materials_transmission": {"transmissionFactor": 1.0},
+               "KHR_materials_volume": {k: v for k, v in volume_ext.items() if k != "dispersion"},
+               "KHR_materials_ior": {"ior": 1.5}}
+        if "dispersion" in volume_ext:
+            ext["KHR_materials_dispersion"] = {"dispersion": volume_ext["dispersion"]}
+        m = b.material(name=name, extensions=ext,
                        pbrMetallicRoughness={"baseColorFactor": [1, 1, 1, 1], "metallicFactor": 0.0,
-                                             "roughnessFactor": 0.0})
+                                             "roughnessFactor": rough})
         b.node(name=name, mesh=b.mesh(pos, nrm, idx, m, uv), translation=[x, 0.4, 0.0])
     b.write("volume")
 

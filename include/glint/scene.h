@@ -151,6 +151,10 @@ struct Material {
     float thickness_factor = 0.0f;
     float attenuation_distance = std::numeric_limits<float>::infinity();
     vec3 attenuation_color{1.0f};
+    // KHR_materials_dispersion: 20 / V_d for the Abbe number V_d (0: none). The IOR then
+    // varies with the wavelength (Cauchy's two terms through `ior` at 587.56 nm);
+    // dispersed_ior() gives it for glint's three channels.
+    float dispersion = 0.0f;
     AlphaMode alpha_mode = AlphaMode::Opaque;
     float alpha_cutoff = 0.5f;
     bool double_sided = false;
@@ -165,6 +169,20 @@ struct Material {
     // to volume boundaries (the extension: "The doubleSided property has no effect").
     bool is_volume_boundary() const {
         return thickness_factor > 0.0f && transmission_factor > 0.0f && !unlit;
+    }
+    // KHR_materials_dispersion: the IOR at the wavelength of colour channel c (0 R, 1 G,
+    // 2 B: 611.3, 549.1 and 464.3 nm, the dominant wavelengths of the Rec. 709
+    // primaries) from Cauchy's two terms through `ior` at the d line (587.56 nm) and the
+    // Abbe number V_d = 20 / dispersion, n_F - n_C = (ior - 1) / V_d:
+    //   n(lambda) = ior + (ior - 1) / V_d (523655 nm^2 / lambda^2 - 1.5168).
+    // At least 1; `ior` itself without dispersion.
+    float dispersed_ior(int c) const {
+        if (!(dispersion > 0.0f)) return ior;
+        static constexpr float kLambda[3] = {611.3f, 549.1f, 464.3f};
+        const float lambda = kLambda[c < 0 ? 0 : c > 2 ? 2 : c];
+        const float n = ior + (ior - 1.0f) * (dispersion / 20.0f) *
+                                  (523655.0f / (lambda * lambda) - 1.5168f);
+        return n > 1.0f ? n : 1.0f;
     }
 };
 
@@ -295,7 +313,7 @@ enum class AnimatedProperty : uint8_t {
     ClearcoatFactor, ClearcoatRoughnessFactor, SheenColorFactor, SheenRoughnessFactor,
     AnisotropyStrength, AnisotropyRotation, IridescenceFactor, IridescenceIor,
     IridescenceThicknessMinimum, IridescenceThicknessMaximum, TransmissionFactor,
-    ThicknessFactor, AttenuationDistance, AttenuationColor,
+    ThicknessFactor, AttenuationDistance, AttenuationColor, Dispersion,
     TextureOffset, TextureRotation, TextureScale,
     LightColor, LightIntensity, LightRange, LightInnerConeAngle, LightOuterConeAngle,
     CameraYfov, CameraAspectRatio, CameraZnear, CameraZfar, CameraXmag, CameraYmag,

@@ -409,6 +409,7 @@ void apply_to_material(const Pose::PropertyValue& p, Material& m) {
         case AnimatedProperty::AttenuationColor:
             m.attenuation_color = glm::clamp(vec3(v[0], v[1], v[2]), 0.0f, 1.0f);
             break;
+        case AnimatedProperty::Dispersion: m.dispersion = std::max(0.0f, v[0]); break;
         case AnimatedProperty::TextureOffset:
         case AnimatedProperty::TextureRotation:
         case AnimatedProperty::TextureScale:

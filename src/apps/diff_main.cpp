@@ -230,6 +230,7 @@ std::vector<std::string> compare_structure(const Scene& a, const Scene& b) {
         factor("thicknessFactor", x.thickness_factor, y.thickness_factor);
         factor("attenuationDistance", x.attenuation_distance, y.attenuation_distance);
         color("attenuationColor", &x.attenuation_color.x, &y.attenuation_color.x, 3);
+        factor("dispersion", x.dispersion, y.dispersion);
         color("sheenColorFactor", &x.sheen_color_factor.x, &y.sheen_color_factor.x, 3);
         tex("sheenColorTexture", x.sheen_color_texture, y.sheen_color_texture);
         factor("sheenRoughnessFactor", x.sheen_roughness_factor, y.sheen_roughness_factor);

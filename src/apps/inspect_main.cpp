@@ -152,6 +152,7 @@ json describe(const Scene& scene, const GeometrySummary& rest, const Diagnostics
                              {"attenuationColor", {m.attenuation_color.x, m.attenuation_color.y,
                                                    m.attenuation_color.z}},
                              {"volumeBoundary", m.is_volume_boundary()},
+                             {"dispersion", m.dispersion},
                              {"sheenColorFactor", {m.sheen_color_factor.x,
                                                    m.sheen_color_factor.y,
                                                    m.sheen_color_factor.z}},

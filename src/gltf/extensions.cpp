@@ -21,9 +21,9 @@ const std::vector<ExtensionSupport>& known_extensions() {
          "no KTX2/Basis decoder in Debian 12; the fallback image or the factor is used"},
         {"KHR_materials_transmission", SupportLevel::Full,
          "thin-walled GGX transmission; smooth surfaces pass rays and shadow rays straight"},
-        {"KHR_materials_volume", SupportLevel::Partial,
-         "smooth boundaries refract, media absorb (attenuation); rough ones transmit "
-         "thin-walled, with the absorption"},
+        {"KHR_materials_volume", SupportLevel::Full,
+         "boundaries refract (smooth: Snell; rough: Walter et al.'s BTDF), media absorb "
+         "(attenuation); the thickness texture is a rasteriser's stand-in, not used"},
         {"KHR_materials_ior", SupportLevel::Full, "dielectric Fresnel f0 from the ior"},
         {"KHR_materials_specular", SupportLevel::Full,
          "dielectric specular strength and F0 colour, factors and textures"},
@@ -37,7 +37,9 @@ const std::vector<ExtensionSupport>& known_extensions() {
         {"KHR_materials_anisotropy", SupportLevel::Full,
          "anisotropic GGX (strength, rotation, direction texture) for the specular and "
          "thin-walled transmission lobes"},
-        {"KHR_materials_dispersion", SupportLevel::Ignored, "core material rendered"},
+        {"KHR_materials_dispersion", SupportLevel::Full,
+         "the IOR of volume boundaries per colour channel (Cauchy through the Abbe "
+         "number); a path that meets one carries one channel"},
         {"KHR_materials_variants", SupportLevel::Full,
          "default materials rendered; --variant NAME|INDEX renders a variant's materials"},
         {"KHR_materials_pbrSpecularGlossiness", SupportLevel::Ignored,

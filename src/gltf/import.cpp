@@ -112,6 +112,7 @@ constexpr PropertyName kMaterialProperties[] = {
     {"extensions/KHR_materials_volume/attenuationDistance",
      AnimatedProperty::AttenuationDistance, 1},
     {"extensions/KHR_materials_volume/attenuationColor", AnimatedProperty::AttenuationColor, 3},
+    {"extensions/KHR_materials_dispersion/dispersion", AnimatedProperty::Dispersion, 1},
 };
 
 // Texture slots whose KHR_texture_transform may be animated, and its three properties.
@@ -425,6 +426,7 @@ private:
     void read_iridescence(const json& ext, const std::string& where, Material& out);
     void read_transmission(const json& ext, const std::string& where, Material& out);
     void read_volume(const json& ext, const std::string& where, Material& out);
+    void read_dispersion(const json& ext, const std::string& where, Material& out);
     float unit_factor(const json& ext, const char* key, float fallback, const std::string& where);
     Status read_meshes();
     bool read_primitive(const json& p, const std::string& where, Primitive& out);
@@ -1041,18 +1043,28 @@ void Importer::read_transmission(const json& ext, const std::string& where, Mate
 // (default +inf, above 0) and attenuationColor (default white, components in [0, 1]).
 // thicknessTexture is not read: glint measures the distance inside the mesh.
 void Importer::read_volume(const json& ext, const std::string& where, Material& out) {
-    const float thickness = number_f(ext, "thicknessFactor", 0.0f, where);
-    if (thickness >= 0.0f) {
-        out.thickness_factor = thickness;
+    if (!ext.is_object()) {
+        warn(where, "is not an object", "ignored: the surface stays thin-walled");
+        return;
+    }
+    // Only the thickness's sign matters (see Material::thickness_factor): values beyond
+    // float range count as the largest float, not as an error.
+    const double thickness = number(ext, "thicknessFactor", 0.0, where);
+    if (thickness >= 0.0) {
+        out.thickness_factor =
+            static_cast<float>(std::min(thickness, double{std::numeric_limits<float>::max()}));
     } else {
         warn(json_path(where, "thicknessFactor"), fmt::format("{} is negative", thickness),
              "0 used: the surface stays thin-walled");
     }
-    // Absent: +inf (JSON has no infinity). A malformed value is reported by number_f.
+    // Absent: +inf (JSON has no infinity), as is a distance beyond float range. A
+    // malformed value is reported by number().
     if (const json* d = member(ext, "attenuationDistance")) {
-        const float distance = number_f(ext, "attenuationDistance", 0.0f, where);
-        if (distance > 0.0f) {
-            out.attenuation_distance = distance;
+        const double distance = number(ext, "attenuationDistance", -1.0, where);
+        if (distance > 0.0) {
+            out.attenuation_distance = distance > std::numeric_limits<float>::max()
+                                           ? std::numeric_limits<float>::infinity()
+                                           : static_cast<float>(distance);
         } else if (d->is_number()) {
             warn(json_path(where, "attenuationDistance"),
                  fmt::format("{} is not above 0", distance),
@@ -1067,6 +1079,21 @@ void Importer::read_volume(const json& ext, const std::string& where, Material& 
              fmt::format("[{}, {}, {}] is outside [0, 1]", given.x, given.y, given.z),
              fmt::format("[{}, {}, {}] used", out.attenuation_color.x,
                          out.attenuation_color.y, out.attenuation_color.z));
+}
+
+// KHR_materials_dispersion: dispersion (20 / the Abbe number, default 0, at least 0).
+void Importer::read_dispersion(const json& ext, const std::string& where, Material& out) {
+    if (!ext.is_object()) {
+        warn(where, "is not an object", "ignored: no dispersion");
+        return;
+    }
+    const float d = number_f(ext, "dispersion", 0.0f, where);
+    if (d >= 0.0f) {
+        out.dispersion = d;
+    } else {
+        warn(json_path(where, "dispersion"), fmt::format("{} is negative", d),
+             "0 used: no dispersion");
+    }
 }
 
 void Importer::read_materials() {
@@ -1123,6 +1150,8 @@ void Importer::read_materials() {
                     read_transmission(it.value(), where + ".extensions." + name, out);
                 } else if (name == "KHR_materials_volume") {
                     read_volume(it.value(), where + ".extensions." + name, out);
+                } else if (name == "KHR_materials_dispersion") {
+                    read_dispersion(it.value(), where + ".extensions." + name, out);
                 } else {
                     out.unsupported_extensions.push_back(name);
                 }

@@ -78,6 +78,10 @@ void set_transmission(MetalRoughBsdf& b, float transmission, bool lobe) {
     b.transmission = lobe ? t : 0.0f;
 }
 
+void set_refraction(MetalRoughBsdf& b, float eta) {
+    b.eta = std::isfinite(eta) && eta > 0.0f && std::fabs(eta - 1.0f) > 1e-3f ? eta : 0.0f;
+}
+
 void set_anisotropy(MetalRoughBsdf& b, float strength) {
     const float s = clamp01(strength, 0.0f);
     // KHR_materials_anisotropy: directionAlphaRoughness = mix(alpha, 1, strength^2).
@@ -402,8 +406,48 @@ vec3 mirror_z(const vec3& w) { return vec3(w.x, w.y, -w.z); }
 // the lobe wherever H_T is more than 30 degrees from N at normal view (H_T.L =
 // H.z (3 - 4 H.z^2) there), removing three quarters of a rough pane's transmission.
 // Out of line, like the coat.
+// KHR_materials_volume's rough boundary (set_refraction): Walter et al.'s BTDF and, when
+// `pdf` is given, its share of the mixture, (1 - ps) transmission times the density of
+// refracting wo about a visible normal: D_wo(H) eta^2 |L.H| / (V.H + eta L.H)^2 with
+// D_wo(H) = G1(V) D(H) V.H / N.V.
+vec3 refracted_eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi, float ps,
+                            float* pdf) {
+    const float eta = b.eta;
+    vec3 h = wo + eta * wi;
+    const float len2 = glm::dot(h, h);
+    if (!(len2 > 0.0f)) return vec3(0.0f);
+    h /= std::sqrt(len2);
+    if (h.z < 0.0f) h = -h;
+    const float oh = glm::dot(wo, h), ih = glm::dot(wi, h);
+    // wo above the microfacet, wi below it: a refraction through it.
+    if (!(oh > 0.0f) || !(ih < 0.0f)) return vec3(0.0f);
+    const float denom = oh + eta * ih;
+    const float denom2 = denom * denom;
+    if (!(denom2 > 0.0f)) return vec3(0.0f);
+    const float nv = wo.z, nl = -wi.z;
+    const vec3 wi_up = mirror_z(wi);  // Smith's Lambda depends on |N.L| and the azimuth
+    float d = 0.0f, g1 = 0.0f, g2 = 0.0f;
+    if (b.anisotropic) {
+        d = ggx_d_anisotropic(h, b.alpha_t, b.alpha);
+        g1 = smith_g1_anisotropic(wo, b.alpha_t, b.alpha);
+        g2 = 4.0f * nv * nl * smith_visibility_anisotropic(wo, wi_up, b.alpha_t, b.alpha);
+    } else {
+        d = ggx_d(h.z, h.x * h.x + h.y * h.y, b.alpha);
+        g1 = smith_g1(nv, b.alpha);
+        g2 = 4.0f * nv * nl * smith_visibility_height_correlated(nv, nl, b.alpha);
+    }
+    const float jacobian = eta * eta * -ih / denom2;  // d omega_h / d omega_i
+    if (pdf) *pdf = (1.0f - ps) * b.transmission * (g1 * d * oh / nv) * jacobian;
+    // Schlick's Fresnel with the cosine on the less dense side (the same either way).
+    const float c = std::clamp(eta > 1.0f ? oh : -ih, 0.0f, 1.0f);
+    const vec3 fd = any_dielectric_fresnel(b, pow5(1.0f - c), c);
+    return (1.0f - b.metallic) * (1.0f - max_component(fd)) * b.transmission *
+           (oh * g2 * d * jacobian / (nl * nv)) * b.base_color;
+}
+
 [[gnu::noinline]] vec3 transmitted_eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo,
                                                 const vec3& wi, float ps, float* pdf) {
+    if (b.eta > 0.0f) return refracted_eval_and_pdf(b, wo, wi, ps, pdf);
     const vec3 wr = mirror_z(wi);
     const vec3 hs = wo + wr;
     const float len2 = glm::dot(hs, hs);
@@ -605,6 +649,15 @@ template <bool kExtended>
                                           const vec2& u) {
     const vec3 h = sample_ggx_vndf_anisotropic(wo, b.anisotropic ? b.alpha_t : b.alpha,
                                                b.alpha, u);
+    if (b.eta > 0.0f) {
+        // KHR_materials_volume: wo refracted about h, Snell's law for 1 / eta; past the
+        // critical angle there is no transmitted direction (the caller rejects z >= 0).
+        const float inv = 1.0f / b.eta;
+        const float cos_o = glm::dot(wo, h);
+        const float k = 1.0f - inv * inv * std::max(0.0f, 1.0f - cos_o * cos_o);
+        if (!(k > 0.0f)) return vec3(0.0f);
+        return (inv * cos_o - std::sqrt(k)) * h - inv * wo;
+    }
     return mirror_z(2.0f * glm::dot(wo, h) * h - wo);
 }
 

@@ -48,6 +48,9 @@ struct MetalRoughBsdf {
     // smooth surface's transmission out of the BSDF as a straight pass-through.
     float transmission = 0.0f;
     float diffuse_weight = 1.0f;
+    // KHR_materials_volume (set_refraction): the rough BTDF lobe refracts, for the
+    // relative index eta = n(below the surface) / n(above, wo's side). 0: thin-walled.
+    float eta = 0.0f;
     // KHR_materials_sheen (set_sheen): a layer of fibres of colour sheen_color over the
     // material (beneath the coat). `sheen` is the colour's largest component (0: no
     // layer, the material exactly); sheen_roughness is the perceptual roughness the
@@ -109,6 +112,19 @@ void set_clearcoat(MetalRoughBsdf& bsdf, float coat, float roughness, const vec3
 // to [0, 1]; `lobe` false keeps only the diffuse share 1 - transmission (the caller
 // handles the transmitted light itself, see ShadingPoint::transmittance).
 void set_transmission(MetalRoughBsdf& bsdf, float transmission, bool lobe);
+
+// KHR_materials_volume: the BTDF lobe of set_transmission becomes the boundary of a
+// medium, Walter et al. 2007 ("Microfacet Models for Refraction through Rough
+// Surfaces", EGSR), with eta = n(below) / n(above): the generalised half vector
+// H = normalize(V + eta L) (turned to N.H > 0), and
+//   f = (1 - metallic) transmission baseColor (1 - max(F)) |L.H| |V.H| eta^2 G2 D
+//       / (|N.L| N.V (V.H + eta L.H)^2),
+// F at the half vector's angle on the less dense side. Like a smooth boundary, it
+// leaves out the radiance scaling 1 / eta^2, which cancels for light that enters and
+// leaves a medium. Sampled by refracting V about a visible normal; past the critical
+// angle that sample is lost (no energy is moved to reflection). eta within 1e-3 of 1
+// (no bending) or not finite keeps the thin-walled lobe.
+void set_refraction(MetalRoughBsdf& bsdf, float eta);
 
 // KHR_materials_sheen ("Sheen layering", albedo-scaling technique): the BRDF becomes
 //   f = sheenColor D_charlie V_charlie + material * sheenAlbedoScaling,

@@ -229,7 +229,15 @@ namespace {
         t *= textures.eval(bound.transmission(), ColorSpace::Linear).x;
     const bool smooth = !(sp.bsdf.alpha > kMinGgxAlpha) && !sp.bsdf.anisotropic;
     set_transmission(sp.bsdf, t, !smooth);
-    if (!smooth) return;
+    if (!smooth) {
+        // KHR_materials_volume: a rough boundary refracts, by n(beyond) / n(wo's side);
+        // the frame faces wo, so seen from inside (a back face) that is 1 / ior.
+        if (m.is_volume_boundary()) {
+            const float ior = std::max(m.ior, 1.0f);
+            set_refraction(sp.bsdf, sp.back_face ? 1.0f / ior : ior);
+        }
+        return;
+    }
     const vec3 wo_local = sp.frame.to_local(wo);
     sp.transmittance = smooth_transmittance(sp.bsdf, t, wo_local);
     // KHR_materials_sheen's albedo scaling dims the material beneath the fibres, its

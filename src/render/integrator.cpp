@@ -265,6 +265,9 @@ FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
     // every volume; nested volumes are not tracked: leaving one means being outside).
     vec3 sigma(0.0f);
     bool in_medium = false;
+    // KHR_materials_dispersion: the colour channel the path carries alone since it met
+    // a dispersive volume boundary (-1: all three).
+    int channel = -1;
 
     for (int bounce = 0;;) {
         Hit hit;
@@ -327,7 +330,7 @@ FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
             const vec2 u_point = sampler.next_2d();
             light_choice = lights.choose(u_light, u_point);
         }
-        const ShadingPoint sp = shade(ctx, material, hit, attributes, wo);
+        ShadingPoint sp = shade(ctx, material, hit, attributes, wo);
 
         if (camera_ray) {
             out.hit = true;
@@ -355,6 +358,26 @@ FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
         // KHR_materials_unlit: the surface shows its colour and scatters nothing.
         if (sp.unlit) break;
 
+        // KHR_materials_dispersion: each channel refracts by its own IOR, so at its
+        // first dispersive volume boundary the path goes on in one channel, chosen
+        // uniformly by a hash of the sample (weight 3: the expectation is unchanged).
+        float ior = material.ior;
+        if (material.dispersion > 0.0f && material.is_volume_boundary()) {
+            if (channel < 0) {
+                const float u = bits_to_unit_float(
+                    hash_u32(px, py, sample_index, ctx.seed ^ 0x1b873593u));
+                channel = std::min(2, static_cast<int>(3.0f * u));
+                vec3 only(0.0f);
+                only[channel] = 3.0f;
+                beta *= only;
+            }
+            ior = material.dispersed_ior(channel);
+            if (sp.bsdf.eta > 0.0f) {
+                const float n = std::max(ior, 1.0f);
+                set_refraction(sp.bsdf, sp.back_face ? 1.0f / n : n);
+            }
+        }
+
         // A smooth transmissive surface (KHR_materials_transmission) lets part of the
         // light through unchanged in direction: the path either passes straight through
         // (probability p_pass, weight transmittance / p_pass; no bounce is spent and no
@@ -375,11 +398,36 @@ FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
                     // angle, reflects): a delta event, so what the new ray reaches is not
                     // weighted against light sampling, which cannot pass a boundary.
                     const bool entering = glm::dot(attributes.geometric_normal, wo) > 0.0f;
-                    const float ior = std::max(material.ior, 1.0f);
+                    const float n = std::max(ior, 1.0f);
                     const vec3 d = glm::normalize(ray.direction);
                     bool refracted = false;
-                    vec3 dir = refract_through(d, sp.frame.n, entering ? 1.0f / ior : ior,
+                    vec3 dir = refract_through(d, sp.frame.n, entering ? 1.0f / n : n,
                                                &refracted);
+                    // Leaving the denser medium, Schlick's Fresnel belongs to the angle
+                    // outside (cos_t), not the inner one the BSDF's reflection used: of
+                    // the passing share 1 - F(cos_i), the part F(cos_t) - F(cos_i)
+                    // reflects too, so that in all F(cos_t) reflects (rising to 1 at the
+                    // critical angle, past which all of it does).
+                    if (refracted && !entering) {
+                        const float cos_i = std::clamp(-glm::dot(d, sp.frame.n), 0.0f, 1.0f);
+                        const float cos_t = std::clamp(-glm::dot(dir, sp.frame.n), 0.0f, 1.0f);
+                        const float f0 = max_component(sp.bsdf.dielectric_f0);
+                        const float f90 = sp.bsdf.dielectric_f90;
+                        const auto schlick = [&](float c) {
+                            const float m = 1.0f - c, m2 = m * m;
+                            return f0 + (f90 - f0) * (m2 * m2 * m);
+                        };
+                        const float fi = schlick(cos_i), ft = schlick(cos_t);
+                        const float p_reflect =
+                            fi < 1.0f ? std::clamp((ft - fi) / (1.0f - fi), 0.0f, 1.0f) : 0.0f;
+                        if (p_reflect > 0.0f &&
+                            bits_to_unit_float(hash_u32(px, py, sample_index,
+                                                        ctx.seed ^ (0x85ebca6bu * crossing))) <
+                                p_reflect) {
+                            dir = d + 2.0f * cos_i * sp.frame.n;
+                            refracted = false;
+                        }
+                    }
                     // The new direction must be on the geometric side it should be on
                     // (the shading normal can tilt it across); else the ray goes straight.
                     const float side = glm::dot(dir, attributes.geometric_normal);

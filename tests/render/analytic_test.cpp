@@ -884,23 +884,83 @@ void add_box(SceneBuilder& b, const vec3& h, int32_t material, const vec3& at = 
     for (Primitive& face : make_box(h, material)) b.add_mesh(std::move(face), at);
 }
 
-// A smooth, clear glass ball under a uniform white environment reflects and refracts
-// every ray out again (a sphere has no total internal reflection): it must vanish into
-// the furnace, back faces and all, exactly as the thin pane does.
-TEST(Volume, ClearGlassBallVanishesInAWhiteFurnace) {
-    SceneBuilder b;
-    b.add_mesh(make_uv_sphere(1.0f, 96, 48, b.add_material(volume_glass(1.5f))));
-    RenderSettings s = look_at(24, 64, vec3(0.0f, 0.0f, 4.0f), vec3(0.0f), 10.0f);
-    s.environment.mode = EnvironmentMode::Uniform;
-    s.environment.color = vec3(1.0f);
-    const RenderResult r = render_or_die(b.scene, s);
-    ASSERT_FALSE(r.image.empty());
-    const Channels c(r.image);
-    const Estimate e = region_mean(r.image, [&](int x, int y) { return r.image.at(x, y, c.a) == 1.0f; },
-                                   [&](int x, int y) { return pixel_luminance(r.image, c, x, y); });
-    ASSERT_EQ(e.pixels, 24u * 24u);  // 10 degrees at distance 4 see only the ball
-    std::printf("clear glass ball in a white furnace: %.5f +- %.5f\n", e.mean, e.stderr_);
-    EXPECT_NEAR(e.mean, 1.0, 4.0 * e.stderr_ + 2e-3);
+// Smooth, clear glass under a uniform white environment reflects and refracts every
+// ray out again, so it must vanish into the furnace: a ball (no total internal
+// reflection), and a turned cube, where rays meet inner faces past the critical angle
+// (IOR 1.5 and 2.4): there the share that would pass is reflected, and below it the
+// exit's Fresnel split moves part of it to reflection, both without losing energy. The
+// only loss allowed beyond the noise is of paths cut by the bounce limit (8) after
+// reflections of F = 0.04 each: below 1e-4.
+TEST(Volume, ClearGlassVanishesInAWhiteFurnace) {
+    struct Case {
+        const char* name;
+        bool cube;
+        float ior;
+        float dispersion;
+    };
+    // With KHR_materials_dispersion each path that enters carries one channel, weighted
+    // 3: the furnace stays white on average.
+    for (const Case& cs : {Case{"ball", false, 1.5f, 0.0f}, Case{"cube", true, 1.5f, 0.0f},
+                           Case{"cube", true, 2.4f, 0.0f}, Case{"dispersive ball", false, 1.5f, 1.0f}}) {
+        SceneBuilder b;
+        Material m = volume_glass(cs.ior);
+        m.dispersion = cs.dispersion;
+        const int32_t glass = b.add_material(m);
+        if (cs.cube) {
+            for (Primitive& face : make_box(vec3(0.6f), glass)) {
+                const int32_t node = b.add_mesh(std::move(face));
+                b.scene.nodes[static_cast<size_t>(node)].rotation =
+                    glm::angleAxis(0.5f, glm::normalize(vec3(1.0f, 1.0f, 0.3f)));
+            }
+        } else {
+            b.add_mesh(make_uv_sphere(1.0f, 96, 48, glass));
+        }
+        RenderSettings s = look_at(24, 64, vec3(0.0f, 0.0f, 4.0f), vec3(0.0f), 10.0f);
+        s.environment.mode = EnvironmentMode::Uniform;
+        s.environment.color = vec3(1.0f);
+        const RenderResult r = render_or_die(b.scene, s);
+        ASSERT_FALSE(r.image.empty());
+        const Channels c(r.image);
+        const Estimate e = region_mean(r.image, [&](int x, int y) { return r.image.at(x, y, c.a) == 1.0f; },
+                                       [&](int x, int y) { return pixel_luminance(r.image, c, x, y); });
+        ASSERT_GT(e.pixels, 200u);
+        std::printf("clear glass %s (IOR %.1f) in a white furnace: %zu px, %.5f +- %.5f\n", cs.name,
+                    cs.ior, e.pixels, e.mean, e.stderr_);
+        EXPECT_NEAR(e.mean, 1.0, 4.0 * e.stderr_ + 1e-4) << cs.name << " " << cs.ior;
+    }
+}
+
+// A rough volume boundary refracts through Walter et al.'s BTDF. Alone (one quad, so
+// every ray that enters or leaves escapes), under a uniform white environment, each
+// pixel shows the BSDF's albedo over the whole sphere, as for the thin pane
+// (Transmission.GlassPaneInAWhiteFurnace): the integrator must find the refracted lobe
+// both by BSDF sampling and by light samples below the surface, with their MIS.
+TEST(Volume, RoughBoundaryInAWhiteFurnaceMatchesQuadrature) {
+    for (const bool from_inside : {false, true}) {
+        SceneBuilder b;
+        Material glass = volume_glass(1.5f);
+        glass.roughness_factor = 0.6f;
+        // Seen from inside: the quad faces away from the camera (a back face).
+        b.add_mesh(from_inside ? make_quad(vec3(0.0f), vec3(0, 4, 0), vec3(4, 0, 0), b.add_material(glass))
+                               : make_quad(vec3(0.0f), vec3(4, 0, 0), vec3(0, 4, 0), b.add_material(glass)));
+        RenderSettings s = look_at(24, 64, vec3(0.0f, 0.0f, 3.0f), vec3(0.0f), 8.0f);
+        s.environment.mode = EnvironmentMode::Uniform;
+        s.environment.color = vec3(1.0f);
+        const RenderResult r = render_or_die(b.scene, s);
+        ASSERT_FALSE(r.image.empty());
+        const Channels c(r.image);
+        const Estimate e = region_mean(r.image, [&](int x, int y) { return r.image.at(x, y, c.a) == 1.0f; },
+                                       [&](int x, int y) { return pixel_luminance(r.image, c, x, y); });
+        ASSERT_EQ(e.pixels, 24u * 24u);
+        MetalRoughBsdf bsdf = make_metal_rough_bsdf(vec3(1.0f), 0.0f, 0.6f);
+        set_dielectric_specular(bsdf, 1.5f, vec3(1.0f), 1.0f);
+        set_transmission(bsdf, 1.0f, true);
+        set_refraction(bsdf, from_inside ? 1.0f / 1.5f : 1.5f);
+        const double expected = directional_albedo(bsdf, 1.0, true);
+        std::printf("rough volume boundary from %s: %.5f +- %.5f, expected %.5f\n",
+                    from_inside ? "inside" : "outside", e.mean, e.stderr_, expected);
+        EXPECT_NEAR(e.mean, expected, 4.0 * e.stderr_ + 2e-3);
+    }
 }
 
 // Light crossing a slab of thickness d keeps exp(-sigma d) with sigma = -ln(c) / D for
@@ -991,6 +1051,53 @@ TEST(Volume, GlassBallTurnsTheSkyUpsideDown) {
     EXPECT_GT(down, 0.8);
     EXPECT_GT(thin_up, 0.8);
     EXPECT_LT(thin_down, 0.15);
+}
+
+// KHR_materials_dispersion: each channel refracts by its own IOR. A camera looks at a
+// glass surface at 45 degrees (no specular reflection: specularFactor 0, so every ray
+// passes), and the sky below is black above a polar angle that lies between where red
+// and blue light refract to: red sees black, blue white, although with dispersion 0
+// every channel goes the same way. The view spans 0.2 degrees, far less than the 0.6
+// degrees between red and blue at V_d = 20.
+TEST(Volume, DispersionSplitsChannelsBySnellsLaw) {
+    Material glass = volume_glass(1.5f);
+    glass.specular_factor = 0.0f;
+    glass.dispersion = 1.0f;  // V_d = 20
+    const float sin_i = std::sin(0.25f * kPi);
+    auto polar_deg = [&](int c) {  // from +Y, of the refracted direction (below the surface)
+        return 180.0f - std::asin(sin_i / glass.dispersed_ior(c)) * 180.0f / kPi;
+    };
+    const float red = polar_deg(0), blue = polar_deg(2), step = 0.5f * (red + blue);
+    ASSERT_GT(blue - red, 0.5f);  // blue bends more, toward straight down
+    constexpr int kH = 4096;
+    FloatImage sky(4, kH, {"R", "G", "B"});
+    for (int y = 0; y < kH; ++y)
+        for (int x = 0; x < 4; ++x)
+            for (int ch = 0; ch < 3; ++ch)
+                sky.at(x, y, ch) = (static_cast<float>(y) + 0.5f) * 180.0f / kH > step ? 1.0f : 0.0f;
+    auto render = [&](float dispersion) {
+        SceneBuilder b;
+        Material m = glass;
+        m.dispersion = dispersion;
+        b.add_mesh(make_quad(vec3(0.0f), vec3(0, 0, 4), vec3(4, 0, 0), b.add_material(m)));
+        RenderSettings s = look_at(16, 64, vec3(0.0f, 2.0f, 2.0f), vec3(0.0f), 0.2f);
+        s.environment.mode = EnvironmentMode::Map;
+        s.environment.map = &sky;
+        return render_or_die(b.scene, s);
+    };
+    const RenderResult dispersed = render(1.0f), plain = render(0.0f);
+    ASSERT_FALSE(dispersed.image.empty());
+    const Channels c(dispersed.image);
+    auto mean = [&](const RenderResult& r, int ch) {
+        return region_mean(r.image, [](int, int) { return true; }, [&](int x, int y) { return r.image.at(x, y, ch); }).mean;
+    };
+    std::printf("red refracts to %.3f deg, blue to %.3f, step at %.3f: dispersed R %.4f B %.4f, plain R %.4f B %.4f\n",
+                red, blue, step, mean(dispersed, c.r), mean(dispersed, c.b), mean(plain, c.r), mean(plain, c.b));
+    EXPECT_LT(mean(dispersed, c.r), 0.05);
+    EXPECT_GT(mean(dispersed, c.b), 0.9);  // 1 in expectation, one third of the samples x 3
+    for (int y = 0; y < plain.image.height; ++y)
+        for (int x = 0; x < plain.image.width; ++x)
+            ASSERT_EQ(plain.image.at(x, y, c.r), plain.image.at(x, y, c.b)) << x << "," << y;
 }
 
 // A volume boundary bends light, so no straight shadow ray passes it: under a sun (a

@@ -438,11 +438,19 @@ TEST(AccessorImport, MaterialVolumeIsRead) {
                          {"KHR_materials_volume", json::object()}}}},
         // Without transmission the volume has no effect (light cannot enter it).
         {{"extensions", {{"KHR_materials_volume", {{"thicknessFactor", 1.0}}}}}},
-        {{"extensions", {{"KHR_materials_volume", {{"attenuationDistance", "far"}}}}}}});
+        {{"extensions", {{"KHR_materials_volume", {{"attenuationDistance", "far"}}}}}},
+        // Beyond float range: only the thickness's sign matters, and so far a medium
+        // absorbs nothing.
+        {{"extensions", {{"KHR_materials_transmission", transmission},
+                         {"KHR_materials_volume",
+                          {{"thicknessFactor", 1e300}, {"attenuationDistance", 1e300}}}}}},
+        {{"extensions", {{"KHR_materials_volume", 7}, {"KHR_materials_dispersion", {{"dispersion", -1}}}}}},
+        {{"extensions", {{"KHR_materials_ior", {{"ior", 1.6}}},
+                         {"KHR_materials_dispersion", {{"dispersion", 0.5}}}}}}});
     Imported r = import(f.write_gltf(dir, "volume"));
     ASSERT_TRUE(r.scene) << r.scene.error().message;
     const std::vector<Material>& m = r.scene->materials;
-    ASSERT_EQ(m.size(), 5u);
+    ASSERT_EQ(m.size(), 8u);
     EXPECT_FLOAT_EQ(m[0].thickness_factor, 0.5f);
     EXPECT_FLOAT_EQ(m[0].attenuation_distance, 2.0f);
     EXPECT_EQ(m[0].attenuation_color, vec3(0.5f, 0.25f, 1.0f));
@@ -468,6 +476,31 @@ TEST(AccessorImport, MaterialVolumeIsRead) {
     EXPECT_TRUE(std::isinf(m[4].attenuation_distance));
     EXPECT_WARNING(r.diag, "materials[4].extensions.KHR_materials_volume.attenuationDistance",
                    "is not a finite number", "default used");
+    EXPECT_EQ(m[5].thickness_factor, std::numeric_limits<float>::max());
+    EXPECT_TRUE(m[5].is_volume_boundary());
+    EXPECT_TRUE(std::isinf(m[5].attenuation_distance));
+    EXPECT_FALSE(all_warnings(r.diag).find("materials[5]") != std::string::npos) << all_warnings(r.diag);
+    EXPECT_WARNING(r.diag, "materials[6].extensions.KHR_materials_volume: is not an object");
+    EXPECT_EQ(m[6].dispersion, 0.0f);
+    EXPECT_WARNING(r.diag, "materials[6].extensions.KHR_materials_dispersion.dispersion",
+                   "-1 is negative", "no dispersion");
+    // KHR_materials_dispersion: Abbe number V_d = 20 / 0.5 = 40, so n_F - n_C =
+    // (ior - 1) / 40 = 0.015 between the F and C lines; the d line keeps the IOR.
+    EXPECT_EQ(m[7].dispersion, 0.5f);
+    EXPECT_TRUE(m[7].unsupported_extensions.empty());
+    Material probe = m[7];
+    EXPECT_GT(probe.dispersed_ior(2), probe.dispersed_ior(1));  // blue bends most
+    EXPECT_GT(probe.dispersed_ior(1), probe.dispersed_ior(0));
+    // Cauchy's equation through the channel wavelengths, checked at its own terms:
+    // n(lambda) = A + B / lambda^2 with n(587.56) = 1.6 and n(486.13) - n(656.27) = 0.015.
+    const double cauchy_b = 0.015 / (1.0 / (486.13 * 486.13) - 1.0 / (656.27 * 656.27));
+    const double cauchy_a = 1.6 - cauchy_b / (587.56 * 587.56);
+    const double lambdas[3] = {611.3, 549.1, 464.3};
+    for (int c = 0; c < 3; ++c)
+        EXPECT_NEAR(probe.dispersed_ior(c), cauchy_a + cauchy_b / (lambdas[c] * lambdas[c]), 2e-5)
+            << c;
+    probe.dispersion = 0.0f;
+    for (int c = 0; c < 3; ++c) EXPECT_EQ(probe.dispersed_ior(c), 1.6f);
 }
 
 // ---------------------------------------------------------------------------------------
@@ -1690,13 +1723,13 @@ TEST(ImportExtensions, UnsupportedUsedGivesOneWarningListingAll) {
     const fs::path dir = test_dir();
     GltfFixture f = triangle_fixture();
     f.doc["extensionsUsed"] = {"EXT_glint_unknown_b", "KHR_materials_unlit", "EXT_glint_unknown_a",
-                               "KHR_materials_volume"};
+                               "MSFT_lod"};
     Imported r = import(f.write_gltf(dir, "used"));
     ASSERT_TRUE(r.scene) << r.scene.error().message;
     ASSERT_EQ(r.diag.warnings.size(), 1u) << all_warnings(r.diag);
     const std::string& w = r.diag.warnings[0];
     EXPECT_CONTAINS(w, "used.gltf: extensionsUsed: ");
-    for (const char* name : {"EXT_glint_unknown_a", "EXT_glint_unknown_b", "KHR_materials_volume"})
+    for (const char* name : {"EXT_glint_unknown_a", "EXT_glint_unknown_b", "MSFT_lod"})
         EXPECT_CONTAINS(w, name);
     EXPECT_EQ(w.find("KHR_materials_unlit"), std::string::npos) << w;
     ASSERT_EQ(r.scene->extensions.size(), 4u);

@@ -883,6 +883,90 @@ TEST(Bsdf, TransmissionEnergy) {
     }
 }
 
+// KHR_materials_volume's rough boundary (set_refraction): sampling follows the pdf over
+// the whole sphere, entering a denser medium (eta 1.5) and leaving it (1 / 1.5), where
+// part of the visible normals refract past the critical angle, isotropic and anisotropic.
+TEST(Bsdf, ChiSquareSamplingMatchesPdfWithRefraction) {
+    uint64_t seed = 300;
+    for (const float eta : {1.5f, 1.0f / 1.5f})
+        for (const float roughness : {0.35f, 0.7f})
+            for (const float anisotropy : {0.0f, 0.6f})
+                for (const float deg : kViewThetaDeg) {
+                    MetalRoughBsdf b = make_metal_rough_bsdf(vec3(0.9f, 0.8f, 0.7f), 0.0f, roughness);
+                    set_transmission(b, 0.9f, true);
+                    set_refraction(b, eta);
+                    if (anisotropy > 0.0f) set_anisotropy(b, anisotropy);
+                    const vec3 wo = spherical(deg * kPi / 180.0f, 0.3f);
+                    const ChiSquareResult res = chi_square_bsdf(b, b, wo, 300000, seed++, true);
+                    EXPECT_GT(res.p_value, 1e-4)
+                        << "eta " << eta << " roughness " << roughness << " anisotropy "
+                        << anisotropy << " view " << deg << ": chi2 " << res.chi2 << " dof " << res.dof;
+                    // Leaving the medium at 80 degrees nearly every visible normal is past
+                    // the critical angle: few samples refract there.
+                    const int transmitted = expect_samples_match_eval_and_pdf(b, wo, seed, 400);
+                    if (eta > 1.0f || deg < 50.0f) {
+                        EXPECT_GT(transmitted, 40) << eta << " " << roughness << " " << deg;
+                    }
+                }
+}
+
+// Refraction bends the transmitted lobe: entering glass at 60 degrees the mean
+// transmitted direction lies near Snell's 35.3 degrees below the surface, not at the
+// thin-walled lobe's 60. Energy: reflected plus transmitted at most what arrives, equal
+// to a quadrature of f |cos| over the sphere, and (entering, where nothing is lost past a
+// critical angle) above 0.9 at roughness 0.3 like the thin-walled lobe.
+TEST(Bsdf, RefractionBendsTheLobeAndConservesEnergy) {
+    for (const float eta : {1.5f, 1.0f / 1.5f})
+        for (const float roughness : {0.3f, 0.6f})
+            for (const float deg : {0.0f, 30.0f, 60.0f}) {
+                MetalRoughBsdf b = make_metal_rough_bsdf(vec3(1.0f), 0.0f, roughness);
+                set_transmission(b, 1.0f, true);
+                set_refraction(b, eta);
+                const vec3 wo = spherical(deg * kPi / 180.0f, 0.0f);
+                const auto [mean, err] = albedo(b, wo, 100000, 500 + static_cast<uint64_t>(deg), 1);
+                const double q = integrate_hemisphere(
+                    [&](const vec3& wi) {
+                        const vec3 below(wi.x, wi.y, -wi.z);
+                        return (eval_bsdf(b, wo, wi).y + eval_bsdf(b, wo, below).y) * wi.z;
+                    },
+                    1000, 400);
+                EXPECT_LE(mean, 1.0 + 5.0 * err + 1e-3) << eta << " " << roughness << " " << deg;
+                // Refraction into glass narrows the lobe by 1 / eta: the quadrature's
+                // grid resolves it from roughness 0.6.
+                if (roughness >= 0.6f) {
+                    EXPECT_NEAR(mean, q, 5.0 * err + 5e-3 * q) << eta << " " << roughness << " " << deg;
+                }
+                if (eta > 1.0f && roughness <= 0.3f) {
+                    EXPECT_GT(mean, 0.9) << roughness << " " << deg;
+                }
+            }
+    // The transmitted lobe's mean direction at roughness 0.1, entering at 60 degrees.
+    MetalRoughBsdf b = make_metal_rough_bsdf(vec3(1.0f), 0.0f, 0.1f);
+    set_transmission(b, 1.0f, true);
+    set_refraction(b, 1.5f);
+    const vec3 wo = spherical(60.0f * kPi / 180.0f, 0.0f);
+    Pcg32 rng(9);
+    vec3 sum(0.0f);
+    for (int i = 0; i < 20000; ++i) {
+        const BsdfSample s = sample_bsdf(b, wo, rng.next_float(), vec2(rng.next_float(), rng.next_float()));
+        if (s.valid && s.wi.z < 0.0f) sum += s.weight.y * s.wi;
+    }
+    const vec3 mean_dir = glm::normalize(sum);
+    const float snell = std::asin(std::sin(60.0f * kPi / 180.0f) / 1.5f) * 180.0f / kPi;
+    const float got = std::acos(-mean_dir.z) * 180.0f / kPi;
+    std::printf("refracted lobe: %.2f degrees below the surface, Snell %.2f\n", got, snell);
+    EXPECT_NEAR(got, snell, 1.5f);
+    EXPECT_LT(mean_dir.x, 0.0f);  // on the far side of the normal from wo
+    // eta within 1e-3 of 1 keeps the thin-walled lobe.
+    MetalRoughBsdf thin = make_metal_rough_bsdf(vec3(1.0f), 0.0f, 0.3f);
+    set_transmission(thin, 1.0f, true);
+    MetalRoughBsdf one = thin;
+    set_refraction(one, 1.0005f);
+    EXPECT_EQ(one.eta, 0.0f);
+    const vec3 below = glm::normalize(vec3(0.2f, 0.1f, -1.0f));
+    EXPECT_EQ(eval_bsdf(one, wo, below), eval_bsdf(thin, wo, below));
+}
+
 TEST(Bsdf, SmoothTransmittanceClosedForms) {
     const vec3 up(0.0f, 0.0f, 1.0f);
     MetalRoughBsdf glass = make_metal_rough_bsdf(vec3(1.0f), 0.0f, 0.0f);

@@ -556,8 +556,8 @@ simple("variants_mappings_hostile", variants_hostile, "render",
        "variant 0 is mapped twice")
 
 def volume_hostile(a):
-    """KHR_materials_volume with values of every wrong kind: a negative and a huge
-    thickness, zero, negative and string attenuation distances, colours outside [0, 1],
+    """KHR_materials_volume (and KHR_materials_dispersion) with values of every wrong
+    kind: a negative and a huge thickness, zero, negative and string attenuation distances, colours outside [0, 1],
     of the wrong length or not numbers, and the extension as a non-object; one material
     a real volume boundary with a black attenuation colour (an infinite coefficient) on
     an open mesh (a triangle: rays that enter never leave)."""
@@ -571,14 +571,15 @@ def volume_hostile(a):
             "thicknessFactor": 1e300, "attenuationDistance": -5, "attenuationColor": [1, 1]}}},
         {"extensions": {"KHR_materials_volume": {
             "thicknessFactor": "thick", "attenuationDistance": "far",
-            "attenuationColor": ["red", 0, 0]}}},
-        {"extensions": {"KHR_materials_volume": 7}}]
+            "attenuationColor": ["red", 0, 0]}, "KHR_materials_dispersion": {"dispersion": "x"}}},
+        {"extensions": {"KHR_materials_volume": 7, "KHR_materials_dispersion": {"dispersion": -3}}}]
     a.prim()["material"] = 0
     for m in range(1, 5):
         a.doc["meshes"].append({"primitives": [{"attributes": a.prim()["attributes"], "material": m}]})
         a.doc["nodes"].append({"mesh": len(a.doc["meshes"]) - 1})
         a.doc["scenes"][0]["nodes"].append(len(a.doc["nodes"]) - 1)
-    a.doc["extensionsUsed"] = ["KHR_materials_transmission", "KHR_materials_volume"]
+    a.doc["extensionsUsed"] = ["KHR_materials_transmission", "KHR_materials_volume",
+                               "KHR_materials_dispersion"]
 
 
 simple("material_volume_hostile", volume_hostile, "render",
