@@ -406,6 +406,18 @@ vec3 mirror_z(const vec3& w) { return vec3(w.x, w.y, -w.z); }
 // the lobe wherever H_T is more than 30 degrees from N at normal view (H_T.L =
 // H.z (3 - 4 H.z^2) there), removing three quarters of a rough pane's transmission.
 // Out of line, like the coat.
+// Schlick's weight (1 - cos)^5 for a microfacet at cosine `cos_v` to the view. Seen from
+// inside a rough volume boundary (0 < eta < 1) Fresnel belongs to the outer angle,
+// cos_t = sqrt(1 - (1 - cos_v^2) / eta^2), and past the critical angle the facet
+// reflects all (weight 1), so that its reflection and refraction (refracted_eval_and_pdf,
+// which takes the outer angle too) sum to 1.
+[[gnu::always_inline]] inline float facet_schlick_weight(const MetalRoughBsdf& b, float cos_v) {
+    if (!(b.eta > 0.0f && b.eta < 1.0f)) return pow5(1.0f - cos_v);
+    const float sin2_t = (1.0f - cos_v * cos_v) / (b.eta * b.eta);
+    if (!(sin2_t < 1.0f)) return 1.0f;
+    return pow5(1.0f - std::sqrt(1.0f - sin2_t));
+}
+
 // KHR_materials_volume's rough boundary (set_refraction): Walter et al.'s BTDF and, when
 // `pdf` is given, its share of the mixture, (1 - ps) transmission times the density of
 // refracting wo about a visible normal: D_wo(H) eta^2 |L.H| / (V.H + eta L.H)^2 with
@@ -426,15 +438,16 @@ vec3 refracted_eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3&
     if (!(denom2 > 0.0f)) return vec3(0.0f);
     const float nv = wo.z, nl = -wi.z;
     const vec3 wi_up = mirror_z(wi);  // Smith's Lambda depends on |N.L| and the azimuth
-    float d = 0.0f, g1 = 0.0f, g2 = 0.0f;
+    // G2 / (|N.L| N.V) = 4 V, taken as such (the product of the cosines can underflow).
+    float d = 0.0f, g1 = 0.0f, g2_over_cosines = 0.0f;
     if (b.anisotropic) {
         d = ggx_d_anisotropic(h, b.alpha_t, b.alpha);
         g1 = smith_g1_anisotropic(wo, b.alpha_t, b.alpha);
-        g2 = 4.0f * nv * nl * smith_visibility_anisotropic(wo, wi_up, b.alpha_t, b.alpha);
+        g2_over_cosines = 4.0f * smith_visibility_anisotropic(wo, wi_up, b.alpha_t, b.alpha);
     } else {
         d = ggx_d(h.z, h.x * h.x + h.y * h.y, b.alpha);
         g1 = smith_g1(nv, b.alpha);
-        g2 = 4.0f * nv * nl * smith_visibility_height_correlated(nv, nl, b.alpha);
+        g2_over_cosines = 4.0f * smith_visibility_height_correlated(nv, nl, b.alpha);
     }
     const float jacobian = eta * eta * -ih / denom2;  // d omega_h / d omega_i
     if (pdf) *pdf = (1.0f - ps) * b.transmission * (g1 * d * oh / nv) * jacobian;
@@ -442,7 +455,7 @@ vec3 refracted_eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3&
     const float c = std::clamp(eta > 1.0f ? oh : -ih, 0.0f, 1.0f);
     const vec3 fd = any_dielectric_fresnel(b, pow5(1.0f - c), c);
     return (1.0f - b.metallic) * (1.0f - max_component(fd)) * b.transmission *
-           (oh * g2 * d * jacobian / (nl * nv)) * b.base_color;
+           (oh * g2_over_cosines * d * jacobian) * b.base_color;
 }
 
 [[gnu::noinline]] vec3 transmitted_eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo,
@@ -507,7 +520,7 @@ vec3 base_eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi, 
     }
 
     // glTF 2.0, Appendix B.3.5 "Fresnel" (Schlick) with (1 - |V.H|)^5.
-    const float w = pow5(1.0f - v_dot_h);
+    const float w = facet_schlick_weight(b, v_dot_h);
 
     // Appendix B.3.4: metal_brdf = specular * (baseColor + (1 - baseColor) w);
     // dielectric_brdf = mix(diffuse, specular, 0.04 + 0.96 w) with diffuse = c / pi;

@@ -358,11 +358,14 @@ FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
         // KHR_materials_unlit: the surface shows its colour and scatters nothing.
         if (sp.unlit) break;
 
-        // KHR_materials_dispersion: each channel refracts by its own IOR, so at its
-        // first dispersive volume boundary the path goes on in one channel, chosen
-        // uniformly by a hash of the sample (weight 3: the expectation is unchanged).
-        float ior = material.ior;
-        if (material.dispersion > 0.0f && material.is_volume_boundary()) {
+        // KHR_materials_dispersion: each channel refracts by its own IOR, so when the
+        // path first refracts through a dispersive volume boundary it goes on in one
+        // channel, chosen uniformly by a hash of the sample (weight 3: the expectation
+        // is unchanged). A rough boundary's BSDF needs the IOR before it is sampled, so
+        // there the channel is chosen at the hit; a smooth one chooses only when the
+        // path passes (reflections keep all three channels).
+        const bool dispersive = material.dispersion > 0.0f && material.is_volume_boundary();
+        const auto dispersed_ior = [&] {
             if (channel < 0) {
                 const float u = bits_to_unit_float(
                     hash_u32(px, py, sample_index, ctx.seed ^ 0x1b873593u));
@@ -371,11 +374,11 @@ FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
                 only[channel] = 3.0f;
                 beta *= only;
             }
-            ior = material.dispersed_ior(channel);
-            if (sp.bsdf.eta > 0.0f) {
-                const float n = std::max(ior, 1.0f);
-                set_refraction(sp.bsdf, sp.back_face ? 1.0f / n : n);
-            }
+            return material.dispersed_ior(channel);
+        };
+        if (dispersive && sp.bsdf.eta > 0.0f) {
+            const float n = std::max(dispersed_ior(), 1.0f);
+            set_refraction(sp.bsdf, sp.back_face ? 1.0f / n : n);
         }
 
         // A smooth transmissive surface (KHR_materials_transmission) lets part of the
@@ -398,7 +401,7 @@ FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
                     // angle, reflects): a delta event, so what the new ray reaches is not
                     // weighted against light sampling, which cannot pass a boundary.
                     const bool entering = glm::dot(attributes.geometric_normal, wo) > 0.0f;
-                    const float n = std::max(ior, 1.0f);
+                    const float n = std::max(dispersive ? dispersed_ior() : material.ior, 1.0f);
                     const vec3 d = glm::normalize(ray.direction);
                     bool refracted = false;
                     vec3 dir = refract_through(d, sp.frame.n, entering ? 1.0f / n : n,

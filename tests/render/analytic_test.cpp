@@ -1075,17 +1075,26 @@ TEST(Volume, DispersionSplitsChannelsBySnellsLaw) {
         for (int x = 0; x < 4; ++x)
             for (int ch = 0; ch < 3; ++ch)
                 sky.at(x, y, ch) = (static_cast<float>(y) + 0.5f) * 180.0f / kH > step ? 1.0f : 0.0f;
-    auto render = [&](float dispersion) {
+    // Without dispersion every channel refracts by the IOR (at the d line, 587.56 nm,
+    // between red and green): against a step just above that direction all go white.
+    const float d_line = 180.0f - std::asin(sin_i / glass.ior) * 180.0f / kPi;
+    ASSERT_LT(d_line, step);
+    FloatImage sky_d(4, kH, {"R", "G", "B"});
+    for (int y = 0; y < kH; ++y)
+        for (int x = 0; x < 4; ++x)
+            for (int ch = 0; ch < 3; ++ch)
+                sky_d.at(x, y, ch) = (static_cast<float>(y) + 0.5f) * 180.0f / kH > d_line - 0.15f ? 1.0f : 0.0f;
+    auto render = [&](float dispersion, const FloatImage& map) {
         SceneBuilder b;
         Material m = glass;
         m.dispersion = dispersion;
         b.add_mesh(make_quad(vec3(0.0f), vec3(0, 0, 4), vec3(4, 0, 0), b.add_material(m)));
         RenderSettings s = look_at(16, 64, vec3(0.0f, 2.0f, 2.0f), vec3(0.0f), 0.2f);
         s.environment.mode = EnvironmentMode::Map;
-        s.environment.map = &sky;
+        s.environment.map = &map;
         return render_or_die(b.scene, s);
     };
-    const RenderResult dispersed = render(1.0f), plain = render(0.0f);
+    const RenderResult dispersed = render(1.0f, sky), plain = render(0.0f, sky_d);
     ASSERT_FALSE(dispersed.image.empty());
     const Channels c(dispersed.image);
     auto mean = [&](const RenderResult& r, int ch) {
@@ -1096,8 +1105,48 @@ TEST(Volume, DispersionSplitsChannelsBySnellsLaw) {
     EXPECT_LT(mean(dispersed, c.r), 0.05);
     EXPECT_GT(mean(dispersed, c.b), 0.9);  // 1 in expectation, one third of the samples x 3
     for (int y = 0; y < plain.image.height; ++y)
-        for (int x = 0; x < plain.image.width; ++x)
-            ASSERT_EQ(plain.image.at(x, y, c.r), plain.image.at(x, y, c.b)) << x << "," << y;
+        for (int x = 0; x < plain.image.width; ++x) {
+            ASSERT_EQ(plain.image.at(x, y, c.r), 1.0f) << x << "," << y;
+            ASSERT_EQ(plain.image.at(x, y, c.g), 1.0f) << x << "," << y;
+            ASSERT_EQ(plain.image.at(x, y, c.b), 1.0f) << x << "," << y;
+        }
+}
+
+// Leaving a smooth volume the reflectance is Schlick's at the outer angle: a camera on
+// the inner side of a glass surface (a back face: rays leave the medium) sees the sky
+// beyond it through 1 - F(cos_t), and beyond the critical angle (41.8 degrees for IOR
+// 1.5) nothing. The sky is white above the horizon (beyond the surface) and black
+// below, where reflections go.
+TEST(Volume, LeavingGlassTransmitsOneMinusFresnelAtTheOuterAngle) {
+    constexpr int kH = 256;
+    FloatImage sky(4, kH, {"R", "G", "B"});
+    for (int y = 0; y < kH; ++y)
+        for (int x = 0; x < 4; ++x)
+            for (int ch = 0; ch < 3; ++ch) sky.at(x, y, ch) = y < kH / 2 ? 1.0f : 0.0f;
+    for (const float deg : {20.0f, 40.0f, 45.0f}) {
+        SceneBuilder b;
+        // Faces up (+Y): the camera below sees its back.
+        b.add_mesh(make_quad(vec3(0.0f), vec3(0, 0, 4), vec3(4, 0, 0), b.add_material(volume_glass(1.5f))));
+        const float t = deg * kPi / 180.0f;
+        RenderSettings s = look_at(16, 64, vec3(0.0f, -2.0f * std::cos(t), 2.0f * std::sin(t)), vec3(0.0f), 0.5f);
+        s.environment.mode = EnvironmentMode::Map;
+        s.environment.map = &sky;
+        const RenderResult r = render_or_die(b.scene, s);
+        ASSERT_FALSE(r.image.empty());
+        const Channels c(r.image);
+        const Estimate e = region_mean(r.image, [](int, int) { return true; },
+                                       [&](int x, int y) { return pixel_luminance(r.image, c, x, y); });
+        const float sin_t = 1.5f * std::sin(t);
+        double expected = 0.0;
+        if (sin_t < 1.0f) {
+            const double cos_t = std::sqrt(1.0 - sin_t * sin_t);
+            expected = 1.0 - (0.04 + 0.96 * std::pow(1.0 - cos_t, 5.0));
+        }
+        std::printf("leaving glass at %.0f degrees: %.5f +- %.5f, expected %.5f\n", deg, e.mean,
+                    e.stderr_, expected);
+        // The view spans 0.5 degrees; at 40 degrees F(cos_t) changes by 0.02 across it.
+        EXPECT_NEAR(e.mean, expected, 4.0 * e.stderr_ + 0.01) << deg;
+    }
 }
 
 // A volume boundary bends light, so no straight shadow ray passes it: under a sun (a

@@ -2050,8 +2050,8 @@ TEST(ImportReferences, AnimationPointersToMaterialsLightsAndCameras) {
 }
 
 // KHR_animation_pointer on KHR_materials_volume: the thickness (which makes the surface
-// a volume boundary or a thin wall), the attenuation distance and colour, held to the
-// importer's ranges.
+// a volume boundary or a thin wall), the attenuation distance and colour, and on
+// KHR_materials_dispersion, held to the importer's ranges.
 TEST(ImportReferences, AnimationPointersToVolumeProperties) {
     const fs::path dir = test_dir();
     GltfFixture f = triangle_fixture();
@@ -2071,11 +2071,12 @@ TEST(ImportReferences, AnimationPointersToVolumeProperties) {
             {"channels",
              {channel(0, "/materials/0/extensions/KHR_materials_volume/thicknessFactor"),
               channel(0, "/materials/0/extensions/KHR_materials_volume/attenuationDistance"),
-              channel(1, "/materials/0/extensions/KHR_materials_volume/attenuationColor")}}});
+              channel(1, "/materials/0/extensions/KHR_materials_volume/attenuationColor"),
+              channel(0, "/materials/0/extensions/KHR_materials_dispersion/dispersion")}}});
     f.doc["extensionsUsed"] = {"KHR_animation_pointer", "KHR_materials_volume"};
     Imported r = import(f.write_gltf(dir, "volume_pointer"));
     ASSERT_TRUE(r.scene) << r.scene.error().message;
-    ASSERT_EQ(r.scene->animations.at(0).channels.size(), 3u) << all_warnings(r.diag);
+    ASSERT_EQ(r.scene->animations.at(0).channels.size(), 4u) << all_warnings(r.diag);
     PoseOptions options;
     Diagnostics pd;
     auto posed_at = [&](float t) {
@@ -2090,12 +2091,14 @@ TEST(ImportReferences, AnimationPointersToVolumeProperties) {
     EXPECT_FALSE(m0.is_volume_boundary());
     EXPECT_TRUE(std::isinf(m0.attenuation_distance));
     EXPECT_EQ(m0.attenuation_color, vec3(1.0f));
+    EXPECT_EQ(m0.dispersion, 0.0f);  // -1 is no dispersion
     // t = 1: a volume boundary again, the colour clamped to [0, 1].
     const Material m1 = posed_at(1.0f);
     EXPECT_EQ(m1.thickness_factor, 2.0f);
     EXPECT_TRUE(m1.is_volume_boundary());
     EXPECT_EQ(m1.attenuation_distance, 2.0f);
     EXPECT_EQ(m1.attenuation_color, vec3(0.0f, 0.5f, 1.0f));
+    EXPECT_EQ(m1.dispersion, 2.0f);
     EXPECT_TRUE(pd.empty()) << all_warnings(pd);
 }
 

@@ -913,8 +913,8 @@ TEST(Bsdf, ChiSquareSamplingMatchesPdfWithRefraction) {
 // Refraction bends the transmitted lobe: entering glass at 60 degrees the mean
 // transmitted direction lies near Snell's 35.3 degrees below the surface, not at the
 // thin-walled lobe's 60. Energy: reflected plus transmitted at most what arrives, equal
-// to a quadrature of f |cos| over the sphere, and (entering, where nothing is lost past a
-// critical angle) above 0.9 at roughness 0.3 like the thin-walled lobe.
+// to a quadrature of f |cos| over the sphere, and above 0.9 at roughness 0.3 like the
+// thin-walled lobe, entering the medium and leaving it.
 TEST(Bsdf, RefractionBendsTheLobeAndConservesEnergy) {
     for (const float eta : {1.5f, 1.0f / 1.5f})
         for (const float roughness : {0.3f, 0.6f})
@@ -936,8 +936,10 @@ TEST(Bsdf, RefractionBendsTheLobeAndConservesEnergy) {
                 if (roughness >= 0.6f) {
                     EXPECT_NEAR(mean, q, 5.0 * err + 5e-3 * q) << eta << " " << roughness << " " << deg;
                 }
-                if (eta > 1.0f && roughness <= 0.3f) {
-                    EXPECT_GT(mean, 0.9) << roughness << " " << deg;
+                // Leaving the medium too: a facet past the critical angle reflects all
+                // (facet_schlick_weight), so no light is lost there.
+                if (roughness <= 0.3f) {
+                    EXPECT_GT(mean, 0.9) << eta << " " << roughness << " " << deg;
                 }
             }
     // The transmitted lobe's mean direction at roughness 0.1, entering at 60 degrees.
