@@ -1110,6 +1110,15 @@ TEST(Volume, DispersionSplitsChannelsBySnellsLaw) {
             ASSERT_EQ(plain.image.at(x, y, c.g), 1.0f) << x << "," << y;
             ASSERT_EQ(plain.image.at(x, y, c.b), 1.0f) << x << "," << y;
         }
+    // A rough boundary (roughness 0.05, through the BSDF's refracted lobe) splits the
+    // channels the same way; GGX's long tails put a few percent of each channel's light
+    // across the step.
+    glass.roughness_factor = 0.05f;
+    const RenderResult rough = render(1.0f, sky);
+    ASSERT_FALSE(rough.image.empty());
+    std::printf("rough: R %.4f B %.4f\n", mean(rough, c.r), mean(rough, c.b));
+    EXPECT_LT(mean(rough, c.r), 0.1);
+    EXPECT_GT(mean(rough, c.b), 0.85);
 }
 
 // Leaving a smooth volume the reflectance is Schlick's at the outer angle: a camera on
