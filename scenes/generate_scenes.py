@@ -267,9 +267,8 @@ def emissive_quad():
     b.write("emissive_quad")
 
 
-def glass():
-    b = Builder()
-    b.gltf["extensionsUsed"] = ["KHR_materials_transmission", "KHR_lights_punctual"]
+def grey_floor(b):
+    """A 3 x 2.6 grey, rough floor under the scene's objects (glass and volume)."""
     down = math.sin(math.radians(-90) / 2), math.cos(math.radians(-90) / 2)
     fpos, fnrm, fuv, fidx = quad(3.0, 2.6)
     floor = b.material(name="floor", pbrMetallicRoughness={"baseColorFactor": [0.6, 0.6, 0.6, 1],
@@ -277,6 +276,12 @@ def glass():
     # The quad faces +Z; -90 degrees about X turns it to face up (+Y).
     b.node(name="floor", mesh=b.mesh(fpos, fnrm, fidx, floor, fuv), translation=[0.0, 0.0, -0.4],
            rotation=[r(down[0]), 0.0, 0.0, r(down[1])])
+
+
+def glass():
+    b = Builder()
+    b.gltf["extensionsUsed"] = ["KHR_materials_transmission", "KHR_lights_punctual"]
+    grey_floor(b)
     pos, nrm, uv, idx = sphere(0.4, 32, 64)
     red = b.material(name="red", pbrMetallicRoughness={"baseColorFactor": [0.8, 0.1, 0.08, 1],
                                                        "metallicFactor": 0.0, "roughnessFactor": 0.6})
@@ -372,12 +377,7 @@ def volume():
     b = Builder()
     b.gltf["extensionsUsed"] = ["KHR_materials_transmission", "KHR_materials_volume",
                                 "KHR_materials_ior", "KHR_materials_dispersion"]
-    down = math.sin(math.radians(-90) / 2), math.cos(math.radians(-90) / 2)
-    fpos, fnrm, fuv, fidx = quad(3.0, 2.6)
-    floor = b.material(name="floor", pbrMetallicRoughness={"baseColorFactor": [0.6, 0.6, 0.6, 1],
-                                                           "metallicFactor": 0.0, "roughnessFactor": 0.9})
-    b.node(name="floor", mesh=b.mesh(fpos, fnrm, fidx, floor, fuv), translation=[0.0, 0.0, -0.4],
-           rotation=[r(down[0]), 0.0, 0.0, r(down[1])])
+    grey_floor(b)
     # Vertical stripes behind the balls: the lens effect flips and shrinks them.
     spos, snrm, suv, sidx = quad(0.3, 1.2)
     for k, color in enumerate(([0.8, 0.1, 0.08], [0.9, 0.9, 0.9], [0.1, 0.2, 0.8], [0.9, 0.75, 0.1],

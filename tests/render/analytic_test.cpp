@@ -649,6 +649,20 @@ Material glass_material(const vec3& color, float roughness, float transmission =
     return m;
 }
 
+// The mean luminance of the covered pixels of `scene` under a uniform white environment,
+// seen 24 x 24 at 64 spp from (0, 0, distance) toward the origin: the furnace of the
+// glass tests below, where every ray that leaves the glass escapes.
+Estimate glass_furnace(const Scene& scene, float distance, float fov_deg) {
+    RenderSettings s = look_at(24, 64, vec3(0.0f, 0.0f, distance), vec3(0.0f), fov_deg);
+    s.environment.mode = EnvironmentMode::Uniform;
+    s.environment.color = vec3(1.0f);
+    const RenderResult r = render_or_die(scene, s);
+    if (r.image.empty()) return {};
+    const Channels c(r.image);
+    return region_mean(r.image, [&](int x, int y) { return r.image.at(x, y, c.a) == 1.0f; },
+                       [&](int x, int y) { return pixel_luminance(r.image, c, x, y); });
+}
+
 // A glass quad filling the view under a uniform white environment: whatever it
 // reflects or transmits escapes (a plane cannot see itself), so each pixel shows the
 // BSDF's albedo over the whole sphere. A smooth white pane passes 1 - F straight
@@ -663,14 +677,7 @@ TEST(Transmission, GlassPaneInAWhiteFurnace) {
         Material glass = glass_material(vec3(1.0f), roughness);
         glass.clearcoat_factor = coat;
         b.add_mesh(make_quad(vec3(0.0f), vec3(4, 0, 0), vec3(0, 4, 0), b.add_material(glass)));
-        RenderSettings s = look_at(24, 64, vec3(0.0f, 0.0f, 3.0f), vec3(0.0f), 8.0f);
-        s.environment.mode = EnvironmentMode::Uniform;
-        s.environment.color = vec3(1.0f);
-        const RenderResult r = render_or_die(b.scene, s);
-        ASSERT_FALSE(r.image.empty());
-        const Channels c(r.image);
-        const Estimate e = region_mean(r.image, [&](int x, int y) { return r.image.at(x, y, c.a) == 1.0f; },
-                                       [&](int x, int y) { return pixel_luminance(r.image, c, x, y); });
+        const Estimate e = glass_furnace(b.scene, 3.0f, 8.0f);
         ASSERT_EQ(e.pixels, 24u * 24u);
         MetalRoughBsdf bsdf = make_metal_rough_bsdf(vec3(1.0f), 0.0f, roughness);
         set_transmission(bsdf, 1.0f, roughness > 0.0f);
@@ -915,15 +922,8 @@ TEST(Volume, ClearGlassVanishesInAWhiteFurnace) {
         } else {
             b.add_mesh(make_uv_sphere(1.0f, 96, 48, glass));
         }
-        RenderSettings s = look_at(24, 64, vec3(0.0f, 0.0f, 4.0f), vec3(0.0f), 10.0f);
-        s.environment.mode = EnvironmentMode::Uniform;
-        s.environment.color = vec3(1.0f);
-        const RenderResult r = render_or_die(b.scene, s);
-        ASSERT_FALSE(r.image.empty());
-        const Channels c(r.image);
-        const Estimate e = region_mean(r.image, [&](int x, int y) { return r.image.at(x, y, c.a) == 1.0f; },
-                                       [&](int x, int y) { return pixel_luminance(r.image, c, x, y); });
-        ASSERT_GT(e.pixels, 200u);
+        const Estimate e = glass_furnace(b.scene, 4.0f, 10.0f);
+        ASSERT_EQ(e.pixels, 24u * 24u);  // 10 degrees at distance 4 see only the glass
         std::printf("clear glass %s (IOR %.1f) in a white furnace: %zu px, %.5f +- %.5f\n", cs.name,
                     cs.ior, e.pixels, e.mean, e.stderr_);
         EXPECT_NEAR(e.mean, 1.0, 4.0 * e.stderr_ + 1e-4) << cs.name << " " << cs.ior;
@@ -943,14 +943,7 @@ TEST(Volume, RoughBoundaryInAWhiteFurnaceMatchesQuadrature) {
         // Seen from inside: the quad faces away from the camera (a back face).
         b.add_mesh(from_inside ? make_quad(vec3(0.0f), vec3(0, 4, 0), vec3(4, 0, 0), b.add_material(glass))
                                : make_quad(vec3(0.0f), vec3(4, 0, 0), vec3(0, 4, 0), b.add_material(glass)));
-        RenderSettings s = look_at(24, 64, vec3(0.0f, 0.0f, 3.0f), vec3(0.0f), 8.0f);
-        s.environment.mode = EnvironmentMode::Uniform;
-        s.environment.color = vec3(1.0f);
-        const RenderResult r = render_or_die(b.scene, s);
-        ASSERT_FALSE(r.image.empty());
-        const Channels c(r.image);
-        const Estimate e = region_mean(r.image, [&](int x, int y) { return r.image.at(x, y, c.a) == 1.0f; },
-                                       [&](int x, int y) { return pixel_luminance(r.image, c, x, y); });
+        const Estimate e = glass_furnace(b.scene, 3.0f, 8.0f);
         ASSERT_EQ(e.pixels, 24u * 24u);
         MetalRoughBsdf bsdf = make_metal_rough_bsdf(vec3(1.0f), 0.0f, 0.6f);
         set_dielectric_specular(bsdf, 1.5f, vec3(1.0f), 1.0f);
