@@ -121,9 +121,10 @@ void set_transmission(MetalRoughBsdf& bsdf, float transmission, bool lobe);
 //       / (|N.L| N.V (V.H + eta L.H)^2),
 // F at the half vector's angle on the less dense side. Like a smooth boundary, it
 // leaves out the radiance scaling 1 / eta^2, which cancels for light that enters and
-// leaves a medium. Sampled by refracting V about a visible normal; past the critical
-// angle that sample is lost (no energy is moved to reflection). eta within 1e-3 of 1
-// (no bending) or not finite keeps the thin-walled lobe.
+// leaves a medium. Sampled by refracting V about a visible normal. Seen from inside
+// (eta < 1) every facet's Fresnel, the reflection lobe's too, is taken at its outer
+// angle, and a facet past the critical angle reflects all (no refracted direction).
+// eta within 1e-3 of 1 (no bending) or not finite keeps the thin-walled lobe.
 void set_refraction(MetalRoughBsdf& bsdf, float eta);
 
 // KHR_materials_sheen ("Sheen layering", albedo-scaling technique): the BRDF becomes

@@ -519,7 +519,7 @@ FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
         // would leak light through it (or block transmitted light).
         const float wi_side = glm::dot(wi, ng);
         if (bs.wi.z > 0.0f ? !(wi_side > 0.0f) : !(wi_side < 0.0f)) break;
-        // A rough volume boundary's transmission lobe (thin-walled: not bent) still
+        // A rough volume boundary's transmission lobe (refracted, see set_refraction)
         // crosses into or out of the medium.
         if (bs.wi.z < 0.0f && material.is_volume_boundary()) {
             const bool entering = glm::dot(attributes.geometric_normal, wo) > 0.0f;
