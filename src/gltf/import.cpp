@@ -428,6 +428,7 @@ private:
     void read_volume(const json& ext, const std::string& where, Material& out);
     void read_dispersion(const json& ext, const std::string& where, Material& out);
     float unit_factor(const json& ext, const char* key, float fallback, const std::string& where);
+    void unit_color(const json& ext, const char* key, vec3& value, const std::string& where);
     Status read_meshes();
     bool read_primitive(const json& p, const std::string& where, Primitive& out);
     void read_cameras_lights();
@@ -939,6 +940,20 @@ void Importer::read_ior(const json& ext, const std::string& where, Material& out
     }
 }
 
+// A material extension's RGB factor with components in [0, 1]: `value` keeps its default
+// when the key is absent or malformed (floats() warns), and is clamped with a warning
+// naming the JSON path.
+void Importer::unit_color(const json& ext, const char* key, vec3& value,
+                          const std::string& where) {
+    floats(ext, key, &value.x, 3, where);  // finite values only
+    const vec3 given = value;
+    value = glm::clamp(given, vec3(0.0f), vec3(1.0f));
+    if (!(given == value))
+        warn(json_path(where, key),
+             fmt::format("[{}, {}, {}] is outside [0, 1]", given.x, given.y, given.z),
+             fmt::format("[{}, {}, {}] used", value.x, value.y, value.z));
+}
+
 // A material extension's factor in [0, 1] (`fallback` when absent or non-finite),
 // clamped with a warning naming its JSON path.
 float Importer::unit_factor(const json& ext, const char* key, float fallback,
@@ -983,15 +998,7 @@ void Importer::read_clearcoat(const json& ext, const std::string& where, Materia
 // sheenColorTexture (sRGB RGB), sheenRoughnessFactor (default 0, in [0, 1]) with
 // sheenRoughnessTexture (A channel, linear).
 void Importer::read_sheen(const json& ext, const std::string& where, Material& out) {
-    floats(ext, "sheenColorFactor", &out.sheen_color_factor.x, 3, where);
-    const vec3 given = out.sheen_color_factor;
-    for (int c = 0; c < 3; ++c)
-        out.sheen_color_factor[c] = std::isfinite(given[c]) ? std::clamp(given[c], 0.0f, 1.0f) : 0.0f;
-    if (!(given == out.sheen_color_factor))
-        warn(where + ".sheenColorFactor",
-             fmt::format("[{}, {}, {}] is outside [0, 1]", given.x, given.y, given.z),
-             fmt::format("[{}, {}, {}] used", out.sheen_color_factor.x,
-                         out.sheen_color_factor.y, out.sheen_color_factor.z));
+    unit_color(ext, "sheenColorFactor", out.sheen_color_factor, where);
     out.sheen_color_texture = read_texture_ref(ext, "sheenColorTexture", where);
     out.sheen_roughness_factor = unit_factor(ext, "sheenRoughnessFactor", 0.0f, where);
     out.sheen_roughness_texture = read_texture_ref(ext, "sheenRoughnessTexture", where);
@@ -1071,14 +1078,7 @@ void Importer::read_volume(const json& ext, const std::string& where, Material& 
                  "+inf used: the medium absorbs nothing");
         }
     }
-    floats(ext, "attenuationColor", &out.attenuation_color.x, 3, where);
-    const vec3 given = out.attenuation_color;
-    out.attenuation_color = glm::clamp(given, vec3(0.0f), vec3(1.0f));
-    if (!(given == out.attenuation_color))
-        warn(json_path(where, "attenuationColor"),
-             fmt::format("[{}, {}, {}] is outside [0, 1]", given.x, given.y, given.z),
-             fmt::format("[{}, {}, {}] used", out.attenuation_color.x,
-                         out.attenuation_color.y, out.attenuation_color.z));
+    unit_color(ext, "attenuationColor", out.attenuation_color, where);
 }
 
 // KHR_materials_dispersion: dispersion (20 / the Abbe number, default 0, at least 0).
