@@ -3,7 +3,7 @@
 cmake_minimum_required(VERSION 3.20)
 # Bump the version whenever rendered pixels change: the settings digests of thumb and
 # turntable outputs include it, so a new renderer re-renders outputs of the old one.
-project(glint VERSION 0.5.0 LANGUAGES CXX)
+project(glint VERSION 0.6.0 LANGUAGES CXX)
 
 option(GLINT_BUILD_TESTS "Build the unit, render and CLI tests" ON)
 option(GLINT_BUILD_BENCH "Build the Google Benchmark programs in bench/" ON)

@@ -26,6 +26,9 @@ Scenes (named by feature, yocto-gl style):
                 number 20, KHR_materials_dispersion), a frosted one
                 (roughness 0.3) and an amber one that absorbs over 0.25 m, in front of
                 coloured stripes on a grey floor
+  diffuse_transmission  KHR_materials_diffuse_transmission: three green sheets with
+                the sun behind them: opaque, transmitting half of the diffuse light
+                in yellow-green, and all of it in red, on a grey floor
 """
 import base64
 import json
@@ -406,6 +409,34 @@ def volume():
     b.write("volume")
 
 
+def diffuse_transmission():
+    b = Builder()
+    b.gltf["extensionsUsed"] = ["KHR_materials_diffuse_transmission", "KHR_lights_punctual"]
+    grey_floor(b)
+    spos, snrm, suv, sidx = quad(0.7, 0.9)
+    leaf = {"baseColorFactor": [0.25, 0.55, 0.12, 1], "metallicFactor": 0.0, "roughnessFactor": 0.6}
+    for name, x, ext in (
+            ("opaque_sheet", -0.9, None),
+            ("half_sheet", 0.0, {"diffuseTransmissionFactor": 0.5,
+                                 "diffuseTransmissionColorFactor": [0.6, 0.9, 0.2]}),
+            ("red_sheet", 0.9, {"diffuseTransmissionFactor": 1.0,
+                                "diffuseTransmissionColorFactor": [1.0, 0.2, 0.1]})):
+        m = b.material(name=name, doubleSided=True, pbrMetallicRoughness=dict(leaf),
+                       **({"extensions": {"KHR_materials_diffuse_transmission": ext}} if ext else {}))
+        b.node(name=name, mesh=b.mesh(spos, snrm, sidx, m, suv), translation=[x, 0.46, 0.0])
+    # The sun behind the sheets, shining toward the camera's side (+Z), down and a
+    # little toward +X: the light's -Z turned onto that direction.
+    d = (0.25, -0.5, 0.83)
+    n = math.sqrt(sum(c * c for c in d))
+    d = [c / n for c in d]
+    q = [d[1], -d[0], 0.0, 1.0 - d[2]]  # rotates (0, 0, -1) onto d: (a x b, 1 + a.b)
+    qn = math.sqrt(sum(c * c for c in q))
+    b.gltf["extensions"] = {"KHR_lights_punctual": {"lights": [
+        {"type": "directional", "intensity": 3.0, "color": [1.0, 0.97, 0.9], "name": "sun"}]}}
+    b.node(name="sun", rotation=[r(c / qn) for c in q], extensions={"KHR_lights_punctual": {"light": 0}})
+    b.write("diffuse_transmission")
+
+
 if __name__ == "__main__":
     mr_spheres()
     furnace()
@@ -418,3 +449,4 @@ if __name__ == "__main__":
     anisotropy()
     iridescence()
     volume()
+    diffuse_transmission()

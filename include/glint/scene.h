@@ -141,6 +141,14 @@ struct Material {
     // re-emitted (factor x texture R, linear, in [0, 1]).
     float transmission_factor = 0.0f;
     TextureRef transmission_texture;
+    // KHR_materials_diffuse_transmission: the share of the light entering the dielectric
+    // that the diffuse base transmits to the other side of the (infinitely thin)
+    // surface instead of reflecting it (factor x texture A, linear, in [0, 1]), and
+    // the colour of that light (factor x sRGB texture RGB, in [0, 1]).
+    float diffuse_transmission_factor = 0.0f;
+    TextureRef diffuse_transmission_texture;
+    vec3 diffuse_transmission_color_factor{1.0f};
+    TextureRef diffuse_transmission_color_texture;
     // KHR_materials_volume: thicknessFactor > 0 makes the surface the boundary of a
     // homogeneous medium (the mesh must be closed) instead of a thin wall: rays refract
     // through it by the IOR, and inside they lose exp(-sigma d) over a distance d with
@@ -314,6 +322,7 @@ enum class AnimatedProperty : uint8_t {
     AnisotropyStrength, AnisotropyRotation, IridescenceFactor, IridescenceIor,
     IridescenceThicknessMinimum, IridescenceThicknessMaximum, TransmissionFactor,
     ThicknessFactor, AttenuationDistance, AttenuationColor, Dispersion,
+    DiffuseTransmissionFactor, DiffuseTransmissionColorFactor,
     TextureOffset, TextureRotation, TextureScale,
     LightColor, LightIntensity, LightRange, LightInnerConeAngle, LightOuterConeAngle,
     CameraYfov, CameraAspectRatio, CameraZnear, CameraZfar, CameraXmag, CameraYmag,

@@ -410,6 +410,12 @@ void apply_to_material(const Pose::PropertyValue& p, Material& m) {
             m.attenuation_color = glm::clamp(vec3(v[0], v[1], v[2]), 0.0f, 1.0f);
             break;
         case AnimatedProperty::Dispersion: m.dispersion = std::max(0.0f, v[0]); break;
+        case AnimatedProperty::DiffuseTransmissionFactor:
+            m.diffuse_transmission_factor = unit(v[0]);
+            break;
+        case AnimatedProperty::DiffuseTransmissionColorFactor:
+            m.diffuse_transmission_color_factor = glm::clamp(vec3(v[0], v[1], v[2]), 0.0f, 1.0f);
+            break;
         case AnimatedProperty::TextureOffset:
         case AnimatedProperty::TextureRotation:
         case AnimatedProperty::TextureScale:

@@ -227,6 +227,14 @@ std::vector<std::string> compare_structure(const Scene& a, const Scene& b) {
         tex("clearcoatNormalTexture", x.clearcoat_normal_texture, y.clearcoat_normal_texture);
         factor("transmissionFactor", x.transmission_factor, y.transmission_factor);
         tex("transmissionTexture", x.transmission_texture, y.transmission_texture);
+        factor("diffuseTransmissionFactor", x.diffuse_transmission_factor,
+               y.diffuse_transmission_factor);
+        tex("diffuseTransmissionTexture", x.diffuse_transmission_texture,
+            y.diffuse_transmission_texture);
+        color("diffuseTransmissionColorFactor", &x.diffuse_transmission_color_factor.x,
+              &y.diffuse_transmission_color_factor.x, 3);
+        tex("diffuseTransmissionColorTexture", x.diffuse_transmission_color_texture,
+            y.diffuse_transmission_color_texture);
         factor("thicknessFactor", x.thickness_factor, y.thickness_factor);
         factor("attenuationDistance", x.attenuation_distance, y.attenuation_distance);
         color("attenuationColor", &x.attenuation_color.x, &y.attenuation_color.x, 3);

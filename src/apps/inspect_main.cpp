@@ -71,10 +71,13 @@ std::map<int32_t, std::set<std::string>> texture_uses(const Scene& scene) {
         if (m.specular_color_texture.valid())
             uses[m.specular_color_texture.texture].insert("sRGB");
         if (m.sheen_color_texture.valid()) uses[m.sheen_color_texture.texture].insert("sRGB");
+        if (m.diffuse_transmission_color_texture.valid())
+            uses[m.diffuse_transmission_color_texture.texture].insert("sRGB");
         for (const TextureRef* r : {&m.metallic_roughness_texture, &m.normal_texture,
                                     &m.occlusion_texture, &m.specular_texture,
                                     &m.clearcoat_texture, &m.clearcoat_roughness_texture,
                                     &m.clearcoat_normal_texture, &m.transmission_texture,
+                                    &m.diffuse_transmission_texture,
                                     &m.sheen_roughness_texture, &m.anisotropy_texture,
                                     &m.iridescence_texture, &m.iridescence_thickness_texture})
             if (r->valid()) uses[r->texture].insert("linear");
@@ -144,6 +147,11 @@ json describe(const Scene& scene, const GeometrySummary& rest, const Diagnostics
                              {"clearcoatFactor", m.clearcoat_factor},
                              {"clearcoatRoughnessFactor", m.clearcoat_roughness_factor},
                              {"transmissionFactor", m.transmission_factor},
+                             {"diffuseTransmissionFactor", m.diffuse_transmission_factor},
+                             {"diffuseTransmissionColorFactor",
+                              {m.diffuse_transmission_color_factor.x,
+                               m.diffuse_transmission_color_factor.y,
+                               m.diffuse_transmission_color_factor.z}},
                              {"thicknessFactor", m.thickness_factor},
                              // null: +inf, the default (JSON has no infinity)
                              {"attenuationDistance", std::isfinite(m.attenuation_distance)

@@ -21,6 +21,8 @@ const std::vector<ExtensionSupport>& known_extensions() {
          "no KTX2/Basis decoder in Debian 12; the fallback image or the factor is used"},
         {"KHR_materials_transmission", SupportLevel::Full,
          "thin-walled GGX transmission; smooth surfaces pass rays and shadow rays straight"},
+        {"KHR_materials_diffuse_transmission", SupportLevel::Full,
+         "Lambertian BTDF of the diffuse base (factor, colour, textures); thin-walled"},
         {"KHR_materials_volume", SupportLevel::Full,
          "boundaries refract (smooth: Snell; rough: Walter et al.'s BTDF), media absorb "
          "(attenuation); the thickness texture is a rasteriser's stand-in, not used"},

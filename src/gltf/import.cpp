@@ -113,6 +113,10 @@ constexpr PropertyName kMaterialProperties[] = {
      AnimatedProperty::AttenuationDistance, 1},
     {"extensions/KHR_materials_volume/attenuationColor", AnimatedProperty::AttenuationColor, 3},
     {"extensions/KHR_materials_dispersion/dispersion", AnimatedProperty::Dispersion, 1},
+    {"extensions/KHR_materials_diffuse_transmission/diffuseTransmissionFactor",
+     AnimatedProperty::DiffuseTransmissionFactor, 1},
+    {"extensions/KHR_materials_diffuse_transmission/diffuseTransmissionColorFactor",
+     AnimatedProperty::DiffuseTransmissionColorFactor, 3},
 };
 
 // Texture slots whose KHR_texture_transform may be animated, and its three properties.
@@ -425,6 +429,7 @@ private:
     void read_anisotropy(const json& ext, const std::string& where, Material& out);
     void read_iridescence(const json& ext, const std::string& where, Material& out);
     void read_transmission(const json& ext, const std::string& where, Material& out);
+    void read_diffuse_transmission(const json& ext, const std::string& where, Material& out);
     void read_volume(const json& ext, const std::string& where, Material& out);
     void read_dispersion(const json& ext, const std::string& where, Material& out);
     float unit_factor(const json& ext, const char* key, float fallback, const std::string& where);
@@ -1046,14 +1051,25 @@ void Importer::read_transmission(const json& ext, const std::string& where, Mate
     out.transmission_texture = read_texture_ref(ext, "transmissionTexture", where);
 }
 
+// KHR_materials_diffuse_transmission: diffuseTransmissionFactor (default 0, in [0, 1])
+// with diffuseTransmissionTexture (A channel, linear), diffuseTransmissionColorFactor
+// (default white) with diffuseTransmissionColorTexture (sRGB RGB). The schema only asks
+// the colour to be at least 0; glint also clamps it to 1 (with the same warning), since
+// a passive surface that transmitted more than it receives would add energy.
+void Importer::read_diffuse_transmission(const json& ext, const std::string& where,
+                                         Material& out) {
+    out.diffuse_transmission_factor = unit_factor(ext, "diffuseTransmissionFactor", 0.0f, where);
+    out.diffuse_transmission_texture = read_texture_ref(ext, "diffuseTransmissionTexture", where);
+    unit_color(ext, "diffuseTransmissionColorFactor", out.diffuse_transmission_color_factor,
+               where);
+    out.diffuse_transmission_color_texture =
+        read_texture_ref(ext, "diffuseTransmissionColorTexture", where);
+}
+
 // KHR_materials_volume: thicknessFactor (default 0, at least 0), attenuationDistance
 // (default +inf, above 0) and attenuationColor (default white, components in [0, 1]).
 // thicknessTexture is not read: glint measures the distance inside the mesh.
 void Importer::read_volume(const json& ext, const std::string& where, Material& out) {
-    if (!ext.is_object()) {
-        warn(where, "is not an object", "ignored: the surface stays thin-walled");
-        return;
-    }
     // Only the thickness's sign matters (see Material::thickness_factor): values beyond
     // float range count as the largest float, not as an error.
     const double thickness = number(ext, "thicknessFactor", 0.0, where);
@@ -1083,10 +1099,6 @@ void Importer::read_volume(const json& ext, const std::string& where, Material& 
 
 // KHR_materials_dispersion: dispersion (20 / the Abbe number, default 0, at least 0).
 void Importer::read_dispersion(const json& ext, const std::string& where, Material& out) {
-    if (!ext.is_object()) {
-        warn(where, "is not an object", "ignored: no dispersion");
-        return;
-    }
     const float d = number_f(ext, "dispersion", 0.0f, where);
     if (d >= 0.0f) {
         out.dispersion = d;
@@ -1128,6 +1140,20 @@ void Importer::read_materials() {
         if (const json* ext = member(m, "extensions"); ext && ext->is_object()) {
             for (auto it = ext->begin(); it != ext->end(); ++it) {
                 const std::string& name = it.key();
+                // glTF 2.0, 3.12: an extension's object holds its properties; the
+                // readers below take the object as given.
+                static const std::set<std::string_view> kRead = {
+                    "KHR_materials_emissive_strength", "KHR_materials_unlit",
+                    "KHR_materials_ior", "KHR_materials_specular", "KHR_materials_clearcoat",
+                    "KHR_materials_sheen", "KHR_materials_anisotropy",
+                    "KHR_materials_iridescence", "KHR_materials_transmission",
+                    "KHR_materials_diffuse_transmission", "KHR_materials_volume",
+                    "KHR_materials_dispersion"};
+                if (kRead.count(name) && !it.value().is_object()) {
+                    warn(where + ".extensions." + name, "is not an object",
+                         "the extension is ignored on this material");
+                    continue;
+                }
                 if (name == "KHR_materials_emissive_strength") {
                     out.emissive_strength = std::max(
                         0.0f, number_f(it.value(), "emissiveStrength", 1.0f,
@@ -1148,6 +1174,8 @@ void Importer::read_materials() {
                     read_iridescence(it.value(), where + ".extensions." + name, out);
                 } else if (name == "KHR_materials_transmission") {
                     read_transmission(it.value(), where + ".extensions." + name, out);
+                } else if (name == "KHR_materials_diffuse_transmission") {
+                    read_diffuse_transmission(it.value(), where + ".extensions." + name, out);
                 } else if (name == "KHR_materials_volume") {
                     read_volume(it.value(), where + ".extensions." + name, out);
                 } else if (name == "KHR_materials_dispersion") {

@@ -112,6 +112,8 @@ void decode_images(Scene& scene, const ImageDecodeOptions& options,
             mark(m.clearcoat_roughness_texture);
             mark(m.clearcoat_normal_texture);
             mark(m.transmission_texture);
+            mark(m.diffuse_transmission_texture);
+            mark(m.diffuse_transmission_color_texture);
             mark(m.sheen_color_texture);
             mark(m.sheen_roughness_texture);
             mark(m.anisotropy_texture);

@@ -78,6 +78,16 @@ void set_transmission(MetalRoughBsdf& b, float transmission, bool lobe) {
     b.transmission = lobe ? t : 0.0f;
 }
 
+void set_diffuse_transmission(MetalRoughBsdf& b, float diffuse_transmission,
+                              const vec3& color) {
+    const float dt = clamp01(diffuse_transmission, 0.0f);
+    vec3 c = color;
+    for (int k = 0; k < 3; ++k) c[k] = clamp01(c[k], 1.0f);
+    b.diffuse_transmission = dt;
+    b.diffuse_transmission_color = b.diffuse_weight * dt * c;
+    b.diffuse_weight *= 1.0f - dt;
+}
+
 void set_refraction(MetalRoughBsdf& b, float eta) {
     b.eta = std::isfinite(eta) && eta > 0.0f && std::fabs(eta - 1.0f) > 1e-3f ? eta : 0.0f;
 }
@@ -405,7 +415,6 @@ vec3 mirror_z(const vec3& w) { return vec3(w.x, w.y, -w.z); }
 // is the specular lobe's mirror image. Read for L itself, chi+(H_T.L / N.L) would zero
 // the lobe wherever H_T is more than 30 degrees from N at normal view (H_T.L =
 // H.z (3 - 4 H.z^2) there), removing three quarters of a rough pane's transmission.
-// Out of line, like the coat.
 // Schlick's weight (1 - cos)^5 for a microfacet at cosine `cos_v` to the view. Seen from
 // inside a rough volume boundary (0 < eta < 1) Fresnel belongs to the outer angle,
 // cos_t = sqrt(1 - (1 - cos_v^2) / eta^2), and past the critical angle the facet
@@ -458,8 +467,8 @@ vec3 refracted_eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3&
            (oh * g2_over_cosines * d * jacobian) * b.base_color;
 }
 
-[[gnu::noinline]] vec3 transmitted_eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo,
-                                                const vec3& wi, float ps, float* pdf) {
+vec3 specular_transmitted_eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo,
+                                        const vec3& wi, float ps, float* pdf) {
     if (b.eta > 0.0f) return refracted_eval_and_pdf(b, wo, wi, ps, pdf);
     const vec3 wr = mirror_z(wi);
     const vec3 hs = wo + wr;
@@ -487,6 +496,40 @@ vec3 refracted_eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3&
            b.base_color;
 }
 
+// KHR_materials_diffuse_transmission's Lambertian BTDF for wi below the surface (wo
+// above): (1 - metallic) (1 - max(F(V.H_T))) diffuse_transmission_color / pi, H_T the
+// half vector of wo and the mirrored light, and, when `pdf` is given, its share of the
+// mixture, (1 - ps) (1 - transmission) diffuse_transmission |N.L| / pi.
+vec3 diffuse_transmitted_eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi,
+                                      float ps, float* pdf) {
+    if (pdf)
+        *pdf = (1.0f - ps) * (1.0f - b.transmission) * b.diffuse_transmission * -wi.z * kInvPi;
+    const vec3 hs = wo + mirror_z(wi);
+    const float len2 = glm::dot(hs, hs);
+    const float v_dot_h =
+        len2 > 0.0f ? std::clamp(glm::dot(wo, hs) / std::sqrt(len2), 0.0f, 1.0f) : 1.0f;
+    const vec3 fd = any_dielectric_fresnel(b, pow5(1.0f - v_dot_h), v_dot_h);
+    return (1.0f - b.metallic) * (1.0f - max_component(fd)) * kInvPi *
+           b.diffuse_transmission_color;
+}
+
+// Everything below the surface (wi.z < 0, wo above): the specular BTDF of
+// KHR_materials_transmission and the diffuse one of KHR_materials_diffuse_transmission,
+// each where it has weight. Out of line, like the coat.
+[[gnu::noinline]] vec3 transmitted_eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo,
+                                                const vec3& wi, float ps, float* pdf) {
+    vec3 f(0.0f);
+    float p = 0.0f;
+    if (b.transmission > 0.0f) f = specular_transmitted_eval_and_pdf(b, wo, wi, ps, pdf ? &p : nullptr);
+    if (b.diffuse_transmission > 0.0f) {
+        float pd = 0.0f;
+        f += diffuse_transmitted_eval_and_pdf(b, wo, wi, ps, pdf ? &pd : nullptr);
+        p += pd;
+    }
+    if (pdf) *pdf = p;
+    return f;
+}
+
 // f(wo, wi) and, when `pdf` is given, pdf_bsdf(wo, wi) for a known lobe probability
 // `ps`: both need the half vector and D, so sampling and light sampling compute them
 // once. The expressions are exactly those of the separate functions, which call this.
@@ -499,13 +542,16 @@ vec3 base_eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi, 
     if (pdf) *pdf = 0.0f;
     if (wo.z <= 0.0f) return vec3(0.0f);
     if (wi.z <= 0.0f) {
-        if (wi.z < 0.0f && b.transmission > 0.0f) return transmitted_eval_and_pdf(b, wo, wi, ps, pdf);
+        if (wi.z < 0.0f && (b.transmission > 0.0f || b.diffuse_transmission > 0.0f))
+            return transmitted_eval_and_pdf(b, wo, wi, ps, pdf);
         return vec3(0.0f);
     }
     const vec3 hs = wo + wi;
     const float len2 = glm::dot(hs, hs);
     if (!(len2 > 0.0f)) {  // wi = -wo: no half vector, only the diffuse lobe's density
-        if (pdf && ps < 1.0f) *pdf = (1.0f - ps) * (1.0f - b.transmission) * wi.z * kInvPi;
+        if (pdf && ps < 1.0f)
+            *pdf = (1.0f - ps) * (1.0f - b.transmission) * (1.0f - b.diffuse_transmission) *
+                   wi.z * kInvPi;
         return vec3(0.0f);
     }
     const vec3 h = hs / std::sqrt(len2);
@@ -549,7 +595,9 @@ vec3 base_eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi, 
         const float g1 = kAniso ? smith_g1_anisotropic(wo, b.alpha_t, b.alpha)
                                 : smith_g1(wo.z, b.alpha);
         float p = ps * (g1 * d / (4.0f * wo.z));
-        if (ps < 1.0f) p += (1.0f - ps) * (1.0f - b.transmission) * wi.z * kInvPi;
+        if (ps < 1.0f)
+            p += (1.0f - ps) * (1.0f - b.transmission) * (1.0f - b.diffuse_transmission) *
+                 wi.z * kInvPi;
         *pdf = p;
     }
     return (1.0f - b.metallic) * dielectric + b.metallic * metal;
@@ -683,9 +731,10 @@ template <bool kExtended>
     *spec = (1.0f - b.metallic) * fd +
             b.metallic * luminance(b.base_color + (vec3(1.0f) - b.base_color) * w);
     // The non-specular share that is sampled: the diffuse lobe and the BTDF (a smooth
-    // surface's straight transmission is not a lobe).
-    *diff = (1.0f - b.metallic) * (1.0f - fd) * luminance(b.base_color) *
-            (b.diffuse_weight + b.transmission);
+    // surface's straight transmission is not a lobe), and the diffuse transmission.
+    float non_specular = luminance(b.base_color) * (b.diffuse_weight + b.transmission);
+    if (b.diffuse_transmission > 0.0f) non_specular += luminance(b.diffuse_transmission_color);
+    *diff = (1.0f - b.metallic) * (1.0f - fd) * non_specular;
 }
 
 // Reflectance estimate of the material beneath the coat for wo: the base's lobes, or the
@@ -778,7 +827,7 @@ float specular_lobe_probability(const MetalRoughBsdf& b, const vec3& wo) {
 }
 
 float pdf_bsdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi) {
-    if (b.transmission > 0.0f || extended(b)) {
+    if (b.transmission > 0.0f || b.diffuse_transmission > 0.0f || extended(b)) {
         float pdf = 0.0f;
         eval_bsdf_pdf(b, wo, wi, &pdf);
         return pdf;
@@ -833,6 +882,15 @@ template <bool kExtended>
             transmitted = true;
         } else {
             wi = sample_cosine_hemisphere(u_dir);
+            // KHR_materials_diffuse_transmission: the diffuse share of u is
+            // [transmission, 1); its top part (1 - transmission) diffuse_transmission
+            // transmits, to the mirror image below the surface.
+            if (b.diffuse_transmission > 0.0f &&
+                std::min((u - ps) / (1.0f - ps), kOneMinusEpsilon) >=
+                    1.0f - (1.0f - b.transmission) * b.diffuse_transmission) {
+                wi.z = -wi.z;
+                transmitted = true;
+            }
         }
     }
     if (transmitted ? !(wi.z < 0.0f) : !(wi.z > 0.0f)) return s;

@@ -48,6 +48,13 @@ struct MetalRoughBsdf {
     // smooth surface's transmission out of the BSDF as a straight pass-through.
     float transmission = 0.0f;
     float diffuse_weight = 1.0f;
+    // KHR_materials_diffuse_transmission (set_diffuse_transmission): the share
+    // `diffuse_transmission` of the diffuse base transmits, as a Lambertian BTDF to the
+    // other side of the surface, with the colour diffuse_transmission_color times the
+    // diffuse share it was given (diffuse_weight keeps the reflected rest). 0: none,
+    // the material exactly.
+    float diffuse_transmission = 0.0f;
+    vec3 diffuse_transmission_color{0.0f};
     // KHR_materials_volume (set_refraction): the rough BTDF lobe refracts, for the
     // relative index eta = n(below the surface) / n(above, wo's side). 0: thin-walled.
     float eta = 0.0f;
@@ -112,6 +119,18 @@ void set_clearcoat(MetalRoughBsdf& bsdf, float coat, float roughness, const vec3
 // to [0, 1]; `lobe` false keeps only the diffuse share 1 - transmission (the caller
 // handles the transmitted light itself, see ShadingPoint::transmittance).
 void set_transmission(MetalRoughBsdf& bsdf, float transmission, bool lobe);
+
+// KHR_materials_diffuse_transmission ("Material Structure Updates"): the diffuse base
+// becomes mix(diffuse_brdf(baseColor), diffuse_btdf(color), diffuse_transmission), with
+// diffuse_btdf = color / pi for wi on the other side of the surface than wo. It lies
+// inside the dielectric's fresnel_mix like the diffuse it replaces, so it is weighted
+// by 1 - max(F(V.H_T)) at the half vector of the view and the light mirrored through
+// the surface (as the thin-walled BTDF is). Call after set_transmission: with
+// KHR_materials_transmission the diffuse base is itself the 1 - transmission share.
+// diffuse_transmission is clamped to [0, 1], the colour's components too (non-finite:
+// 0 and 1).
+void set_diffuse_transmission(MetalRoughBsdf& bsdf, float diffuse_transmission,
+                              const vec3& color);
 
 // KHR_materials_volume: the BTDF lobe of set_transmission becomes the boundary of a
 // medium, Walter et al. 2007 ("Microfacet Models for Refraction through Rough
@@ -196,7 +215,8 @@ vec3 eval_bsdf(const MetalRoughBsdf& bsdf, const vec3& wo, const vec3& wi);
 // Density with which sample_bsdf() returns wi: the one-sample MIS mixture
 // p_spec(wo) * pdf_ggx_vndf(wo, wi) + (1 - p_spec(wo)) * cos(wi) / pi (with
 // transmission: the cosine share times 1 - transmission, and below the surface
-// (1 - p_spec) transmission pdf_ggx_vndf(wo, mirror(wi))).
+// (1 - p_spec) transmission pdf_ggx_vndf(wo, mirror(wi)); with diffuse transmission the
+// cosine share is split, 1 - diffuse_transmission above and diffuse_transmission below).
 float pdf_bsdf(const MetalRoughBsdf& bsdf, const vec3& wo, const vec3& wi);
 
 // eval_bsdf(wo, wi), and pdf_bsdf(wo, wi) in *pdf, the same values for less work than
@@ -213,9 +233,10 @@ struct BsdfSample {
 };
 
 // Draws wi: u_lobe picks the lobe (specular with probability p_spec(wo), else diffuse or,
-// with probability `transmission` of the rest, the BTDF), u_dir the direction within
-// it (GGX visible normals, Heitz 2018, mirrored through the surface for the BTDF, or
-// cosine-weighted). The returned pdf accounts for all lobes, so
+// with probability `transmission` of the rest, the BTDF; of the diffuse share the part
+// diffuse_transmission transmits), u_dir the direction within it (GGX visible normals,
+// Heitz 2018, mirrored through the surface for the BTDF, or cosine-weighted, below the
+// surface for the diffuse transmission). The returned pdf accounts for all lobes, so
 // pdf_bsdf(wo, s.wi) == s.pdf.
 BsdfSample sample_bsdf(const MetalRoughBsdf& bsdf, const vec3& wo, float u_lobe,
                        const vec2& u_dir);

@@ -93,17 +93,19 @@ vec3 bend_shading_normal(const vec3& ns, const vec3& ng, const vec3& wo) {
 }
 
 MaterialTextures bind_material_textures(const Scene& scene, const Material& m) {
-    const TextureRef* refs[15] = {&m.base_color_texture,       &m.metallic_roughness_texture,
+    const TextureRef* refs[17] = {&m.base_color_texture,       &m.metallic_roughness_texture,
                                   &m.emissive_texture,         &m.normal_texture,
                                   &m.specular_texture,         &m.specular_color_texture,
                                   &m.clearcoat_texture,        &m.clearcoat_roughness_texture,
                                   &m.clearcoat_normal_texture, &m.transmission_texture,
                                   &m.sheen_color_texture,      &m.sheen_roughness_texture,
                                   &m.anisotropy_texture,       &m.iridescence_texture,
-                                  &m.iridescence_thickness_texture};
+                                  &m.iridescence_thickness_texture,
+                                  &m.diffuse_transmission_texture,
+                                  &m.diffuse_transmission_color_texture};
     MaterialTextures out;
-    static_assert(std::tuple_size<decltype(out.bound)>::value == 15);
-    bind_textures(scene, refs, out.bound.data(), 15);
+    static_assert(std::tuple_size<decltype(out.bound)>::value == 17);
+    bind_textures(scene, refs, out.bound.data(), 17);
     return out;
 }
 
@@ -248,6 +250,20 @@ namespace {
     if (sp.bsdf.coat > 0.0f) sp.transmittance *= 1.0f - clearcoat_weight(sp.bsdf, wo_local);
 }
 
+// KHR_materials_diffuse_transmission: factor x texture A (linear), colour factor x sRGB
+// texture RGB. After the transmission, whose diffuse share it splits. Out of line, like
+// the coat.
+[[gnu::noinline]] void add_diffuse_transmission(const Material& m, const MaterialTextures& bound,
+                                                TextureLookup& textures, ShadingPoint& sp) {
+    float dt = m.diffuse_transmission_factor;
+    if (m.diffuse_transmission_texture.valid())
+        dt *= textures.eval(bound.diffuse_transmission(), ColorSpace::Linear).w;
+    vec3 color = m.diffuse_transmission_color_factor;
+    if (m.diffuse_transmission_color_texture.valid())
+        color *= vec3(textures.eval(bound.diffuse_transmission_color(), ColorSpace::Srgb));
+    set_diffuse_transmission(sp.bsdf, dt, color);
+}
+
 }  // namespace
 
 ShadingPoint compute_shading_point(const Scene& scene, int32_t material_index,
@@ -349,6 +365,9 @@ ShadingPoint compute_shading_point(const Scene& scene, const Material& m,
     // KHR_materials_transmission must not be used with KHR_materials_unlit (the
     // extension's exclusions); an unlit surface stays unlit.
     if (m.transmission_factor > 0.0f && !m.unlit) add_transmission(m, bound, textures, wo, sp);
+    // KHR_materials_diffuse_transmission must not be used with KHR_materials_unlit either.
+    if (m.diffuse_transmission_factor > 0.0f && !m.unlit)
+        add_diffuse_transmission(m, bound, textures, sp);
     return sp;
 }
 

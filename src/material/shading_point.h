@@ -81,8 +81,9 @@ ShadingPoint compute_shading_point(const Scene& scene, int32_t material_index,
 struct MaterialTextures {
     // base colour, metallic-roughness, emissive, normal, specular, specular colour,
     // clearcoat, clearcoat roughness, clearcoat normal, transmission, sheen colour,
-    // sheen roughness, anisotropy, iridescence, iridescence thickness
-    std::array<BoundTexture, 15> bound;
+    // sheen roughness, anisotropy, iridescence, iridescence thickness, diffuse
+    // transmission, diffuse transmission colour
+    std::array<BoundTexture, 17> bound;
     const BoundTexture& base_color() const { return bound[0]; }
     const BoundTexture& metallic_roughness() const { return bound[1]; }
     const BoundTexture& emissive() const { return bound[2]; }
@@ -98,6 +99,8 @@ struct MaterialTextures {
     const BoundTexture& anisotropy() const { return bound[12]; }
     const BoundTexture& iridescence() const { return bound[13]; }
     const BoundTexture& iridescence_thickness() const { return bound[14]; }
+    const BoundTexture& diffuse_transmission() const { return bound[15]; }
+    const BoundTexture& diffuse_transmission_color() const { return bound[16]; }
 };
 MaterialTextures bind_material_textures(const Scene& scene, const Material& material);
 // One entry per scene material, then one for the default material (index

@@ -468,11 +468,12 @@ FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
 
         // Next-event estimation: one light sample, one shadow ray. The light must be on
         // the same side of the geometric and the shading surface: above both, or below
-        // both for a transmitting BSDF.
+        // both for a transmitting BSDF (a rough BTDF or a diffuse transmission).
         const LightSample ls = lights.sample(p, light_choice);
         const float light_side = glm::dot(ls.wi, ng);
+        const bool transmits = sp.bsdf.transmission > 0.0f || sp.bsdf.diffuse_transmission > 0.0f;
         if (ctx.next_event_estimation && ls.valid && ls.pdf > 0.0f &&
-            (light_side > 0.0f || (light_side < 0.0f && sp.bsdf.transmission > 0.0f))) {
+            (light_side > 0.0f || (light_side < 0.0f && transmits))) {
             const vec3 wi_local = sp.frame.to_local(ls.wi);
             float bsdf_pdf = 0.0f;
             const vec3 f = (wi_local.z > 0.0f) == (light_side > 0.0f)

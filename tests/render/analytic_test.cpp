@@ -1178,6 +1178,67 @@ TEST(Volume, BoundariesBlockShadowRays) {
 }
 
 // ---------------------------------------------------------------------------------------
+// KHR_materials_diffuse_transmission
+
+// A sheet in the sun (3 lux straight down), seen from right below: its underside shows
+// the sun's light that the diffuse base transmits, dt (1 - F) dtc E / pi with F = 0.04
+// (the view and the mirrored light are within 4 degrees of the normal, where Schlick's
+// term adds less than 1e-12), and a sheet without the extension shows nothing. With a
+// delta light and nothing else in the scene every sample has exactly that value: the
+// light is found by light sampling through the surface, which the integrator must
+// allow for a diffusely transmitting BSDF.
+TEST(DiffuseTransmission, SunThroughASheetSeenFromBelow) {
+    const vec3 dtc(1.0f, 0.5f, 0.25f);
+    for (const float dt : {0.0f, 0.5f, 1.0f}) {
+        SceneBuilder b;
+        Material sheet = make_material(vec4(0.2f, 0.8f, 0.3f, 1.0f), 0.0f, 0.7f);
+        sheet.double_sided = true;
+        sheet.diffuse_transmission_factor = dt;
+        sheet.diffuse_transmission_color_factor = dtc;
+        b.add_mesh(make_quad(vec3(0.0f), vec3(2, 0, 0), vec3(0, 0, -2), b.add_material(sheet)));
+        b.add_sun_down(3.0f);
+        RenderSettings s =
+            look_at(16, 4, vec3(0.0f, -3.0f, 0.0f), vec3(0.0f), 10.0f, vec3(0.0f, 0.0f, -1.0f));
+        s.environment.mode = EnvironmentMode::None;
+        const RenderResult r = render_or_die(b.scene, s);
+        ASSERT_FALSE(r.image.empty());
+        const Channels c(r.image);
+        const int chans[] = {c.r, c.g, c.b};
+        for (int k = 0; k < 3; ++k) {
+            const Estimate e =
+                region_mean(r.image, [&](int x, int y) { return r.image.at(x, y, c.a) == 1.0f; },
+                            [&](int x, int y) { return r.image.at(x, y, chans[k]); });
+            ASSERT_EQ(e.pixels, 16u * 16u);
+            const double expected = dt * 0.96 * dtc[k] * 3.0 / kPi;
+            std::printf("sheet dt %.1f channel %d: %.6f, expected %.6f\n", dt, k, e.mean, expected);
+            EXPECT_NEAR(e.mean, expected, 1e-4 * expected + 1e-6) << dt << " " << k;
+        }
+    }
+}
+
+// A diffusely transmitting white sheet in a white furnace: what it reflects and what
+// it transmits escape, so each pixel shows the BSDF's albedo over the whole sphere,
+// which the integrator reaches only by sampling lights and directions on both sides
+// (with their MIS). Against the quadrature of the same BSDF.
+TEST(DiffuseTransmission, SheetInAWhiteFurnaceMatchesQuadrature) {
+    for (const float dt : {0.4f, 1.0f}) {
+        SceneBuilder b;
+        Material sheet = make_material(vec4(1.0f), 0.0f, 0.5f);
+        sheet.double_sided = true;
+        sheet.diffuse_transmission_factor = dt;
+        b.add_mesh(make_quad(vec3(0.0f), vec3(4, 0, 0), vec3(0, 4, 0), b.add_material(sheet)));
+        const Estimate e = glass_furnace(b.scene, 3.0f, 8.0f);
+        ASSERT_EQ(e.pixels, 24u * 24u);
+        MetalRoughBsdf bsdf = make_metal_rough_bsdf(vec3(1.0f), 0.0f, 0.5f);
+        set_diffuse_transmission(bsdf, dt, vec3(1.0f));
+        const double expected = directional_albedo(bsdf, 1.0, true);
+        std::printf("diffusely transmitting sheet dt %.1f: %.5f +- %.5f, expected %.5f\n", dt,
+                    e.mean, e.stderr_, expected);
+        EXPECT_NEAR(e.mean, expected, 4.0 * e.stderr_ + 2e-3) << dt;
+    }
+}
+
+// ---------------------------------------------------------------------------------------
 // Equirectangular mapping (render.h, EnvironmentSpec): u = 0.5 + atan2(x, -z) / 2pi,
 // v = acos(y) / pi, v = 0 the top row.
 

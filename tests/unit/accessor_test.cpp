@@ -261,6 +261,50 @@ TEST(AccessorImport, MaterialClearcoatIsRead) {
     EXPECT_EQ(m[2].clearcoat_roughness_factor, 0.0f);
 }
 
+// KHR_materials_diffuse_transmission is read with its defaults (factor 0: none, colour
+// white) and range warnings; the colour is clamped to 1 as well as to 0.
+TEST(AccessorImport, MaterialDiffuseTransmissionIsRead) {
+    const fs::path dir = test_dir();
+    GltfFixture f = triangle_fixture();
+    f.doc["textures"] = json::array({json::object(), json::object()});
+    f.doc["materials"] = json::array({
+        {{"extensions",
+          {{"KHR_materials_diffuse_transmission",
+            {{"diffuseTransmissionFactor", 0.25},
+             {"diffuseTransmissionTexture", {{"index", 0}}},
+             {"diffuseTransmissionColorFactor", {1.0, 0.9, 0.85}},
+             {"diffuseTransmissionColorTexture", {{"index", 1}, {"texCoord", 1}}}}}}}},
+        {{"extensions",
+          {{"KHR_materials_diffuse_transmission",
+            {{"diffuseTransmissionFactor", 1.5},
+             {"diffuseTransmissionColorFactor", {2.0, -1.0, 0.5}}}}}}},
+        {{"extensions", {{"KHR_materials_diffuse_transmission", json::object()}}}}});
+    Imported r = import(f.write_gltf(dir, "diffuse_transmission"));
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    const std::vector<Material>& m = r.scene->materials;
+    ASSERT_EQ(m.size(), 3u);
+    EXPECT_FLOAT_EQ(m[0].diffuse_transmission_factor, 0.25f);
+    EXPECT_EQ(m[0].diffuse_transmission_texture.texture, 0);
+    EXPECT_EQ(m[0].diffuse_transmission_color_factor, vec3(1.0f, 0.9f, 0.85f));
+    EXPECT_EQ(m[0].diffuse_transmission_color_texture.texture, 1);
+    EXPECT_EQ(m[0].diffuse_transmission_color_texture.tex_coord, 1);
+    EXPECT_TRUE(m[0].unsupported_extensions.empty());
+    EXPECT_EQ(m[1].diffuse_transmission_factor, 1.0f);
+    EXPECT_WARNING(r.diag,
+                   "materials[1].extensions.KHR_materials_diffuse_transmission."
+                   "diffuseTransmissionFactor",
+                   "outside [0, 1]", "1 used");
+    EXPECT_EQ(m[1].diffuse_transmission_color_factor, vec3(1.0f, 0.0f, 0.5f));
+    EXPECT_WARNING(r.diag,
+                   "materials[1].extensions.KHR_materials_diffuse_transmission."
+                   "diffuseTransmissionColorFactor",
+                   "outside [0, 1]", "used");
+    EXPECT_EQ(m[2].diffuse_transmission_factor, 0.0f);
+    EXPECT_EQ(m[2].diffuse_transmission_color_factor, vec3(1.0f));
+    EXPECT_FALSE(m[2].diffuse_transmission_texture.valid());
+    EXPECT_FALSE(m[2].diffuse_transmission_color_texture.valid());
+}
+
 // KHR_materials_sheen is read with its defaults (black: no layer) and range warnings.
 TEST(AccessorImport, MaterialSheenIsRead) {
     const fs::path dir = test_dir();
@@ -2099,6 +2143,47 @@ TEST(ImportReferences, AnimationPointersToVolumeProperties) {
     EXPECT_EQ(m1.attenuation_distance, 2.0f);
     EXPECT_EQ(m1.attenuation_color, vec3(0.0f, 0.5f, 1.0f));
     EXPECT_EQ(m1.dispersion, 2.0f);
+    EXPECT_TRUE(pd.empty()) << all_warnings(pd);
+}
+
+// KHR_animation_pointer on KHR_materials_diffuse_transmission: the factor and the colour,
+// held to the importer's [0, 1].
+TEST(ImportReferences, AnimationPointersToDiffuseTransmission) {
+    const fs::path dir = test_dir();
+    GltfFixture f = triangle_fixture();
+    f.doc["materials"] = json::array(
+        {{{"extensions", {{"KHR_materials_diffuse_transmission", {{"diffuseTransmissionFactor", 0.5}}}}}}});
+    f.doc["meshes"][0]["primitives"][0]["material"] = 0;
+    const int in = f.add_accessor(f.add_view_of(std::vector<float>{0, 1}), kGlFloat, 2, "SCALAR");
+    const int scalar = f.add_accessor(f.add_view_of(std::vector<float>{-1.0f, 0.75f}), kGlFloat, 2, "SCALAR");
+    const int colour = f.add_accessor(f.add_view_of(std::vector<float>{1, 1, 1, 0, 0.5f, 2}), kGlFloat, 2, "VEC3");
+    auto channel = [](int sampler, const std::string& p) {
+        return json{{"sampler", sampler},
+                    {"target", {{"path", "pointer"}, {"extensions", {{"KHR_animation_pointer", {{"pointer", p}}}}}}}};
+    };
+    const std::string ext = "/materials/0/extensions/KHR_materials_diffuse_transmission/";
+    f.push("animations",
+           {{"samplers", {{{"input", in}, {"output", scalar}}, {{"input", in}, {"output", colour}}}},
+            {"channels",
+             {channel(0, ext + "diffuseTransmissionFactor"),
+              channel(1, ext + "diffuseTransmissionColorFactor")}}});
+    f.doc["extensionsUsed"] = {"KHR_animation_pointer", "KHR_materials_diffuse_transmission"};
+    Imported r = import(f.write_gltf(dir, "diffuse_transmission_pointer"));
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    ASSERT_EQ(r.scene->animations.at(0).channels.size(), 2u) << all_warnings(r.diag);
+    PoseOptions options;
+    Diagnostics pd;
+    auto posed_at = [&](float t) {
+        options.time_s = t;
+        Scene s = *r.scene;
+        apply_animated_properties(evaluate_pose(*r.scene, options, pd), s);
+        return s.materials.at(0);
+    };
+    const Material m0 = posed_at(0.0f), m1 = posed_at(1.0f);
+    EXPECT_EQ(m0.diffuse_transmission_factor, 0.0f);  // -1 clamped
+    EXPECT_EQ(m0.diffuse_transmission_color_factor, vec3(1.0f));
+    EXPECT_EQ(m1.diffuse_transmission_factor, 0.75f);
+    EXPECT_EQ(m1.diffuse_transmission_color_factor, vec3(0.0f, 0.5f, 1.0f));
     EXPECT_TRUE(pd.empty()) << all_warnings(pd);
 }
 

@@ -1636,5 +1636,113 @@ TEST(Bsdf, IridescenceSamplingAndEnergy) {
     EXPECT_NEAR(smooth_transmittance(pane, 1.0f, up).y, 1.0f - f_max, 1e-5f);
 }
 
+
+// ---------------------------------------------------------------------------------------
+// KHR_materials_diffuse_transmission
+
+// The extension's "Material Structure Updates", transcribed in double: the diffuse base
+// mix(diffuse_brdf(c), diffuse_btdf(dtc), dt) inside the dielectric's fresnel_mix, whose
+// weight for a transmitted light is 1 - F at the half vector of the view and the light
+// mirrored through the surface; with KHR_materials_transmission the diffuse base is its
+// 1 - t share. So against the same material without the extension, light above loses
+// dt (1 - t) (1 - m) (1 - F(V.H)) c / pi and light below gains
+// dt (1 - t) (1 - m) (1 - F(V.H_T)) dtc / pi (f0 0.04, f90 1: the core Fresnel).
+TEST(Bsdf, DiffuseTransmissionMatchesTheExtensionsTranscription) {
+    Pcg32 rng(41);
+    int below = 0;
+    for (int i = 0; i < 5000; ++i) {
+        const vec3 c(rng.next_float(), rng.next_float(), rng.next_float());
+        const vec3 dtc(rng.next_float(), rng.next_float(), rng.next_float());
+        const float m = rng.next_float(), dt = rng.next_float();
+        const float r = 0.05f + 0.95f * rng.next_float();
+        const float t = i % 2 ? rng.next_float() : 0.0f;
+        const vec3 wo = sample_uniform_hemisphere(vec2(rng.next_float(), rng.next_float()));
+        const vec3 wi = sample_uniform_sphere(vec2(rng.next_float(), rng.next_float()));
+        if (wo.z < 1e-3f || std::fabs(wi.z) < 1e-3f) continue;
+        below += wi.z < 0.0f;
+        MetalRoughBsdf without = make_metal_rough_bsdf(c, m, r);
+        set_transmission(without, t, true);
+        MetalRoughBsdf b = without;
+        set_diffuse_transmission(b, dt, dtc);
+        const dvec3 o(wo), l(wi);
+        const dvec3 l_up(l.x, l.y, std::fabs(l.z));  // the mirrored light, when below
+        const dvec3 h = glm::normalize(o + l_up);
+        const double w = std::pow(1.0 - std::clamp(glm::dot(o, h), 0.0, 1.0), 5.0);
+        const double f = 0.04 + 0.96 * w;
+        const double share = dt * (1.0 - t) * (1.0 - m) * (1.0 - f) / kPi;
+        const vec3 got = eval_bsdf(b, wo, wi), before = eval_bsdf(without, wo, wi);
+        for (int k = 0; k < 3; ++k) {
+            const double expected = wi.z > 0.0f ? before[k] - share * c[k] : before[k] + share * dtc[k];
+            ASSERT_NEAR(got[k], expected, 2e-4 * std::fabs(expected) + 2e-6) << i << " " << k;
+        }
+    }
+    EXPECT_GT(below, 2000);
+}
+
+// diffuseTransmissionFactor 0 (the default) is the core material to the bit, whatever
+// the colour.
+TEST(Bsdf, ZeroDiffuseTransmissionIsTheCoreMaterial) {
+    expect_core_material_bits(
+        42, [](MetalRoughBsdf& b) { set_diffuse_transmission(b, 0.0f, vec3(0.3f, 1.0f, 0.5f)); },
+        true);
+}
+
+// Samples on both sides follow the pdf (whole-sphere bins), alone and with the rough
+// BTDF of KHR_materials_transmission, also for a black base that transmits white (the
+// lobe choice must still find the transmitted light) and for dt = 1.
+TEST(Bsdf, ChiSquareSamplingMatchesPdfWithDiffuseTransmission) {
+    uint64_t seed = 400;
+    struct Case {
+        vec3 c, dtc;
+        float metallic, roughness, transmission, dt;
+    };
+    const Case cases[] = {{vec3(0.8f, 0.9f, 0.3f), vec3(1.0f, 0.2f, 0.1f), 0.0f, 0.5f, 0.0f, 0.5f},
+                          {vec3(0.0f), vec3(1.0f), 0.0f, 0.35f, 0.0f, 1.0f},
+                          {vec3(0.7f), vec3(0.5f, 0.6f, 0.9f), 0.2f, 0.6f, 0.5f, 0.7f}};
+    for (const Case& k : cases)
+        for (float deg : kViewThetaDeg) {
+            MetalRoughBsdf b = make_metal_rough_bsdf(k.c, k.metallic, k.roughness);
+            set_transmission(b, k.transmission, true);
+            set_diffuse_transmission(b, k.dt, k.dtc);
+            const vec3 wo = spherical(deg * kPi / 180.0f, 0.3f);
+            const ChiSquareResult res = chi_square_bsdf(b, b, wo, 300000, seed++, true);
+            EXPECT_GT(res.p_value, 1e-3) << "dt " << k.dt << " view " << deg << ": chi2 "
+                                         << res.chi2 << " dof " << res.dof;
+            EXPECT_GT(expect_samples_match_eval_and_pdf(b, wo, seed, 400), 40);
+        }
+}
+
+// Diffuse transmission moves light from the diffuse reflection to the other side and
+// creates none: for a white base and a white transmission colour the albedo over the
+// whole sphere is the opaque material's at every dt (the BTDF is the mirror image of
+// the diffuse lobe it takes from), and the transmitted part is dt times the diffuse
+// reflection the opaque material has. The sampler's estimate agrees with a quadrature.
+TEST(Bsdf, DiffuseTransmissionEnergy) {
+    uint64_t seed = 500;
+    for (float deg : {0.0f, 45.0f, 75.0f}) {
+        const vec3 wo = spherical(deg * kPi / 180.0f, 0.0f);
+        const MetalRoughBsdf opaque = make_metal_rough_bsdf(vec3(1.0f), 0.0f, 0.5f);
+        const auto [opaque_mean, opaque_err] = albedo(opaque, wo, 200000, seed++, 1);
+        for (float dt : {0.3f, 1.0f}) {
+            MetalRoughBsdf b = opaque;
+            set_diffuse_transmission(b, dt, vec3(1.0f));
+            const auto [mean, err] = albedo(b, wo, 200000, seed++, 1);
+            EXPECT_NEAR(mean, opaque_mean, 5.0 * std::hypot(err, opaque_err)) << dt << " " << deg;
+            const double below = integrate_hemisphere(
+                [&](const vec3& wi) { return eval_bsdf(b, wo, vec3(wi.x, wi.y, -wi.z)).y * wi.z; },
+                400, 200);
+            const double diffuse_up = integrate_hemisphere(
+                [&](const vec3& wi) {
+                    // The opaque diffuse share, (1 - F(V.H)) / pi: f minus the specular.
+                    MetalRoughBsdf spec_only = opaque;
+                    spec_only.base_color = vec3(0.0f);
+                    return (eval_bsdf(opaque, wo, wi).y - eval_bsdf(spec_only, wo, wi).y) * wi.z;
+                },
+                400, 200);
+            EXPECT_NEAR(below, dt * diffuse_up, 2e-3 * diffuse_up) << dt << " " << deg;
+        }
+    }
+}
+
 }  // namespace
 }  // namespace glint

@@ -93,6 +93,42 @@ TEST(ShadingPoint, IorAndSpecularFactorsAndTextures) {
     EXPECT_EQ(core.bsdf.dielectric_f90, 1.0f);
 }
 
+// KHR_materials_diffuse_transmission: strength = factor x texture A (linear), colour =
+// factor x texture RGB (sRGB), after KHR_materials_transmission, whose diffuse share it
+// splits; factor 0 leaves the material as it was, and unlit materials never get it.
+TEST(ShadingPoint, DiffuseTransmissionFactorsAndTextures) {
+    Scene scene = make_scene();
+    Material m;
+    m.diffuse_transmission_factor = 0.8f;
+    m.diffuse_transmission_texture.texture = 0;        // alpha 128, linear
+    m.diffuse_transmission_color_factor = vec3(1.0f, 0.5f, 0.25f);
+    m.diffuse_transmission_color_texture.texture = 2;  // sRGB 188
+    m.transmission_factor = 0.5f;
+    m.roughness_factor = 0.5f;                          // a rough BTDF lobe
+    scene.materials.push_back(m);
+    const auto index = static_cast<int32_t>(scene.materials.size()) - 1;
+    const vec3 up(0, 0, 1);
+    const ShadingPoint sp = compute_shading_point(scene, index, flat_up(), up);
+    const float dt = 0.8f * 128.0f / 255.0f, tex = 0.5029f;  // sRGB code 188
+    EXPECT_NEAR(sp.bsdf.diffuse_transmission, dt, 1e-6f);
+    // The diffuse base is the 1 - 0.5 share; dt of it transmits with the colour.
+    EXPECT_NEAR(sp.bsdf.diffuse_weight, 0.5f * (1.0f - dt), 1e-6f);
+    EXPECT_NEAR(sp.bsdf.diffuse_transmission_color.x, 0.5f * dt * tex, 1e-4f);
+    EXPECT_NEAR(sp.bsdf.diffuse_transmission_color.y, 0.5f * dt * 0.5f * tex, 1e-4f);
+    EXPECT_NEAR(sp.bsdf.diffuse_transmission_color.z, 0.5f * dt * 0.25f * tex, 1e-4f);
+    EXPECT_EQ(sp.bsdf.transmission, 0.5f);
+    const std::vector<MaterialTextures> bound = bind_scene_materials(scene);
+    const ShadingPoint fast = compute_shading_point(
+        scene, scene.materials.back(), textures_of(bound, index), flat_up(), up);
+    EXPECT_EQ(fast.bsdf.diffuse_transmission, sp.bsdf.diffuse_transmission);
+    EXPECT_EQ(fast.bsdf.diffuse_transmission_color, sp.bsdf.diffuse_transmission_color);
+    EXPECT_EQ(compute_shading_point(scene, 0, flat_up(), up).bsdf.diffuse_transmission, 0.0f);
+    m.unlit = true;
+    scene.materials.push_back(m);
+    EXPECT_EQ(compute_shading_point(scene, index + 1, flat_up(), up).bsdf.diffuse_transmission,
+              0.0f);
+}
+
 // KHR_materials_sheen: colour = factor x texture RGB (sRGB), roughness = factor x
 // texture A (linear); a black factor leaves the material without the layer, and unlit
 // materials never get one.

@@ -585,6 +585,39 @@ def volume_hostile(a):
 simple("material_volume_hostile", volume_hostile, "render",
        "attenuationDistance: 0 is not above 0")
 
+
+def diffuse_transmission_hostile(a):
+    """KHR_materials_diffuse_transmission with every field out of range or of the wrong
+    kind: factors above 1 and below 0, colours outside [0, 1], of the wrong length or not
+    numbers, a texture index past the textures, the extension as a non-object, and one
+    full-strength sheet that is also a volume boundary with absorption (an open mesh)."""
+    a.doc["materials"] = [
+        {"extensions": {"KHR_materials_diffuse_transmission": {
+            "diffuseTransmissionFactor": 7.5, "diffuseTransmissionColorFactor": [3, -1, 0.5],
+            "diffuseTransmissionTexture": {"index": 99}}}},
+        {"extensions": {"KHR_materials_diffuse_transmission": {
+            "diffuseTransmissionFactor": -1, "diffuseTransmissionColorFactor": [1, 1],
+            "diffuseTransmissionColorTexture": {"index": -4}}}},
+        {"extensions": {"KHR_materials_diffuse_transmission": {
+            "diffuseTransmissionFactor": "half", "diffuseTransmissionColorFactor": ["red", 0, 0]}}},
+        {"extensions": {"KHR_materials_diffuse_transmission": [1]}},
+        {"extensions": {"KHR_materials_diffuse_transmission": {"diffuseTransmissionFactor": 1.0},
+                        "KHR_materials_transmission": {"transmissionFactor": 0.5},
+                        "KHR_materials_volume": {"thicknessFactor": 1.0,
+                                                 "attenuationDistance": 0.01,
+                                                 "attenuationColor": [0, 0.5, 1]}}}]
+    a.prim()["material"] = 0
+    for m in range(1, 5):
+        a.doc["meshes"].append({"primitives": [{"attributes": a.prim()["attributes"], "material": m}]})
+        a.doc["nodes"].append({"mesh": len(a.doc["meshes"]) - 1})
+        a.doc["scenes"][0]["nodes"].append(len(a.doc["nodes"]) - 1)
+    a.doc["extensionsUsed"] = ["KHR_materials_diffuse_transmission",
+                               "KHR_materials_transmission", "KHR_materials_volume"]
+
+
+simple("material_diffuse_transmission_hostile", diffuse_transmission_hostile, "render",
+       "diffuseTransmissionFactor: 7.5 is outside [0, 1]")
+
 # --- NaN / Inf and degenerate transforms -------------------------------------------------
 
 files, file = with_doc(lambda a: None, setup_asset=None)
