@@ -406,15 +406,6 @@ namespace {
 // BTDF's reflection-side partner of a transmitted direction (and back).
 vec3 mirror_z(const vec3& w) { return vec3(w.x, w.y, -w.z); }
 
-// KHR_materials_transmission's thin-walled BTDF for wi below the surface (wi.z < 0, wo
-// above), weighted like the diffuse base: (1 - metallic) (1 - max(F(V.H_T)))
-// transmission baseColor V_T D_T, and, when `pdf` is given, its share of the one-sample
-// mixture: (1 - ps) transmission times the VNDF density of mirror(wi). The extension's
-// chi+ terms (the micro-surface visible from each direction) are read for V and for the
-// mirrored light L' that H_T is built from: both hold wherever H_T exists, so the lobe
-// is the specular lobe's mirror image. Read for L itself, chi+(H_T.L / N.L) would zero
-// the lobe wherever H_T is more than 30 degrees from N at normal view (H_T.L =
-// H.z (3 - 4 H.z^2) there), removing three quarters of a rough pane's transmission.
 // Schlick's weight (1 - cos)^5 for a microfacet at cosine `cos_v` to the view. Seen from
 // inside a rough volume boundary (0 < eta < 1) Fresnel belongs to the outer angle,
 // cos_t = sqrt(1 - (1 - cos_v^2) / eta^2), and past the critical angle the facet
@@ -467,6 +458,16 @@ vec3 refracted_eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3&
            (oh * g2_over_cosines * d * jacobian) * b.base_color;
 }
 
+// KHR_materials_transmission's thin-walled BTDF (or, with
+// KHR_materials_volume, the refracting one) for wi below the surface (wi.z < 0, wo
+// above), weighted like the diffuse base: (1 - metallic) (1 - max(F(V.H_T)))
+// transmission baseColor V_T D_T, and, when `pdf` is given, its share of the one-sample
+// mixture: (1 - ps) transmission times the VNDF density of mirror(wi). The extension's
+// chi+ terms (the micro-surface visible from each direction) are read for V and for the
+// mirrored light L' that H_T is built from: both hold wherever H_T exists, so the lobe
+// is the specular lobe's mirror image. Read for L itself, chi+(H_T.L / N.L) would zero
+// the lobe wherever H_T is more than 30 degrees from N at normal view (H_T.L =
+// H.z (3 - 4 H.z^2) there), removing three quarters of a rough pane's transmission.
 vec3 specular_transmitted_eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo,
                                         const vec3& wi, float ps, float* pdf) {
     if (b.eta > 0.0f) return refracted_eval_and_pdf(b, wo, wi, ps, pdf);
