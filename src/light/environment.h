@@ -53,7 +53,8 @@ class Environment {
 public:
     enum class Kind { Uniform, Map };
 
-    // Uniform radiance from every direction (--env-color); sampled uniformly on the sphere.
+    // Uniform radiance from every direction (--env-color); sampled uniformly on the sphere
+    // (LightSampler leaves it to BSDF sampling instead).
     static Environment make_uniform(const vec3& radiance);
     // An equirectangular map (channels R,G,B by name, else the first three; one channel
     // is grey). Negative and non-finite texels are read as 0 and counted in a warning.

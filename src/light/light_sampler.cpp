@@ -40,8 +40,15 @@ void LightSampler::build(const Scene& scene, const Environment* environment,
     triangle_offset_ = punctual_offset_ + static_cast<uint32_t>(punctual_.size());
     std::vector<float> power(triangle_offset_ + triangles_.size(), 0.0f);
     // Environment: the power through a disk of the scene's radius, pi r^2 x the
-    // integral of the radiance over the sphere.
-    if (has_env) power[0] = kPi * radius * radius * environment_->luminance_integral();
+    // integral of the radiance over the sphere. A uniform environment is left to the
+    // BSDF's own samples (power 0: never chosen, so escaped rays take MIS weight 1):
+    // for a constant radiance they already sample f |cos| in proportion, which a light
+    // sample (uniform on the sphere, half of them below the surface) can only match, so
+    // its shadow ray bought nothing. Measured on DamagedHelmet, 256 x 256 x 64 spp,
+    // uniform white, 3 seeds against a 2048-spp reference: RMSE 0.00574 without
+    // against 0.00576 with, for 8% less render CPU time (1.185 against 1.293 s).
+    if (has_env && environment_->kind() != Environment::Kind::Uniform)
+        power[0] = kPi * radius * radius * environment_->luminance_integral();
     for (size_t i = 0; i < punctual_.size(); ++i)
         power[punctual_offset_ + i] = punctual_power(punctual_[i], radius);
     // Lambertian emitter: pi x area x radiance per emitting face.

@@ -1,7 +1,9 @@
 // One light-selection structure over every light of a frame: the environment, the
 // KHR_lights_punctual lights and the emissive triangles, chosen in proportion to their
 // estimated power (CDF binary search, O(log n)), with the pdfs MIS needs when a
-// BSDF-sampled ray hits an emissive triangle or escapes to the environment.
+// BSDF-sampled ray hits an emissive triangle or escapes to the environment. A uniform
+// environment is never chosen: BSDF sampling alone is its importance sampling (see
+// build()).
 #pragma once
 
 #include <cstdint>

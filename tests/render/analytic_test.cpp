@@ -649,13 +649,24 @@ Material glass_material(const vec3& color, float roughness, float transmission =
     return m;
 }
 
-// The mean luminance of the covered pixels of `scene` under a uniform white environment,
-// seen 24 x 24 at 64 spp from (0, 0, distance) toward the origin: the furnace of the
-// glass tests below, where every ray that leaves the glass escapes.
+// A white environment given as a map (all texels 1): the same radiance as a uniform
+// white one, but light-sampled (a uniform environment is left to BSDF sampling), so
+// that tests in it reach every path of the integrator: light samples on both sides of
+// a surface, BSDF samples, and their MIS.
+FloatImage white_map() {
+    FloatImage map(256, 128, {"R", "G", "B"});
+    std::fill(map.data.begin(), map.data.end(), 1.0f);
+    return map;
+}
+
+// The mean luminance of the covered pixels of `scene` under a white environment (the
+// light-sampled map), seen 24 x 24 at 64 spp from (0, 0, distance) toward the origin:
+// the furnace of the glass tests below, where every ray that leaves the glass escapes.
 Estimate glass_furnace(const Scene& scene, float distance, float fov_deg) {
     RenderSettings s = look_at(24, 64, vec3(0.0f, 0.0f, distance), vec3(0.0f), fov_deg);
-    s.environment.mode = EnvironmentMode::Uniform;
-    s.environment.color = vec3(1.0f);
+    const FloatImage map = white_map();
+    s.environment.mode = EnvironmentMode::Map;
+    s.environment.map = &map;
     const RenderResult r = render_or_die(scene, s);
     if (r.image.empty()) return {};
     const Channels c(r.image);
@@ -796,8 +807,8 @@ TEST(Transmission, PointLightInsideAGlassBulbLightsTheFloor) {
 
 // Light sampling and the path loop must see the same glass: a floor under a
 // single-sided smooth pane (facing up, so the floor sees its back face, which paths
-// cross unweighted as culled) and a double-sided rough one, under a uniform sky, give
-// the same mean with next-event estimation on and off.
+// cross unweighted as culled) and a double-sided rough one, under a white sky (the
+// light-sampled map), give the same mean with next-event estimation on and off.
 TEST(Transmission, LightSamplingAgreesWithPathSamplingThroughGlass) {
     SceneBuilder b;
     b.add_mesh(make_quad(vec3(0.0f), vec3(3, 0, 0), vec3(0, 0, -3),
@@ -812,8 +823,9 @@ TEST(Transmission, LightSamplingAgreesWithPathSamplingThroughGlass) {
     // possible; the camera sees the floor from below-level angles past the panes' edges
     // and the panes themselves, all of which must agree.
     RenderSettings s = look_at(32, 512, vec3(0.0f, 1.2f, 3.0f), vec3(0.0f, 0.2f, 0.0f), 40.0f);
-    s.environment.mode = EnvironmentMode::Uniform;
-    s.environment.color = vec3(1.0f);
+    const FloatImage map = white_map();
+    s.environment.mode = EnvironmentMode::Map;
+    s.environment.map = &map;
     const RenderResult nee = render_or_die(b.scene, s);
     s.next_event_estimation = false;
     s.seed = 8;
@@ -830,6 +842,26 @@ TEST(Transmission, LightSamplingAgreesWithPathSamplingThroughGlass) {
             EXPECT_LE(std::fabs(a.mean - e.mean), 4.0 * std::hypot(a.stderr_, e.stderr_))
                 << "block " << bx << "," << by;
         }
+}
+
+// A uniform environment is not light-sampled (LightSampler::build): with no other light,
+// next-event estimation has nothing to do, and the image is bit for bit the one without
+// it (the sampler's dimensions are consumed the same way either way).
+TEST(Mis, UniformEnvironmentIsLeftToBsdfSampling) {
+    SceneBuilder b;
+    b.add_mesh(make_quad(vec3(0.0f), vec3(3, 0, 0), vec3(0, 0, -3),
+                         b.add_material(make_material(vec4(0.8f), 0.0f, 1.0f))));
+    b.add_mesh(make_uv_sphere(0.4f, 32, 16, b.add_material(make_material(vec4(0.9f), 1.0f, 0.3f))),
+               vec3(0.0f, 0.4f, 0.0f));
+    RenderSettings s = look_at(24, 16, vec3(0.0f, 1.2f, 3.0f), vec3(0.0f, 0.3f, 0.0f), 40.0f);
+    s.environment.mode = EnvironmentMode::Uniform;
+    s.environment.color = vec3(1.0f);
+    const RenderResult nee = render_or_die(b.scene, s);
+    s.next_event_estimation = false;
+    const RenderResult bsdf = render_or_die(b.scene, s);
+    ASSERT_FALSE(nee.image.empty());
+    EXPECT_TRUE(bit_identical(nee.image, bsdf.image));
+    EXPECT_EQ(nee.stats.shadow_rays, 0u);
 }
 
 TEST(Transmission, GlassRendersBitIdenticallyOnAnyThreadCount) {

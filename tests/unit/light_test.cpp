@@ -253,17 +253,21 @@ TEST(LightSampler, AreaLightIrradianceMatchesLambertsFormula) {
 
 TEST(LightSampler, EnvironmentSelectionAndPdf) {
     const Scene scene = make_scene();
-    const Environment env = Environment::make_uniform(vec3(1.0f));
+    // A white map: radiance 1 everywhere, light-sampled by its texels.
+    const Environment env =
+        Environment::make_from_rgb(64, 32, std::vector<float>(64 * 32 * 3, 1.0f), 0.0f, 1.0f);
     LightSampler ls;
     Bounds3 bounds;
     bounds.extend(vec3(-1.0f));
     bounds.extend(vec3(1.0f));  // radius sqrt(3)
     ls.build(scene, &env, {}, {tri(0, 0, 1, 1, 0)}, bounds);
-    // Environment power pi r^2 * 4 pi L = 12 pi^2; triangle pi * 0.5 * 2 = pi.
-    const double pe = 12.0 * kPi * kPi, pt = kPi;
+    // Environment power pi r^2 x the luminance integral (4 pi, up to the texels'
+    // sin(theta) quadrature); triangle pi * 0.5 * 2 = pi.
+    EXPECT_NEAR(env.luminance_integral(), 4.0 * kPi, 1e-2);
+    const double pe = 3.0 * kPi * env.luminance_integral(), pt = kPi;
     EXPECT_NEAR(ls.environment_selection_probability(), pe / (pe + pt), 1e-5);
     const vec3 dir = glm::normalize(vec3(0.3f, -0.5f, 0.2f));
-    EXPECT_NEAR(ls.pdf_environment(dir), pe / (pe + pt) / (4.0 * kPi), 1e-6);
+    EXPECT_NEAR(ls.pdf_environment(dir), pe / (pe + pt) * env.pdf(dir), 1e-6);
     const LightSample s = ls.sample(vec3(0.0f), 0.0f, vec2(0.25f, 0.5f));
     EXPECT_EQ(s.kind, LightKind::Environment);
     EXPECT_TRUE(std::isinf(s.distance));
@@ -273,6 +277,29 @@ TEST(LightSampler, EnvironmentSelectionAndPdf) {
     none.build(scene, nullptr, {}, {}, Bounds3());
     EXPECT_TRUE(none.empty());
     EXPECT_FALSE(none.sample(vec3(0.0f), 0.5f, vec2(0.5f)).valid);
+}
+
+// A uniform environment is never chosen (LightSampler::build: BSDF sampling is its
+// importance sampling): the other lights share all the selection, escaped rays have
+// light density 0, and a uniform environment alone leaves nothing to sample.
+TEST(LightSampler, UniformEnvironmentIsNotLightSampled) {
+    const Scene scene = make_scene();
+    const Environment env = Environment::make_uniform(vec3(1.0f));
+    Bounds3 bounds;
+    bounds.extend(vec3(-1.0f));
+    bounds.extend(vec3(1.0f));
+    LightSampler ls;
+    ls.build(scene, &env, {}, {tri(0, 0, 1, 1, 0)}, bounds);
+    EXPECT_EQ(ls.environment_selection_probability(), 0.0f);
+    EXPECT_EQ(ls.environment_pmf(), 0.0f);
+    EXPECT_EQ(ls.pdf_environment(glm::normalize(vec3(0.3f, 0.5f, 0.2f))), 0.0f);
+    EXPECT_FLOAT_EQ(ls.triangle_selection_probability(0), 1.0f);
+    for (const float u : {0.0f, 0.5f, 0.999f})
+        EXPECT_EQ(ls.sample(vec3(0.0f, 0.0f, 1.0f), u, vec2(0.25f, 0.5f)).kind, LightKind::Triangle);
+    LightSampler alone;
+    alone.build(scene, &env, {}, {}, bounds);
+    EXPECT_TRUE(alone.empty());
+    EXPECT_FALSE(alone.sample(vec3(0.0f), 0.5f, vec2(0.5f)).valid);
 }
 
 // The integrator chooses the light before it knows the shaded point (so that an
