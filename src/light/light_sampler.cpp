@@ -85,6 +85,20 @@ LightChoice LightSampler::choose(float u_select, const vec2& u) const {
 }
 
 LightSample LightSampler::sample(const vec3& p, const LightChoice& choice) const {
+    return sample(p, choice, true);
+}
+
+LightSample LightSampler::sample_geometry(const vec3& p, const LightChoice& choice) const {
+    return sample(p, choice, false);
+}
+
+vec3 LightSampler::radiance(const LightSample& s) const {
+    if (!s.radiance_deferred) return s.li;
+    return eval_triangle_emission(*scene_, triangles_[s.index], info_[s.index], s.bary, s.front);
+}
+
+LightSample LightSampler::sample(const vec3& p, const LightChoice& choice,
+                                 bool with_radiance) const {
     LightSample s;
     const float pmf = choice.pmf;
     if (!(pmf > 0.0f)) return s;
@@ -131,8 +145,17 @@ LightSample LightSampler::sample(const vec3& p, const LightChoice& choice) const
     s.distance = dist;
     const float cos_light = glm::dot(info.normal, -s.wi);
     if (!(std::abs(cos_light) > 0.0f) || !(info.area > 0.0f)) return s;
-    s.li = eval_triangle_emission(*scene_, t, info, b, cos_light > 0.0f);
+    s.bary = b;
+    s.front = cos_light > 0.0f;
     s.pdf = pmf * dist2 / (info.area * std::abs(cos_light));
+    if (!with_radiance) {
+        // A single-sided emitter seen from behind gives nothing, known without the
+        // emission itself.
+        s.radiance_deferred = true;
+        s.valid = is_finite(s.pdf) && (s.front || info.two_sided);
+        return s;
+    }
+    s.li = eval_triangle_emission(*scene_, t, info, b, s.front);
     s.valid = is_finite(s.pdf) && (s.li.x > 0.0f || s.li.y > 0.0f || s.li.z > 0.0f);
     return s;
 }

@@ -33,6 +33,11 @@ struct LightSample {
                             // emitter, outside a spot cone, ...)
     LightKind kind = LightKind::Environment;
     uint32_t index = 0;     // punctual or triangle index as given to build()
+    // sample_geometry() of a triangle leaves li for radiance() to compute: the point's
+    // barycentrics and the side of the triangle it is seen from.
+    bool radiance_deferred = false;
+    vec2 bary{0.0f};
+    bool front = true;
 };
 
 // The first step of LightSampler::sample: the light chosen (its slot and selection
@@ -69,6 +74,14 @@ public:
     // memory meanwhile); sample(p, choose(u_select, u)) is sample(p, u_select, u).
     LightChoice choose(float u_select, const vec2& u) const;
     LightSample sample(const vec3& p, const LightChoice& choice) const;
+    // sample(p, choice) without a triangle's emitted radiance (li stays 0 and `valid`
+    // does not yet know whether it is black), which radiance() then gives: the
+    // integrator asks for it only once the shadow ray is clear, since most light
+    // samples of an emitter end below the surface or behind an occluder, and the
+    // emission (a texture lookup) is the dearest part of a triangle sample.
+    LightSample sample_geometry(const vec3& p, const LightChoice& choice) const;
+    // The sample's li: sample()'s value also for a deferred triangle sample.
+    vec3 radiance(const LightSample& s) const;
 
     // Probability of choosing each light (for tests and diagnostics).
     float environment_selection_probability() const;
@@ -92,6 +105,8 @@ public:
     const std::vector<PunctualLight>& punctual_lights() const { return punctual_; }
 
 private:
+    LightSample sample(const vec3& p, const LightChoice& choice, bool with_radiance) const;
+
     const Scene* scene_ = nullptr;
     const Environment* environment_ = nullptr;
     std::vector<PunctualLight> punctual_;

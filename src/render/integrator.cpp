@@ -469,7 +469,7 @@ FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
         // Next-event estimation: one light sample, one shadow ray. The light must be on
         // the same side of the geometric and the shading surface: above both, or below
         // both for a transmitting BSDF (a rough BTDF or a diffuse transmission).
-        const LightSample ls = lights.sample(p, light_choice);
+        const LightSample ls = lights.sample_geometry(p, light_choice);
         const float light_side = glm::dot(ls.wi, ng);
         const bool transmits = sp.bsdf.transmission > 0.0f || sp.bsdf.diffuse_transmission > 0.0f;
         if (ctx.next_event_estimation && ls.valid && ls.pdf > 0.0f &&
@@ -479,7 +479,11 @@ FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
             const vec3 f = (wi_local.z > 0.0f) == (light_side > 0.0f)
                                ? eval_bsdf_pdf(sp.bsdf, wo_local, wi_local, &bsdf_pdf)
                                : vec3(0.0f);
-            if (f.x > 0.0f || f.y > 0.0f || f.z > 0.0f) {
+            // A triangle sample's emission is looked up only now (sample_geometry): most
+            // samples of an emitter fall below the surface or where the BSDF is 0.
+            const vec3 li =
+                f.x > 0.0f || f.y > 0.0f || f.z > 0.0f ? lights.radiance(ls) : vec3(0.0f);
+            if (li.x > 0.0f || li.y > 0.0f || li.z > 0.0f) {
                 Ray shadow;
                 shadow.origin = offset_origin(p, ng, ls.wi);
                 shadow.direction = ls.wi;
@@ -504,8 +508,7 @@ FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
                 if (arriving.x > 0.0f || arriving.y > 0.0f || arriving.z > 0.0f) {
                     const float w =
                         ls.delta ? 1.0f : power_heuristic(1.0f, ls.pdf, 1.0f, bsdf_pdf);
-                    radiance += beta * f * ls.li * arriving * std::fabs(wi_local.z) *
-                                (w / ls.pdf);
+                    radiance += beta * f * li * arriving * std::fabs(wi_local.z) * (w / ls.pdf);
                 }
             }
         }

@@ -337,6 +337,19 @@ TEST(LightSampler, ChoosingFirstGivesTheSameSample) {
         ASSERT_EQ(a.pdf, b.pdf);
         ASSERT_EQ(a.distance == b.distance || (std::isinf(a.distance) && std::isinf(b.distance)),
                   true);
+        // The integrator's form: the geometry first, a triangle's emission when asked.
+        // Every sample with emission is valid there too, with the same values.
+        const LightSample g = ls.sample_geometry(p, ls.choose(u_select, u));
+        ASSERT_EQ(g.kind, a.kind);
+        ASSERT_EQ(g.wi, a.wi);
+        ASSERT_EQ(g.pdf, a.pdf);
+        ASSERT_EQ(g.radiance_deferred, a.kind == LightKind::Triangle && g.pdf > 0.0f);
+        if (a.valid) {
+            ASSERT_TRUE(g.valid);
+            ASSERT_EQ(ls.radiance(g), a.li);
+        } else if (g.valid) {
+            ASSERT_EQ(ls.radiance(g), vec3(0.0f));  // valid geometry, black emission
+        }
         if (a.valid) kinds[static_cast<int>(a.kind)] = true;
     }
     EXPECT_TRUE(kinds[0] && kinds[1] && kinds[2]);
