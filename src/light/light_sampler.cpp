@@ -80,7 +80,17 @@ LightChoice LightSampler::choose(float u_select, const vec2& u) const {
     if (empty()) return c;
     c.slot = select_.sample_discrete(u_select, &c.pmf);
     c.u = u;
-    if (environment_ && c.slot == 0 && c.pmf > 0.0f) c.cell = environment_->choose_cell(u);
+    if (environment_ && c.slot == 0 && c.pmf > 0.0f) {
+        c.cell = environment_->choose_cell(u);
+    } else if (c.slot >= triangle_offset_ && c.pmf > 0.0f) {
+#if defined(__GNUC__)
+        // The triangle's vertices and derived data, read by sample(): as for the
+        // environment's cell, the integrator shades the surface meanwhile.
+        const size_t i = c.slot - triangle_offset_;
+        __builtin_prefetch(&triangles_[i]);
+        __builtin_prefetch(&info_[i]);
+#endif
+    }
     return c;
 }
 
