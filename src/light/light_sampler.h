@@ -76,9 +76,10 @@ public:
     LightSample sample(const vec3& p, const LightChoice& choice) const;
     // sample(p, choice) without a triangle's emitted radiance (li stays 0 and `valid`
     // does not yet know whether it is black), which radiance() then gives: the
-    // integrator asks for it only once the shadow ray is clear, since most light
-    // samples of an emitter end below the surface or behind an occluder, and the
-    // emission (a texture lookup) is the dearest part of a triangle sample.
+    // integrator asks for it only once the BSDF and the sides say the sample can count
+    // (before its shadow ray), since most light samples of an emitter fall below the
+    // surface, and the emission (a texture lookup) is the dearest part of a triangle
+    // sample.
     LightSample sample_geometry(const vec3& p, const LightChoice& choice) const;
     // The sample's li: sample()'s value also for a deferred triangle sample.
     vec3 radiance(const LightSample& s) const;

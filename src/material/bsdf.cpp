@@ -500,7 +500,10 @@ vec3 specular_transmitted_eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo,
 // KHR_materials_diffuse_transmission's Lambertian BTDF for wi below the surface (wo
 // above): (1 - metallic) (1 - max(F(V.H_T))) diffuse_transmission_color / pi, H_T the
 // half vector of wo and the mirrored light, and, when `pdf` is given, its share of the
-// mixture, (1 - ps) (1 - transmission) diffuse_transmission |N.L| / pi.
+// mixture, (1 - ps) (1 - transmission) diffuse_transmission |N.L| / pi. F is the
+// diffuse reflection's (facet_schlick_weight: inside a rough volume boundary at the
+// outer angle), so that the lobe is that reflection's mirror image and moves light
+// without making any.
 vec3 diffuse_transmitted_eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo, const vec3& wi,
                                       float ps, float* pdf) {
     if (pdf)
@@ -509,7 +512,7 @@ vec3 diffuse_transmitted_eval_and_pdf(const MetalRoughBsdf& b, const vec3& wo, c
     const float len2 = glm::dot(hs, hs);
     const float v_dot_h =
         len2 > 0.0f ? std::clamp(glm::dot(wo, hs) / std::sqrt(len2), 0.0f, 1.0f) : 1.0f;
-    const vec3 fd = any_dielectric_fresnel(b, pow5(1.0f - v_dot_h), v_dot_h);
+    const vec3 fd = any_dielectric_fresnel(b, facet_schlick_weight(b, v_dot_h), v_dot_h);
     return (1.0f - b.metallic) * (1.0f - max_component(fd)) * kInvPi *
            b.diffuse_transmission_color;
 }

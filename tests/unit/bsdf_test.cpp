@@ -1742,6 +1742,27 @@ TEST(Bsdf, DiffuseTransmissionEnergy) {
             EXPECT_NEAR(below, dt * diffuse_up, 2e-3 * diffuse_up) << dt << " " << deg;
         }
     }
+    // The same on a rough volume boundary seen from inside (eta 1 / 1.5, with the
+    // refracting BTDF of half the light): moving all of the diffuse light to the other
+    // side changes the albedo over the whole sphere by nothing, although Fresnel there
+    // is taken at the outer angle (and is 1 past the critical angle).
+    for (float deg : {20.0f, 50.0f, 75.0f}) {
+        const vec3 wo = spherical(deg * kPi / 180.0f, 0.0f);
+        auto sphere_albedo = [&](float dt) {
+            MetalRoughBsdf b = make_metal_rough_bsdf(vec3(1.0f), 0.0f, 0.5f);
+            set_transmission(b, 0.5f, true);
+            set_refraction(b, 1.0f / 1.5f);
+            set_diffuse_transmission(b, dt, vec3(1.0f));
+            return integrate_hemisphere(
+                [&](const vec3& wi) {
+                    const vec3 below(wi.x, wi.y, -wi.z);
+                    return (eval_bsdf(b, wo, wi).y + eval_bsdf(b, wo, below).y) * wi.z;
+                },
+                800, 400);
+        };
+        const double opaque = sphere_albedo(0.0f), all = sphere_albedo(1.0f);
+        EXPECT_NEAR(all, opaque, 1e-3 * opaque) << deg;
+    }
 }
 
 }  // namespace
