@@ -1883,6 +1883,24 @@ TEST(ImportReferences, AnimationKeysMustIncreaseAndMatchTheOutput) {
     }
 }
 
+// A KHR_animation_pointer channel target, and a channel of sampler `sampler` onto it.
+json pointer_target(const std::string& pointer) {
+    return json{{"path", "pointer"},
+                {"extensions", {{"KHR_animation_pointer", {{"pointer", pointer}}}}}};
+}
+json pointer_channel(int sampler, const std::string& pointer) {
+    return json{{"sampler", sampler}, {"target", pointer_target(pointer)}};
+}
+
+// Material 0 of `scene` with its animated properties (animation 0) posed at time t.
+Material posed_material(const Scene& scene, float t, Diagnostics& diagnostics) {
+    PoseOptions options;
+    options.time_s = t;
+    Scene posed = scene;
+    apply_animated_properties(evaluate_pose(scene, options, diagnostics), posed);
+    return posed.materials.at(0);
+}
+
 // KHR_animation_pointer: a node TRS pointer is that node's core channel, and a mesh
 // weights pointer drives every node that instantiates the mesh without weights of its
 // own (node.weights replace the mesh's, glTF 2.0 5.25). Posing then applies it.
@@ -1903,9 +1921,6 @@ TEST(ImportReferences, AnimationPointersToNodesAndMeshWeights) {
     const int in = f.add_accessor(f.add_view_of(std::vector<float>{0, 1}), kGlFloat, 2, "SCALAR");
     const int w = f.add_accessor(f.add_view_of(std::vector<float>{0, 0.75f}), kGlFloat, 2, "SCALAR");
     const int t = f.add_accessor(f.add_view_of(std::vector<float>{0, 0, 0, 2, 0, 0}), kGlFloat, 2, "VEC3");
-    auto pointer_target = [](const std::string& p) {
-        return json{{"path", "pointer"}, {"extensions", {{"KHR_animation_pointer", {{"pointer", p}}}}}};
-    };
     f.push("animations",
            {{"samplers", {{{"input", in}, {"output", w}}, {{"input", in}, {"output", t}}}},
             {"channels", {{{"sampler", 0}, {"target", pointer_target("/meshes/0/weights")}},
@@ -1980,12 +1995,7 @@ TEST(ImportReferences, AnimationPointersToMaterialsLightsAndCameras) {
     const int emissive = output({0, 0, 0, 2, 4, 6}, "VEC3", 2);
     const int scalar = output({0.2f, 1.8f}, "SCALAR", 2);
     const int offset = output({0, 0, 0.5f, -1}, "VEC2", 2);
-    auto pointer_target = [](const std::string& p) {
-        return json{{"path", "pointer"}, {"extensions", {{"KHR_animation_pointer", {{"pointer", p}}}}}};
-    };
-    auto channel = [&](int sampler, const std::string& p) {
-        return json{{"sampler", sampler}, {"target", pointer_target(p)}};
-    };
+    const auto channel = pointer_channel;
     f.push("animations",
            {{"samplers", {{{"input", in}, {"output", colour}},
                           {{"input", in}, {"output", emissive}},
@@ -2106,10 +2116,7 @@ TEST(ImportReferences, AnimationPointersToVolumeProperties) {
     const int in = f.add_accessor(f.add_view_of(std::vector<float>{0, 1}), kGlFloat, 2, "SCALAR");
     const int scalar = f.add_accessor(f.add_view_of(std::vector<float>{-1.0f, 2.0f}), kGlFloat, 2, "SCALAR");
     const int colour = f.add_accessor(f.add_view_of(std::vector<float>{1, 1, 1, 0, 0.5f, 2}), kGlFloat, 2, "VEC3");
-    auto channel = [](int sampler, const std::string& p) {
-        return json{{"sampler", sampler},
-                    {"target", {{"path", "pointer"}, {"extensions", {{"KHR_animation_pointer", {{"pointer", p}}}}}}}};
-    };
+    const auto channel = pointer_channel;
     f.push("animations",
            {{"samplers", {{{"input", in}, {"output", scalar}}, {{"input", in}, {"output", colour}}}},
             {"channels",
@@ -2121,14 +2128,8 @@ TEST(ImportReferences, AnimationPointersToVolumeProperties) {
     Imported r = import(f.write_gltf(dir, "volume_pointer"));
     ASSERT_TRUE(r.scene) << r.scene.error().message;
     ASSERT_EQ(r.scene->animations.at(0).channels.size(), 4u) << all_warnings(r.diag);
-    PoseOptions options;
     Diagnostics pd;
-    auto posed_at = [&](float t) {
-        options.time_s = t;
-        Scene s = *r.scene;
-        apply_animated_properties(evaluate_pose(*r.scene, options, pd), s);
-        return s.materials.at(0);
-    };
+    auto posed_at = [&](float t) { return posed_material(*r.scene, t, pd); };
     // t = 0: a negative thickness and distance are no values: thin-walled, no absorption.
     const Material m0 = posed_at(0.0f);
     EXPECT_EQ(m0.thickness_factor, 0.0f);
@@ -2157,10 +2158,7 @@ TEST(ImportReferences, AnimationPointersToDiffuseTransmission) {
     const int in = f.add_accessor(f.add_view_of(std::vector<float>{0, 1}), kGlFloat, 2, "SCALAR");
     const int scalar = f.add_accessor(f.add_view_of(std::vector<float>{-1.0f, 0.75f}), kGlFloat, 2, "SCALAR");
     const int colour = f.add_accessor(f.add_view_of(std::vector<float>{1, 1, 1, 0, 0.5f, 2}), kGlFloat, 2, "VEC3");
-    auto channel = [](int sampler, const std::string& p) {
-        return json{{"sampler", sampler},
-                    {"target", {{"path", "pointer"}, {"extensions", {{"KHR_animation_pointer", {{"pointer", p}}}}}}}};
-    };
+    const auto channel = pointer_channel;
     const std::string ext = "/materials/0/extensions/KHR_materials_diffuse_transmission/";
     f.push("animations",
            {{"samplers", {{{"input", in}, {"output", scalar}}, {{"input", in}, {"output", colour}}}},
@@ -2171,14 +2169,8 @@ TEST(ImportReferences, AnimationPointersToDiffuseTransmission) {
     Imported r = import(f.write_gltf(dir, "diffuse_transmission_pointer"));
     ASSERT_TRUE(r.scene) << r.scene.error().message;
     ASSERT_EQ(r.scene->animations.at(0).channels.size(), 2u) << all_warnings(r.diag);
-    PoseOptions options;
     Diagnostics pd;
-    auto posed_at = [&](float t) {
-        options.time_s = t;
-        Scene s = *r.scene;
-        apply_animated_properties(evaluate_pose(*r.scene, options, pd), s);
-        return s.materials.at(0);
-    };
+    auto posed_at = [&](float t) { return posed_material(*r.scene, t, pd); };
     const Material m0 = posed_at(0.0f), m1 = posed_at(1.0f);
     EXPECT_EQ(m0.diffuse_transmission_factor, 0.0f);  // -1 clamped
     EXPECT_EQ(m0.diffuse_transmission_color_factor, vec3(1.0f));
