@@ -33,7 +33,19 @@ struct ImageDecodeOptions {
     // get no pixels and no warning, and cost no decode time. Off: every image is decoded
     // (inspect reports them all).
     bool only_rendered_images = false;
+    // Texture detail for small outputs (thumb): 0 decodes every image at full size.
+    // Otherwise a JPEG whose larger side is at least twice this many pixels is decoded
+    // at 1/2, 1/4 or 1/8 of its size (libjpeg's DCT-domain scaling, so also for less
+    // work), the smallest of these that keeps its larger side at least this. Its
+    // Image::width and height are then the reduced ones; UVs address the same texels.
+    // PNG and WebP images are decoded at full size. The total budget counts the pixels
+    // that are decoded.
+    uint32_t min_texture_side = 0;
 };
+
+// The JPEG scale denominator (1, 2, 4 or 8) that ImageDecodeOptions::min_texture_side
+// picks for an image of w x h.
+int texture_scale_denominator(int w, int h, uint32_t min_texture_side);
 
 // The decode limits that go with an importer configuration.
 inline ImageDecodeOptions make_decode_options(const ImportLimits& limits) {

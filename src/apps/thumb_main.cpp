@@ -59,6 +59,12 @@ struct ThumbConfig {
     bool force = false;
     double timeout_s = 0.0;
     uint64_t max_memory_mb = 0;
+    // --texture-size: JPEG textures are decoded at 1/2, 1/4 or 1/8 size while their
+    // larger side stays at least this (ImageDecodeOptions::min_texture_side); -1: 4 x
+    // size, 0: full size. At 4 texels per thumbnail pixel along the larger side the
+    // difference is below the noise of the default 16 spp (DamagedHelmet at 256: RMS
+    // 0.007 against 0.017 between two seeds), and the decode takes half the memory.
+    int texture_size = -1;
     ImportLimits limits;
     int worker_threads = 0;
     std::string base_settings;  // canonical text of everything that shapes the pixels
@@ -150,6 +156,11 @@ Status apply_camera(const json& camera, const ThumbConfig& cfg, CameraSpec& spec
                  "{azimuth, elevation, fill, fov}"};
 }
 
+// The texture detail floor --texture-size asks for (ThumbConfig::texture_size).
+int effective_texture_size(const ThumbConfig& cfg) {
+    return cfg.texture_size < 0 ? 4 * cfg.size : cfg.texture_size;
+}
+
 json render_one(const ThumbJob& job, const ThumbConfig& cfg) {
     const ThreadLimit thread_limit(cfg.worker_threads);
     const auto t0 = Clock::now();
@@ -188,7 +199,11 @@ json render_one(const ThumbJob& job, const ThumbConfig& cfg) {
     ImportOptions import;
     import.limits = cfg.limits;
     import.hash_external_files = true;  // for glint:external_files
-    Result<LoadedAsset> asset = load_posed_asset(job.input, pose, import, diagnostics);
+    AssetLoadExtras extras;
+    extras.min_texture_side = static_cast<uint32_t>(effective_texture_size(cfg));
+    extras.sha256 = *digest;  // hashed above: not again
+    Result<LoadedAsset> asset =
+        load_posed_asset(job.input, pose, import, diagnostics, nullptr, extras);
     auto keep_warnings = [&]() {
         for (const std::string& w : diagnostics.warnings) r["warnings"].push_back(w);
     };
@@ -215,6 +230,12 @@ json render_one(const ThumbJob& job, const ThumbConfig& cfg) {
     if (!result) return fail(r, result.error().message);
     r["triangles"] = result->stats.triangles;
     r["spp"] = result->stats.spp_used;
+    // The decoded texture pixels (what --texture-size saves; 4 bytes each).
+    uint64_t texture_pixels = 0;
+    for (const Image& image : asset->scene.images)
+        if (image.decoded())
+            texture_pixels += uint64_t(image.width) * uint64_t(image.height);
+    r["texture_pixels"] = texture_pixels;
     // Nothing left to draw (an empty scene, or every primitive skipped with a warning)
     // still gives a valid, fully transparent thumbnail, as `glint render` does; the
     // parent prints a warning so that an empty picture is not mistaken for a success.
@@ -286,9 +307,9 @@ json render_one(const ThumbJob& job, const ThumbConfig& cfg) {
 std::string canonical_settings(const ThumbConfig& cfg, const std::string& env_sha) {
     const RenderArgs& a = cfg.render;
     return fmt::format(
-        "glint {}|size {}|{}|timeout {}|az {}|el {}|fill {}|fov {}|anim {}|time {}|loop {}|"
-        "scene {}|variant {}|fdo {}",
-        GLINT_VERSION, cfg.size, canonical_render_args(a, env_sha),
+        "glint {}|size {}|textures {}|{}|timeout {}|az {}|el {}|fill {}|fov {}|anim {}|"
+        "time {}|loop {}|scene {}|variant {}|fdo {}",
+        GLINT_VERSION, cfg.size, effective_texture_size(cfg), canonical_render_args(a, env_sha),
         a.time_budget_s > 0 ? 0.0 : cfg.timeout_s, cfg.azimuth_deg, cfg.elevation_deg,
         cfg.fill, cfg.yfov_deg, cfg.pose.animation, cfg.pose.time_s, cfg.pose.loop,
         cfg.pose.scene, cfg.pose.variant, cfg.freedesktop);
@@ -425,6 +446,9 @@ int thumb_main(int argc, char** argv) {
     app.add_option("--max-memory", cfg.max_memory_mb,
                    "MiB per asset: bounds file, buffer, texture and triangle budgets of the "
                    "import (0: the defaults)");
+    app.add_option("--texture-size", cfg.texture_size,
+                   "decode JPEG textures at 1/2, 1/4 or 1/8 size while their larger side "
+                   "stays at least this many pixels (default: 4 x --size; 0: full size)");
     app.add_option("--azimuth", cfg.azimuth_deg, "camera azimuth, degrees")->capture_default_str();
     app.add_option("--elevation", cfg.elevation_deg, "camera elevation, degrees")
         ->capture_default_str();
@@ -447,6 +471,8 @@ int thumb_main(int argc, char** argv) {
     };
     if (inputs.empty() && manifest.empty()) return usage("give INPUT files/directories or --manifest");
     if (cfg.size < 1 || cfg.size > 16384) return usage("--size must be in 1..16384");
+    if (cfg.texture_size < -1 || cfg.texture_size > 65536)
+        return usage("--texture-size must be in 0..65536 (0: full-size textures)");
     if (jobs_n < 1 || jobs_n > 1024) return usage("--jobs must be in 1..1024");
     if (!(cfg.timeout_s >= 0)) return usage("--timeout must be >= 0");
     Shard shard;
@@ -580,6 +606,7 @@ int thumb_main(int argc, char** argv) {
         if (!r.contains("output")) r["output"] = job.output;
         if (!r.contains("warnings")) r["warnings"] = json::array();
         if (!r.contains("triangles")) r["triangles"] = 0;
+        if (!r.contains("texture_pixels")) r["texture_pixels"] = 0;
         if (!r.contains("sha256")) r["sha256"] = nullptr;
         const std::string status = r.value("status", "failed");
         std::string line;

@@ -38,9 +38,17 @@ void rgba8_to_float_image(const Rgba8Image& rgba, std::vector<std::string> chann
                                            int expect_h, Rgba8Image& out);
 // Baseline or progressive JPEG in gray, YCbCr/RGB or CMYK/YCCK (Adobe-inverted, as
 // Photoshop writes it). A stream libjpeg only warns about (truncated, corrupt entropy
-// data) is a problem.
+// data) is a problem. `scale_denominator` 2, 4 or 8 decodes at that fraction of the
+// size (libjpeg's DCT-domain scaling: each output pixel is about the mean of a 2 x 2,
+// 4 x 4 or 8 x 8 block, for less inverse-DCT work and memory); the output is then
+// jpeg_scaled_size(expect_w) x jpeg_scaled_size(expect_h).
 [[nodiscard]] std::string decode_jpeg_rgba8(const uint8_t* data, size_t size, int expect_w,
-                                            int expect_h, Rgba8Image& out);
+                                            int expect_h, Rgba8Image& out,
+                                            int scale_denominator = 1);
+// A side of `size` pixels decoded at 1 / scale_denominator: libjpeg rounds up.
+inline int jpeg_scaled_size(int size, int scale_denominator) {
+    return (size + scale_denominator - 1) / scale_denominator;
+}
 // Still WebP, lossy or lossless, with or without alpha. Animated WebP is a problem.
 [[nodiscard]] std::string decode_webp_rgba8(const uint8_t* data, size_t size, int expect_w,
                                             int expect_h, Rgba8Image& out);

@@ -5,6 +5,7 @@
 // scheduling.
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <filesystem>
 
 #include "glint/image_io.h"
@@ -23,7 +24,7 @@ std::string image_context(const std::string& asset, size_t index, const Image& i
 
 // Decodes one image whose header passed the limits with the native codec for its
 // format, straight into its final RGBA8 buffer. Returns "" on success or the problem.
-std::string decode_one(Image& image, const EncodedHeader& header) {
+std::string decode_one(Image& image, const EncodedHeader& header, int scale_denominator) {
     Rgba8Image out;
     const uint8_t* data = image.encoded.data();
     const size_t size = image.encoded.size();
@@ -33,7 +34,8 @@ std::string decode_one(Image& image, const EncodedHeader& header) {
             problem = decode_png_rgba8(data, size, header.width, header.height, out);
             break;
         case EncodedFormat::Jpeg:
-            problem = decode_jpeg_rgba8(data, size, header.width, header.height, out);
+            problem = decode_jpeg_rgba8(data, size, header.width, header.height, out,
+                                        scale_denominator);
             break;
         case EncodedFormat::WebP:
             problem = decode_webp_rgba8(data, size, header.width, header.height, out);
@@ -50,9 +52,9 @@ std::string decode_one(Image& image, const EncodedHeader& header) {
 
 // Runs decode_one, turning any escaped exception into a problem text: no exception may
 // leave this module (STYLE 6).
-std::string decode_guarded(Image& image, const EncodedHeader& header) {
+std::string decode_guarded(Image& image, const EncodedHeader& header, int scale_denominator) {
     try {
-        return decode_one(image, header);
+        return decode_one(image, header, scale_denominator);
     } catch (const std::exception& e) {
         return std::string("decoder failure: ") + e.what();
     } catch (...) {
@@ -72,6 +74,16 @@ std::string unsupported_problem(const Image& image, const EncodedHeader& header)
 
 }  // namespace
 
+int texture_scale_denominator(int w, int h, uint32_t min_texture_side) {
+    if (min_texture_side == 0) return 1;
+    const int64_t side = std::max<int64_t>(std::max(w, h), 0);
+    int d = 1;
+    while (d < 8 && jpeg_scaled_size(static_cast<int>(side), 2 * d) >=
+                        static_cast<int64_t>(min_texture_side))
+        d *= 2;
+    return d;
+}
+
 void decode_images(Scene& scene, const ImageDecodeOptions& options,
                    Diagnostics& diagnostics) {
     const std::string asset =
@@ -82,6 +94,7 @@ void decode_images(Scene& scene, const ImageDecodeOptions& options,
     std::vector<EncodedHeader> headers(count);
     std::vector<std::string> problems(count);
     std::vector<char> to_decode(count, 0);
+    std::vector<int> scale(count, 1);  // JPEG scale denominators (min_texture_side)
     // Images the renderer samples (ImageDecodeOptions::only_rendered_images).
     std::vector<char> rendered(count, options.only_rendered_images ? 0 : 1);
     if (options.only_rendered_images) {
@@ -145,19 +158,26 @@ void decode_images(Scene& scene, const ImageDecodeOptions& options,
                           std::to_string(options.max_texture_pixels) + " pixels per image";
             continue;
         }
-        if (pixels > options.max_total_texture_pixels - budget_used) {
-            problems[i] = "declared size " + dims + " would exceed the total texture "
-                          "budget of " + std::to_string(options.max_total_texture_pixels) +
-                          " pixels (" + std::to_string(budget_used) + " already used)";
+        if (h.format == EncodedFormat::Jpeg)
+            scale[i] = texture_scale_denominator(h.width, h.height, options.min_texture_side);
+        const uint64_t decoded = uint64_t(jpeg_scaled_size(h.width, scale[i])) *
+                                 uint64_t(jpeg_scaled_size(h.height, scale[i]));
+        if (decoded > options.max_total_texture_pixels - budget_used) {
+            problems[i] = "declared size " + dims +
+                          (scale[i] > 1 ? " (decoded at 1/" + std::to_string(scale[i]) + ")"
+                                        : std::string()) +
+                          " would exceed the total texture budget of " +
+                          std::to_string(options.max_total_texture_pixels) + " pixels (" +
+                          std::to_string(budget_used) + " already used)";
             continue;
         }
-        budget_used += pixels;
+        budget_used += decoded;
         to_decode[i] = 1;
     }
 
     // Phase 2, in parallel: decode. Each task touches only its own image and problem.
     tbb::parallel_for(size_t(0), count, [&](size_t i) {
-        if (to_decode[i]) problems[i] = decode_guarded(scene.images[i], headers[i]);
+        if (to_decode[i]) problems[i] = decode_guarded(scene.images[i], headers[i], scale[i]);
     });
 
     // Phase 3, in image order: release bytes, mark failures, report.

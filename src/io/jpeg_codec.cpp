@@ -49,8 +49,9 @@ struct JpegSession {
     int source_channels = 0;
 };
 
-// Phase 1: header, output colour space, decompression start (output sizes known).
-int jpeg_begin(JpegSession* s, const uint8_t* data, size_t size) {
+// Phase 1: header, output colour space and scale, decompression start (output sizes
+// known).
+int jpeg_begin(JpegSession* s, const uint8_t* data, size_t size, int scale_denominator) {
     s->cinfo.err = jpeg_std_error(&s->errors.manager);
     s->errors.manager.error_exit = jpeg_error_to_jump;
     s->errors.manager.emit_message = jpeg_record_message;
@@ -76,6 +77,8 @@ int jpeg_begin(JpegSession* s, const uint8_t* data, size_t size) {
             s->source_channels = 3;
             break;
     }
+    s->cinfo.scale_num = 1;
+    s->cinfo.scale_denom = static_cast<unsigned int>(scale_denominator);
     jpeg_start_decompress(&s->cinfo);
     return 1;
 }
@@ -136,15 +139,25 @@ private:
 }  // namespace
 
 std::string decode_jpeg_rgba8(const uint8_t* data, size_t size, int expect_w, int expect_h,
-                              Rgba8Image& out) {
+                              Rgba8Image& out, int scale_denominator) {
+    if (scale_denominator != 1 && scale_denominator != 2 && scale_denominator != 4 &&
+        scale_denominator != 8)
+        return "JPEG scale 1/" + std::to_string(scale_denominator) + " is not 1, 1/2, 1/4 or 1/8";
     JpegReader reader;
     JpegSession* s = reader.session();
-    if (!jpeg_begin(s, data, size)) return std::string("corrupt image data: ") + s->errors.message;
+    if (!jpeg_begin(s, data, size, scale_denominator))
+        return std::string("corrupt image data: ") + s->errors.message;
     const JDIMENSION w = s->cinfo.output_width, h = s->cinfo.output_height;
-    if (int64_t(w) != expect_w || int64_t(h) != expect_h)
+    const int want_w = jpeg_scaled_size(expect_w, scale_denominator);
+    const int want_h = jpeg_scaled_size(expect_h, scale_denominator);
+    if (int64_t(w) != want_w || int64_t(h) != want_h)
         return "decoder reports " + std::to_string(w) + "x" + std::to_string(h) +
                " but the header declares " + std::to_string(expect_w) + "x" +
-               std::to_string(expect_h);
+               std::to_string(expect_h) +
+               (scale_denominator > 1 ? " (at 1/" + std::to_string(scale_denominator) + ": " +
+                                            std::to_string(want_w) + "x" +
+                                            std::to_string(want_h) + ")"
+                                      : std::string());
     if (s->cinfo.output_components != 4) return "libjpeg did not produce 4-byte pixels";
     // Scanlines go through a small scratch block and are appended, so the big buffer is
     // written once (no zero fill first).
@@ -170,7 +183,7 @@ std::string read_jpeg_file(const uint8_t* data, size_t size, FloatImage& out,
     // The header check is the decoder's own here: read_image has no declared size to
     // compare with, so take the frame header's.
     JpegReader probe;
-    if (!jpeg_begin(probe.session(), data, size))
+    if (!jpeg_begin(probe.session(), data, size, 1))
         return std::string("corrupt image data: ") + probe.session()->errors.message;
     const int w = int(probe.session()->cinfo.output_width);
     const int h = int(probe.session()->cinfo.output_height);

@@ -836,6 +836,76 @@ TEST(DecodeImages, TruncationAtEveryLengthNeverCrashes) {
     }
 }
 
+// ImageDecodeOptions::min_texture_side: a JPEG is decoded at the smallest of 1/2, 1/4
+// and 1/8 that keeps its larger side at least that long, in libjpeg's DCT domain (each
+// output pixel about the mean of its block); PNG and WebP stay at full size, and the
+// budget counts the decoded pixels.
+TEST(DecodeImages, MinTextureSideDecodesJpegsSmaller) {
+    EXPECT_EQ(texture_scale_denominator(2048, 2048, 0), 1);
+    EXPECT_EQ(texture_scale_denominator(2048, 2048, 1024), 2);
+    EXPECT_EQ(texture_scale_denominator(2048, 1024, 512), 4);
+    EXPECT_EQ(texture_scale_denominator(2048, 2048, 256), 8);
+    EXPECT_EQ(texture_scale_denominator(2048, 2048, 1), 8);  // 1/8 at most
+    EXPECT_EQ(texture_scale_denominator(2049, 64, 1025), 2);  // 1025 = ceil(2049 / 2)
+    EXPECT_EQ(texture_scale_denominator(2048, 2048, 1025), 1);
+    EXPECT_EQ(texture_scale_denominator(16, 16, 9), 1);
+
+    // Four flat 8 x 8 blocks at quality 100 (see four_blocks), and the same as PNG.
+    const std::vector<std::vector<uint8_t>> colours = {
+        {255, 0, 0}, {0, 255, 0}, {0, 0, 255}, {200, 150, 50}};
+    const std::vector<uint8_t> jpeg = encode_jpeg(16, 16, 3, JCS_RGB, four_blocks(3, colours), 100);
+    const std::vector<uint8_t> rgb = four_blocks(3, colours);
+    std::vector<uint8_t> rgba;
+    for (size_t i = 0; i < rgb.size(); i += 3) rgba.insert(rgba.end(), {rgb[i], rgb[i + 1], rgb[i + 2], 255});
+    std::vector<uint8_t> png;
+    ASSERT_EQ(encode_png_rgba8(rgba.data(), 16, 16, {}, png), "");
+    auto decode = [&](uint32_t min_side, uint64_t budget) {
+        Scene scene;
+        for (const std::vector<uint8_t>* bytes : {&jpeg, static_cast<const std::vector<uint8_t>*>(&png)}) {
+            Image image;
+            image.encoded = *bytes;
+            scene.images.push_back(std::move(image));
+        }
+        ImageDecodeOptions options;
+        options.min_texture_side = min_side;
+        options.max_total_texture_pixels = budget;
+        Diagnostics diagnostics;
+        decode_images(scene, options, diagnostics);
+        return scene;
+    };
+    // Each quadrant of the output holds its block's colour (tolerance 3, as in
+    // GrayRgbProgressiveAndCmykDecodeToKnownColours).
+    auto max_quadrant_error = [&](const Image& image) {
+        int worst = 0;
+        const int half = image.width / 2;
+        for (int y = 0; y < image.height; ++y)
+            for (int x = 0; x < image.width; ++x) {
+                const auto& c = colours[size_t((y / half) * 2 + x / half)];
+                const uint8_t* p = image.pixels.data() + size_t(y * image.width + x) * 4;
+                for (int k = 0; k < 3; ++k) worst = std::max(worst, std::abs(int(p[k]) - int(c[size_t(k)])));
+            }
+        return worst;
+    };
+    for (const auto& [min_side, side] : std::vector<std::pair<uint32_t, int>>{
+             {0, 16}, {9, 16}, {8, 8}, {4, 4}, {2, 2}, {1, 2}}) {
+        const Scene scene = decode(min_side, 1u << 20);
+        ASSERT_TRUE(scene.images[0].decoded()) << min_side;
+        EXPECT_EQ(scene.images[0].width, side) << min_side;
+        EXPECT_EQ(scene.images[0].height, side) << min_side;
+        EXPECT_LE(max_quadrant_error(scene.images[0]), 3) << min_side;
+        EXPECT_EQ(scene.images[1].width, 16) << min_side;  // PNG: full size
+        EXPECT_EQ(scene.images[1].pixels, rgba) << min_side;
+    }
+    // The budget: the PNG's 256 pixels plus the JPEG's 64 at 1/2 fit in 320, its 256 at
+    // full size do not.
+    const Scene small = decode(8, 320);
+    EXPECT_TRUE(small.images[0].decoded());
+    EXPECT_TRUE(small.images[1].decoded());
+    const Scene full = decode(0, 320);
+    EXPECT_TRUE(full.images[0].decoded());
+    EXPECT_TRUE(full.images[1].decode_failed);
+}
+
 // --- The OpenImageIO module -----------------------------------------------------------
 
 TEST(OiioModule, FormatsWithoutNativeCodecGoThroughIt) {

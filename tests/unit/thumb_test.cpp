@@ -137,6 +137,14 @@ TEST(ThumbCli, ResumableForceAndSettingsHash) {
     // Other settings: the recorded settings hash no longer matches.
     r = run_glint(dir, "thumb lib -o out --size 40 --spp 3");
     EXPECT_NE(r.out.find("3 rendered, 0 skipped"), std::string::npos) << r.out;
+    // --texture-size is part of the settings by its effective value: 4 x --size is the
+    // default, so asking for it explicitly changes nothing, while full-size textures do.
+    r = run_glint(dir, "thumb lib -o out --size 40 --spp 3 --texture-size 160");
+    EXPECT_NE(r.out.find("0 rendered, 3 skipped"), std::string::npos) << r.out;
+    r = run_glint(dir, "thumb lib -o out --size 40 --spp 3 --texture-size 0");
+    EXPECT_NE(r.out.find("3 rendered, 0 skipped"), std::string::npos) << r.out;
+    r = run_glint(dir, "thumb lib -o out --size 40 --spp 3");
+    EXPECT_NE(r.out.find("3 rendered, 0 skipped"), std::string::npos) << r.out;
     // A changed input: only that one is rendered again.
     write_json(dir / "lib/cubes_0.gltf", two_cubes_gltf(3.0f));
     r = run_glint(dir, "thumb lib -o out --size 40 --spp 3");
@@ -324,6 +332,31 @@ TEST(ThumbCli, ManifestEntries) {
     // Seen from above, the two cubes' footprint is wider than tall; from the default
     // three-quarter view (20 degrees up) both silhouettes differ from it.
     EXPECT_NE(alpha_coverage(*a).covered, alpha_coverage(*top).covered);
+}
+
+// --texture-size: DamagedHelmet's four rendered textures are 2048 x 2048 JPEGs (its
+// occlusion map is not decoded). A 64-pixel thumbnail keeps them at least 4 x 64 = 256
+// on a side, so libjpeg decodes them at 1/8: 256 x 256 each. The report counts them.
+TEST(ThumbCli, TextureSizeDecodesLargeJpegsSmaller) {
+    if (!have_assets()) GTEST_SKIP() << "shared assets not found";
+    const fs::path dir = scratch("thumb_texture_size");
+    const std::string helmet =
+        "'" + (fs::path(GLINT_SHARED_ASSETS) / "DamagedHelmet/glTF-Binary/DamagedHelmet.glb")
+                  .string() + "'";
+    auto texture_pixels = [&](const std::string& options, const char* report) {
+        const CliRun r = run_glint(dir, "thumb " + helmet + " -o " + report + ".png --size 64 "
+                                        "--spp 1 --report " + report + ".jsonl" + options);
+        EXPECT_EQ(r.exit_code, 0) << r.err;
+        const std::vector<json> lines = read_jsonl(dir / (std::string(report) + ".jsonl"));
+        EXPECT_EQ(lines.size(), 1u);
+        return lines.empty() ? uint64_t(0) : lines[0]["texture_pixels"].get<uint64_t>();
+    };
+    EXPECT_EQ(texture_pixels("", "default"), 4u * 256u * 256u);
+    EXPECT_EQ(texture_pixels(" --texture-size 1024", "at_1024"), 4u * 1024u * 1024u);
+    EXPECT_EQ(texture_pixels(" --texture-size 0", "full"), 4u * 2048u * 2048u);
+    const CliRun bad = run_glint(dir, "thumb " + helmet + " -o bad.png --texture-size -2");
+    EXPECT_EQ(bad.exit_code, 3) << bad.out;
+    EXPECT_NE(bad.err.find("--texture-size"), std::string::npos) << bad.err;
 }
 
 }  // namespace

@@ -31,7 +31,7 @@ void add_pose_options(CLI::App& app, PoseArgs& args) {
 
 Result<LoadedAsset> load_posed_asset(const std::string& file, const PoseArgs& args,
                                      const ImportOptions& options, Diagnostics& diagnostics,
-                                     int* failure_exit) {
+                                     int* failure_exit, const AssetLoadExtras& extras) {
     int unused = 0;
     int& exit_status = failure_exit ? *failure_exit : unused;
     exit_status = exit_code::kUsage;
@@ -59,11 +59,15 @@ Result<LoadedAsset> load_posed_asset(const std::string& file, const PoseArgs& ar
     // The file's digest (for the output's metadata) is computed on its own thread while
     // the textures decode: it only reads the file, which import just accepted. Under
     // --threads 1 it is computed after them, on the one thread.
-    const auto hash_file = [&file] { return sha256_file_hex(file); };
+    const auto hash_file = [&file, &extras]() -> Result<std::string> {
+        if (!extras.sha256.empty()) return extras.sha256;
+        return sha256_file_hex(file);
+    };
     std::future<Result<std::string>> digest;
     try {
-        digest = std::async(ThreadLimit::current() > 1 ? std::launch::async
-                                                       : std::launch::deferred,
+        digest = std::async(ThreadLimit::current() > 1 && extras.sha256.empty()
+                                ? std::launch::async
+                                : std::launch::deferred,
                             hash_file);
     } catch (const std::system_error&) {  // no thread to be had: hash when asked
         digest = std::async(std::launch::deferred, hash_file);
@@ -72,6 +76,7 @@ Result<LoadedAsset> load_posed_asset(const std::string& file, const PoseArgs& ar
     decode.max_texture_pixels = options.limits.max_texture_pixels;
     decode.max_total_texture_pixels = options.limits.max_total_texture_pixels;
     decode.only_rendered_images = true;  // occlusion maps and unused images stay encoded
+    decode.min_texture_side = extras.min_texture_side;
     t0 = Clock::now();
     if (load_images) decode_images(asset.scene, decode, diagnostics);
     asset.timings.decode_s = seconds_since(t0);

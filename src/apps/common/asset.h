@@ -46,6 +46,16 @@ struct LoadedAsset {
     LoadTimings timings;
 };
 
+// What a caller may add to load_posed_asset.
+struct AssetLoadExtras {
+    // ImageDecodeOptions::min_texture_side (thumb: JPEG textures decoded at reduced
+    // size); 0: full size.
+    uint32_t min_texture_side = 0;
+    // The file's SHA-256 when the caller already has it (thumb hashes first, to skip
+    // up-to-date outputs): then it is not hashed again.
+    std::string sha256;
+};
+
 // Imports `file` under `import` (its limits also bound the texture decode, e.g. thumb
 // --max-memory; with load_images the images are decoded), resolves the animation and
 // poses it. Errors are complete messages ("file: problem"). `failure_exit` (optional)
@@ -53,7 +63,8 @@ struct LoadedAsset {
 // the asset cannot take, kError for everything else.
 Result<LoadedAsset> load_posed_asset(const std::string& file, const PoseArgs& args,
                                      const ImportOptions& import, Diagnostics& diagnostics,
-                                     int* failure_exit = nullptr);
+                                     int* failure_exit = nullptr,
+                                     const AssetLoadExtras& extras = {});
 
 // Rendering options shared by render, thumb, turntable and diff.
 struct RenderArgs {
