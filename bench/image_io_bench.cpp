@@ -5,12 +5,14 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "glint/film.h"
 #include "glint/gltf_import.h"
 #include "glint/image_diff.h"
 #include "glint/image_io.h"
 #include "glint/process_memory.h"
+#include "core/sha256.h"
 
 namespace glint {
 namespace {
@@ -71,6 +73,26 @@ void BM_DecodeDamagedHelmetImage(benchmark::State& state) {
     state.counters["KiB_encoded"] = double(source->images[index].encoded.size()) / 1024.0;
 }
 BENCHMARK(BM_DecodeDamagedHelmetImage)->DenseRange(0, 4)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// SHA-256 of a DamagedHelmet-sized file (3.7 MB, in memory): what `glint thumb` pays
+// before it loads each asset (to skip up-to-date outputs), with the SHA extensions
+// (argument 1, where the CPU has them) and with the portable compression (0).
+void BM_Sha256HelmetSized(benchmark::State& state) {
+    const bool hardware = state.range(0) != 0;
+    if (hardware && !Sha256::hardware_available()) {
+        state.SkipWithError("this CPU has no SHA extensions");
+        return;
+    }
+    std::vector<uint8_t> data(3773916);
+    for (size_t i = 0; i < data.size(); ++i) data[i] = uint8_t(i * 2654435761u >> 24);
+    for (auto _ : state) {
+        Sha256 hasher(hardware);
+        hasher.update(data.data(), data.size());
+        benchmark::DoNotOptimize(hasher.finish());
+    }
+    state.SetBytesProcessed(int64_t(state.iterations()) * int64_t(data.size()));
+}
+BENCHMARK(BM_Sha256HelmetSized)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 FloatImage test_beauty(int w, int h, float phase) {
     FloatImage image(w, h, {"R", "G", "B", "A"});

@@ -30,7 +30,8 @@ struct ImportOptions {
     bool load_images = true;
     // Record every file read through a uri, with its SHA-256, in Scene::external_files,
     // so that a saved output can later tell whether its inputs changed (thumb and
-    // turntable resume). Off by default: hashing costs ~4 ms per MB.
+    // turntable resume). Off by default: hashing costs ~3.5 ms per MB (0.6 ms with the
+    // x86 SHA extensions, core/sha256.h).
     bool hash_external_files = false;
 };
 

@@ -6,6 +6,10 @@
 #include <cstdio>
 #include <cstring>
 
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#endif
+
 namespace glint {
 namespace {
 
@@ -25,14 +29,8 @@ constexpr uint32_t kRoundConstants[64] = {
 
 inline uint32_t rotr(uint32_t x, int n) { return (x >> n) | (x << (32 - n)); }
 
-}  // namespace
-
-Sha256::Sha256()
-    // FIPS 180-4, 5.3.3: initial hash value H(0).
-    : state_{0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a,
-             0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19} {}
-
-void Sha256::compress(const uint8_t* block) {
+// The portable compression of one block (6.2.2).
+void compress_portable(std::array<uint32_t, 8>& state_, const uint8_t* block) {
     // Message schedule W[0..63] (6.2.2 step 1), functions from 4.1.2.
     uint32_t w[64];
     for (int t = 0; t < 16; ++t) {
@@ -73,20 +71,108 @@ void Sha256::compress(const uint8_t* block) {
     state_[7] += h;
 }
 
+#if defined(__x86_64__) && defined(__GNUC__)
+#define GLINT_SHA_NI 1
+// The same compression with the SHA extensions (Intel's instruction set reference):
+// SHA256RNDS2 performs two rounds on the state held as ABEF and CDGH, with the two
+// W + K words in the low half of its third operand; SHA256MSG1 and SHA256MSG2 compute
+// the message schedule's sigma0 and sigma1 terms four words at a time.
+__attribute__((target("sha,sse4.1,ssse3"))) void compress_sha_ni(uint32_t* state,
+                                                                  const uint8_t* blocks,
+                                                                  size_t count) {
+    // Big-endian words: reverse the bytes of each 32-bit lane.
+    const __m128i byte_swap = _mm_set_epi64x(0x0c0d0e0f08090a0bLL, 0x0405060700010203LL);
+    // state = a..h. ABEF holds lanes 0..3 = (f, e, b, a), CDGH (h, g, d, c).
+    const __m128i badc = _mm_shuffle_epi32(
+        _mm_loadu_si128(reinterpret_cast<const __m128i*>(state)), 0xB1);
+    const __m128i hgfe = _mm_shuffle_epi32(
+        _mm_loadu_si128(reinterpret_cast<const __m128i*>(state + 4)), 0x1B);
+    __m128i abef = _mm_alignr_epi8(badc, hgfe, 8);
+    __m128i cdgh = _mm_blend_epi16(hgfe, badc, 0xF0);
+    for (size_t block = 0; block < count; ++block, blocks += 64) {
+        const __m128i abef_in = abef, cdgh_in = cdgh;
+        __m128i m[4];  // W[4j .. 4j + 3] of the last four groups j, in m[j % 4]
+        for (int j = 0; j < 16; ++j) {
+            __m128i& w = m[j % 4];
+            if (j < 4) {
+                w = _mm_shuffle_epi8(
+                    _mm_loadu_si128(reinterpret_cast<const __m128i*>(blocks + 16 * j)),
+                    byte_swap);
+            } else {
+                // W[t] = sigma1(W[t-2]) + W[t-7] + sigma0(W[t-15]) + W[t-16] for
+                // t = 4j .. 4j+3: MSG1 gives W[t-16] + sigma0(W[t-15]), the alignment
+                // adds W[t-7], MSG2 the sigma1 terms (the last two from its own words).
+                const __m128i w4 = m[(j + 3) % 4];  // W[t-4 .. t-1]
+                const __m128i w8 = m[(j + 2) % 4];  // W[t-8 .. t-5]
+                __m128i t = _mm_sha256msg1_epu32(w, m[(j + 1) % 4]);
+                t = _mm_add_epi32(t, _mm_alignr_epi8(w4, w8, 4));
+                w = _mm_sha256msg2_epu32(t, w4);
+            }
+            __m128i wk = _mm_add_epi32(
+                w, _mm_loadu_si128(reinterpret_cast<const __m128i*>(kRoundConstants + 4 * j)));
+            cdgh = _mm_sha256rnds2_epu32(cdgh, abef, wk);  // rounds 4j, 4j + 1: new ABEF
+            wk = _mm_shuffle_epi32(wk, 0x0E);
+            abef = _mm_sha256rnds2_epu32(abef, cdgh, wk);  // rounds 4j + 2, 4j + 3
+        }
+        abef = _mm_add_epi32(abef, abef_in);
+        cdgh = _mm_add_epi32(cdgh, cdgh_in);
+    }
+    const __m128i abef_r = _mm_shuffle_epi32(abef, 0x1B);  // a b e f
+    const __m128i cdgh_r = _mm_shuffle_epi32(cdgh, 0xB1);  // g h c d
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(state), _mm_blend_epi16(abef_r, cdgh_r, 0xF0));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(state + 4), _mm_alignr_epi8(cdgh_r, abef_r, 8));
+}
+#endif
+
+}  // namespace
+
+bool Sha256::hardware_available() {
+#if defined(GLINT_SHA_NI)
+    static const bool available = __builtin_cpu_supports("sha") &&
+                                  __builtin_cpu_supports("sse4.1") &&
+                                  __builtin_cpu_supports("ssse3");
+    return available;
+#else
+    return false;
+#endif
+}
+
+Sha256::Sha256(bool use_hardware)
+    : hardware_(use_hardware && hardware_available()),
+      // FIPS 180-4, 5.3.3: initial hash value H(0).
+      state_{0x6a09e667, 0xbb67ae85, 0x3c6ef372, 0xa54ff53a,
+             0x510e527f, 0x9b05688c, 0x1f83d9ab, 0x5be0cd19} {}
+
+void Sha256::compress(const uint8_t* blocks, size_t count) {
+#if defined(GLINT_SHA_NI)
+    if (hardware_) {
+        compress_sha_ni(state_.data(), blocks, count);
+        return;
+    }
+#endif
+    for (size_t i = 0; i < count; ++i) compress_portable(state_, blocks + 64 * i);
+}
+
 void Sha256::update(const void* data, size_t size) {
     const auto* bytes = static_cast<const uint8_t*>(data);
     total_bytes_ += size;
-    while (size > 0) {
+    // Top up a partial block first; whole blocks are compressed where they lie.
+    if (buffered_ > 0) {
         const size_t take = std::min(size, buffer_.size() - buffered_);
         std::memcpy(buffer_.data() + buffered_, bytes, take);
         buffered_ += take;
         bytes += take;
         size -= take;
-        if (buffered_ == buffer_.size()) {
-            compress(buffer_.data());
-            buffered_ = 0;
-        }
+        if (buffered_ < buffer_.size()) return;
+        compress(buffer_.data(), 1);
+        buffered_ = 0;
     }
+    const size_t whole = size / buffer_.size();
+    if (whole > 0) compress(bytes, whole);
+    bytes += whole * buffer_.size();
+    size -= whole * buffer_.size();
+    if (size > 0) std::memcpy(buffer_.data(), bytes, size);
+    buffered_ = size;
 }
 
 std::array<uint8_t, 32> Sha256::finish() {

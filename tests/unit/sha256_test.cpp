@@ -2,6 +2,7 @@
 // one-million-'a' long message), incremental updates, and hashing a file.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -41,6 +42,34 @@ TEST(Sha256, IncrementalUpdatesMatchOneShot) {
         hasher.update(message.data(), split);
         hasher.update(message.data() + split, message.size() - split);
         EXPECT_EQ(to_hex(hasher.finish()), sha256_hex(message)) << "split " << split;
+    }
+}
+
+// The known vectors through both compressions explicitly (the tests above take the
+// hardware one where the CPU has it), then the two against each other on data of every
+// length around the block and padding boundaries, fed in uneven pieces.
+TEST(Sha256, HardwareAndPortableCompressionAgree) {
+    auto digest = [](bool hardware, const std::string& message, size_t piece) {
+        Sha256 hasher(hardware);
+        for (size_t at = 0; at < message.size(); at += piece)
+            hasher.update(message.data() + at, std::min(piece, message.size() - at));
+        return to_hex(hasher.finish());
+    };
+    for (const bool hardware : {false, true}) {
+        EXPECT_EQ(digest(hardware, "abc", 1),
+                  "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+        EXPECT_EQ(digest(hardware, std::string(1000000, 'a'), 4096),
+                  "cdc76e5c9914fb9281a1c7e284d73e67f1809a48a497200e046d39ccc7112cd0");
+    }
+    if (!Sha256::hardware_available()) GTEST_SKIP() << "this CPU has no SHA extensions";
+    std::string message;
+    uint32_t state = 12345;
+    for (size_t length = 0; length <= 300; ++length) {
+        for (const size_t piece : {size_t(1), size_t(7), size_t(64), size_t(1000)})
+            ASSERT_EQ(digest(true, message, piece), digest(false, message, piece))
+                << "length " << length << ", pieces of " << piece;
+        state = state * 1664525u + 1013904223u;  // Numerical Recipes LCG
+        message.push_back(static_cast<char>(state >> 24));
     }
 }
 
