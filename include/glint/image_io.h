@@ -34,12 +34,15 @@ struct ImageDecodeOptions {
     // (inspect reports them all).
     bool only_rendered_images = false;
     // Texture detail for small outputs (thumb): 0 decodes every image at full size.
-    // Otherwise a JPEG whose larger side is at least twice this many pixels is decoded
-    // at 1/2, 1/4 or 1/8 of its size (libjpeg's DCT-domain scaling, so also for less
-    // work), the smallest of these that keeps its larger side at least this. Its
-    // Image::width and height are then the reduced ones; UVs address the same texels.
-    // PNG and WebP images are decoded at full size. The total budget counts the pixels
-    // that are decoded.
+    // Otherwise an image whose larger side is at least twice this many pixels is
+    // decoded at 1/2, 1/4 or 1/8 of its size, the smallest of these that keeps its
+    // larger side at least this: a JPEG by libjpeg's DCT-domain scaling (so also for
+    // less work), a PNG without alpha by averaging blocks of its rows as they are
+    // decoded (each pixel the rounded mean of its block, in the stored values). Its
+    // Image::width and height are then the reduced ones; UVs address the same image.
+    // PNGs with alpha (averaging colour with transparent texels would bleed into the
+    // edges) and WebP images are decoded at full size. The total budget counts a
+    // JPEG's decoded pixels and the full size of the others.
     uint32_t min_texture_side = 0;
 };
 

@@ -59,9 +59,9 @@ struct ThumbConfig {
     bool force = false;
     double timeout_s = 0.0;
     uint64_t max_memory_mb = 0;
-    // --texture-size: JPEG textures are decoded at 1/2, 1/4 or 1/8 size while their
-    // larger side stays at least this (ImageDecodeOptions::min_texture_side); -1: 4 x
-    // size, 0: full size. At 4 texels per thumbnail pixel along the larger side the
+    // --texture-size: JPEG and opaque PNG textures are decoded at 1/2, 1/4 or 1/8 size
+    // while their larger side stays at least this (ImageDecodeOptions::
+    // min_texture_side); -1: 4 x size, 0: full size. At 4 texels per thumbnail pixel along the larger side the
     // difference is below the noise of the default 16 spp (DamagedHelmet at 256: RMS
     // 0.007 against 0.017 between two seeds), and the decode takes half the memory.
     int texture_size = -1;
@@ -447,8 +447,9 @@ int thumb_main(int argc, char** argv) {
                    "MiB per asset: bounds file, buffer, texture and triangle budgets of the "
                    "import (0: the defaults)");
     app.add_option("--texture-size", cfg.texture_size,
-                   "decode JPEG textures at 1/2, 1/4 or 1/8 size while their larger side "
-                   "stays at least this many pixels (default: 4 x --size; 0: full size)");
+                   "decode JPEG and opaque PNG textures at 1/2, 1/4 or 1/8 size while their "
+                   "larger side stays at least this many pixels (default: 4 x --size; 0: "
+                   "full size)");
     app.add_option("--azimuth", cfg.azimuth_deg, "camera azimuth, degrees")->capture_default_str();
     app.add_option("--elevation", cfg.elevation_deg, "camera elevation, degrees")
         ->capture_default_str();

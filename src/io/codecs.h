@@ -33,9 +33,13 @@ void rgba8_to_float_image(const Rgba8Image& rgba, std::vector<std::string> chann
 
 // PNG of any colour type, bit depth and interlacing. 16-bit samples are scaled to 8 bits
 // as round(v * 255 / 65535). `expect_w`/`expect_h` are the sizes the header check saw;
-// a decoder that disagrees is reported as a problem.
+// a decoder that disagrees is reported as a problem. `scale_denominator` 2, 4 or 8
+// box-averages an image without alpha (gray or RGB, no tRNS) to that fraction of its
+// size, ceil(w / d) x ceil(h / d), as its rows are decoded; an image with alpha keeps
+// its size.
 [[nodiscard]] std::string decode_png_rgba8(const uint8_t* data, size_t size, int expect_w,
-                                           int expect_h, Rgba8Image& out);
+                                           int expect_h, Rgba8Image& out,
+                                           int scale_denominator = 1);
 // Baseline or progressive JPEG in gray, YCbCr/RGB or CMYK/YCCK (Adobe-inverted, as
 // Photoshop writes it). A stream libjpeg only warns about (truncated, corrupt entropy
 // data) is a problem. `scale_denominator` 2, 4 or 8 decodes at that fraction of the

@@ -31,7 +31,8 @@ std::string decode_one(Image& image, const EncodedHeader& header, int scale_deno
     std::string problem;
     switch (header.format) {
         case EncodedFormat::Png:
-            problem = decode_png_rgba8(data, size, header.width, header.height, out);
+            problem = decode_png_rgba8(data, size, header.width, header.height, out,
+                                       scale_denominator);
             break;
         case EncodedFormat::Jpeg:
             problem = decode_jpeg_rgba8(data, size, header.width, header.height, out,
@@ -158,14 +159,17 @@ void decode_images(Scene& scene, const ImageDecodeOptions& options,
                           std::to_string(options.max_texture_pixels) + " pixels per image";
             continue;
         }
-        if (h.format == EncodedFormat::Jpeg)
+        if (h.format == EncodedFormat::Jpeg || h.format == EncodedFormat::Png)
             scale[i] = texture_scale_denominator(h.width, h.height, options.min_texture_side);
-        const uint64_t decoded = uint64_t(jpeg_scaled_size(h.width, scale[i])) *
-                                 uint64_t(jpeg_scaled_size(h.height, scale[i]));
+        // A JPEG is always decoded at its scale; a PNG only when it has no alpha, which
+        // its header does not tell (tRNS comes later): the budget counts its full size.
+        const int budget_scale = h.format == EncodedFormat::Jpeg ? scale[i] : 1;
+        const uint64_t decoded = uint64_t(jpeg_scaled_size(h.width, budget_scale)) *
+                                 uint64_t(jpeg_scaled_size(h.height, budget_scale));
         if (decoded > options.max_total_texture_pixels - budget_used) {
             problems[i] = "declared size " + dims +
-                          (scale[i] > 1 ? " (decoded at 1/" + std::to_string(scale[i]) + ")"
-                                        : std::string()) +
+                          (budget_scale > 1 ? " (decoded at 1/" + std::to_string(budget_scale) + ")"
+                                            : std::string()) +
                           " would exceed the total texture budget of " +
                           std::to_string(options.max_total_texture_pixels) + " pixels (" +
                           std::to_string(budget_used) + " already used)";

@@ -3,6 +3,8 @@
 // vectors. Contents and sizes never depend on it.
 #include "io/pixel_buffer.h"
 
+#include <algorithm>
+
 #if defined(__linux__)
 #include <sys/mman.h>
 #endif
@@ -57,6 +59,47 @@ bool append_within_capacity(std::vector<uint8_t>& v, const uint8_t* data,
                             size_t count) noexcept {
     if (count > v.capacity() - v.size()) return false;
     v.insert(v.end(), data, data + count);  // within capacity: no allocation
+    return true;
+}
+
+Rgba8BoxReducer::Rgba8BoxReducer(size_t width, size_t height, int factor,
+                                 std::vector<uint8_t>* out)
+    : width_(width),
+      height_(height),
+      factor_(static_cast<size_t>(factor < 1 ? 1 : factor)),
+      out_width_((width + factor_ - 1) / factor_),
+      sums_(out_width_ * 4, 0),
+      row_(out_width_ * 4, 0),
+      out_(out) {
+    out_->clear();
+    reserve_pixel_buffer(*out_, out_width_ * out_height() * 4);
+}
+
+bool Rgba8BoxReducer::add_rows(const uint8_t* rows, size_t count) noexcept {
+    for (size_t r = 0; r < count; ++r) {
+        if (rows_seen_ == height_) return false;
+        const uint8_t* row = rows + r * width_ * 4;
+        for (size_t x = 0; x < width_; ++x) {
+            uint32_t* sum = sums_.data() + (x / factor_) * 4;
+            for (size_t c = 0; c < 4; ++c) sum[c] += row[x * 4 + c];
+        }
+        ++rows_seen_;
+        ++rows_in_block_;
+        if (rows_in_block_ < factor_ && rows_seen_ < height_) continue;
+        // The block's pixel count: its width (the last column of blocks may be
+        // narrower) times the rows it got.
+        for (size_t ox = 0; ox < out_width_; ++ox) {
+            const size_t columns = std::min(factor_, width_ - ox * factor_);
+            const uint32_t n = static_cast<uint32_t>(columns * rows_in_block_);
+            for (size_t c = 0; c < 4; ++c) {
+                uint32_t& sum = sums_[ox * 4 + c];
+                row_[ox * 4 + c] = static_cast<uint8_t>((sum + n / 2) / n);
+                sum = 0;
+            }
+        }
+        rows_in_block_ = 0;
+        if (!append_within_capacity(*out_, row_.data(), row_.size())) return false;
+    }
     return true;
 }
 

@@ -115,16 +115,19 @@ constexpr uint32_t kPngChunkRows = 16;
 
 // Phase 2, progressive rows: blocks of rows into `scratch` (kPngChunkRows * rowbytes),
 // appended to `out` (capacity reserved), then the chunks up to IEND.
+// With a `reducer` (RGBA8 rows only) the rows go to it instead of to `out`.
 int png_read_appending(PngReadSession* s, const PngLayout* layout, png_bytep scratch,
-                       std::vector<uint8_t>* out) {
+                       std::vector<uint8_t>* out, Rgba8BoxReducer* reducer) {
     if (setjmp(png_jmpbuf(s->png))) return 0;
     png_bytep rows[kPngChunkRows];
     for (uint32_t y = 0; y < layout->height; y += kPngChunkRows) {
         const uint32_t n = layout->height - y < kPngChunkRows ? layout->height - y : kPngChunkRows;
         for (uint32_t i = 0; i < n; ++i) rows[i] = scratch + size_t(i) * layout->rowbytes;
         png_read_rows(s->png, rows, nullptr, n);
-        if (!append_within_capacity(*out, scratch, size_t(n) * layout->rowbytes))
-            png_error(s->png, "decoded rows exceed the image size");
+        const bool kept = reducer ? reducer->add_rows(scratch, n)
+                                  : append_within_capacity(*out, scratch,
+                                                           size_t(n) * layout->rowbytes);
+        if (!kept) png_error(s->png, "decoded rows exceed the image size");
     }
     png_read_end(s->png, s->end_info);
     return 1;
@@ -158,12 +161,19 @@ private:
     PngReadSession session_;
 };
 
-// Reads a whole PNG into `pixels` (rowbytes * height bytes) in the given mode.
+// Reads a whole PNG into `pixels` (rowbytes * height bytes) in the given mode. In RGBA8
+// mode a `*factor` above 1 box-reduces an image without alpha by that factor (the rows
+// are averaged as they are decoded, so the full-size image never exists unless it is
+// interlaced); `*factor` is set to 1 when the image keeps its size (it has alpha: colour
+// averaged with transparent texels would bleed into the edges).
 std::string png_decode(PngMode mode, PngReader& reader, PngLayout& layout,
-                       std::vector<uint8_t>& pixels) {
+                       std::vector<uint8_t>& pixels, int* factor) {
     if (!reader.created()) return "libpng could not allocate its decoder";
     if (!png_read_layout(reader.session(), mode, &layout))
         return "corrupt image data: " + reader.message();
+    const bool opaque = layout.source_channels == 1 || layout.source_channels == 3;
+    if (mode != PngMode::Rgba8 || !opaque || layout.rowbytes != size_t(layout.width) * 4)
+        *factor = 1;
     const size_t total = layout.rowbytes * layout.height;
     if (layout.interlaced) {
         // Adam7 revisits every row on each pass, so it needs the whole image at once.
@@ -172,14 +182,28 @@ std::string png_decode(PngMode mode, PngReader& reader, PngLayout& layout,
         for (size_t y = 0; y < rows.size(); ++y) rows[y] = pixels.data() + y * layout.rowbytes;
         if (!png_read_interlaced(reader.session(), rows.data()))
             return "truncated or corrupt image data: " + reader.message();
+        if (*factor > 1) {
+            std::vector<uint8_t> reduced;
+            Rgba8BoxReducer reducer(layout.width, layout.height, *factor, &reduced);
+            if (!reducer.add_rows(pixels.data(), layout.height) || !reducer.complete())
+                return "libpng returned fewer rows than the image has";
+            pixels = std::move(reduced);
+        }
         return "";
     }
-    // Rows are decoded into a small scratch block and appended, so the big buffer is
-    // written once (no zero fill first).
+    // Rows are decoded into a small scratch block and appended (or averaged), so the
+    // big buffer is written once (no zero fill first).
+    std::vector<uint8_t> scratch(layout.rowbytes * kPngChunkRows);
+    if (*factor > 1) {
+        Rgba8BoxReducer reducer(layout.width, layout.height, *factor, &pixels);
+        if (!png_read_appending(reader.session(), &layout, scratch.data(), &pixels, &reducer))
+            return "truncated or corrupt image data: " + reader.message();
+        if (!reducer.complete()) return "libpng returned fewer rows than the image has";
+        return "";
+    }
     pixels.clear();
     reserve_pixel_buffer(pixels, total);
-    std::vector<uint8_t> scratch(layout.rowbytes * kPngChunkRows);
-    if (!png_read_appending(reader.session(), &layout, scratch.data(), &pixels))
+    if (!png_read_appending(reader.session(), &layout, scratch.data(), &pixels, nullptr))
         return "truncated or corrupt image data: " + reader.message();
     if (pixels.size() != total) return "libpng returned fewer rows than the image has";
     return "";
@@ -245,11 +269,15 @@ int png_write_all(PngWriteSession* s, const uint8_t* rgba, int w, int h, png_tex
 }  // namespace
 
 std::string decode_png_rgba8(const uint8_t* data, size_t size, int expect_w, int expect_h,
-                             Rgba8Image& out) {
+                             Rgba8Image& out, int scale_denominator) {
+    if (scale_denominator != 1 && scale_denominator != 2 && scale_denominator != 4 &&
+        scale_denominator != 8)
+        return "PNG scale 1/" + std::to_string(scale_denominator) + " is not 1, 1/2, 1/4 or 1/8";
     PngReader reader(data, size);
     PngLayout layout;
     std::vector<uint8_t> pixels;
-    const std::string problem = png_decode(PngMode::Rgba8, reader, layout, pixels);
+    int factor = scale_denominator;
+    const std::string problem = png_decode(PngMode::Rgba8, reader, layout, pixels, &factor);
     if (!problem.empty()) return problem;
     if (int64_t(layout.width) != expect_w || int64_t(layout.height) != expect_h)
         return "decoder reports " + std::to_string(layout.width) + "x" +
@@ -258,8 +286,8 @@ std::string decode_png_rgba8(const uint8_t* data, size_t size, int expect_w, int
     if (layout.channels != 4 || layout.bit_depth != 8 ||
         layout.rowbytes != size_t(layout.width) * 4)
         return "libpng did not produce 8-bit RGBA rows";
-    out.width = int(layout.width);
-    out.height = int(layout.height);
+    out.width = int((layout.width + uint32_t(factor) - 1) / uint32_t(factor));
+    out.height = int((layout.height + uint32_t(factor) - 1) / uint32_t(factor));
     out.source_channels = layout.source_channels;
     out.pixels = std::move(pixels);
     return "";
@@ -270,8 +298,9 @@ std::string read_png_file(const uint8_t* data, size_t size, FloatImage& out,
     PngReader reader(data, size);
     PngLayout layout;
     std::vector<uint8_t> pixels;
+    int factor = 1;
     const std::string problem =
-        png_decode(PngMode::AsStored, reader, layout, pixels);
+        png_decode(PngMode::AsStored, reader, layout, pixels, &factor);
     if (!problem.empty()) return problem;
     static const std::vector<std::vector<std::string>> kNames = {
         {"Y"}, {"Y", "A"}, {"R", "G", "B"}, {"R", "G", "B", "A"}};

@@ -838,8 +838,8 @@ TEST(DecodeImages, TruncationAtEveryLengthNeverCrashes) {
 
 // ImageDecodeOptions::min_texture_side: a JPEG is decoded at the smallest of 1/2, 1/4
 // and 1/8 that keeps its larger side at least that long, in libjpeg's DCT domain (each
-// output pixel about the mean of its block); PNG and WebP stay at full size, and the
-// budget counts the decoded pixels.
+// output pixel about the mean of its block); a PNG with alpha stays at full size, and
+// the budget counts the JPEG's decoded pixels.
 TEST(DecodeImages, MinTextureSideDecodesJpegsSmaller) {
     EXPECT_EQ(texture_scale_denominator(2048, 2048, 0), 1);
     EXPECT_EQ(texture_scale_denominator(2048, 2048, 1024), 2);
@@ -893,7 +893,7 @@ TEST(DecodeImages, MinTextureSideDecodesJpegsSmaller) {
         EXPECT_EQ(scene.images[0].width, side) << min_side;
         EXPECT_EQ(scene.images[0].height, side) << min_side;
         EXPECT_LE(max_quadrant_error(scene.images[0]), 3) << min_side;
-        EXPECT_EQ(scene.images[1].width, 16) << min_side;  // PNG: full size
+        EXPECT_EQ(scene.images[1].width, 16) << min_side;  // RGBA PNG: full size
         EXPECT_EQ(scene.images[1].pixels, rgba) << min_side;
     }
     // The budget: the PNG's 256 pixels plus the JPEG's 64 at 1/2 fit in 320, its 256 at
@@ -904,6 +904,51 @@ TEST(DecodeImages, MinTextureSideDecodesJpegsSmaller) {
     const Scene full = decode(0, 320);
     EXPECT_TRUE(full.images[0].decoded());
     EXPECT_TRUE(full.images[1].decode_failed);
+}
+
+// A PNG without alpha is box-averaged as its rows are decoded (interlaced too, after
+// the whole image): each output pixel the rounded mean of its block, the blocks at the
+// right and bottom edges narrower. One with alpha keeps its size.
+TEST(DecodeImages, MinTextureSideAveragesOpaquePngs) {
+    constexpr int kW = 5, kH = 3;
+    std::vector<int> rgb;
+    for (int i = 0; i < kW * kH * 3; ++i) rgb.push_back((i * 53 + 7) % 256);
+    // 5 x 3 at min side 3: 1/2 (ceil(5 / 2) = 3), not 1/4 (2 < 3): 3 x 2 pixels.
+    std::vector<uint8_t> expected;
+    for (int oy = 0; oy < 2; ++oy)
+        for (int ox = 0; ox < 3; ++ox) {
+            for (int c = 0; c < 3; ++c) {
+                int sum = 0, n = 0;
+                for (int y = 2 * oy; y < std::min(kH, 2 * oy + 2); ++y)
+                    for (int x = 2 * ox; x < std::min(kW, 2 * ox + 2); ++x, ++n)
+                        sum += rgb[size_t((y * kW + x) * 3 + c)];
+                expected.push_back(uint8_t((sum + n / 2) / n));
+            }
+            expected.push_back(255);
+        }
+    PngSpec with_trns = png_spec(kW, kH, 2, 8);
+    with_trns.trns = {0, 1, 0, 2, 0, 3};  // the RGB colour (1, 2, 3) is transparent
+    for (const PngSpec& spec : {png_spec(kW, kH, 2, 8), png_spec(kW, kH, 2, 8, true), with_trns}) {
+        Scene scene;
+        Image image;
+        image.encoded = make_png(spec, rgb);
+        scene.images.push_back(std::move(image));
+        ImageDecodeOptions options;
+        options.min_texture_side = 3;
+        Diagnostics diagnostics;
+        decode_images(scene, options, diagnostics);
+        const Image& out = scene.images[0];
+        ASSERT_TRUE(out.decoded()) << diagnostics.warnings.front();
+        if (!spec.trns.empty()) {
+            EXPECT_EQ(out.width, kW);
+            EXPECT_EQ(out.height, kH);
+            EXPECT_EQ(out.source_channels, 4);
+            continue;
+        }
+        EXPECT_EQ(out.width, 3) << spec.interlaced;
+        EXPECT_EQ(out.height, 2) << spec.interlaced;
+        EXPECT_EQ(out.pixels, expected) << spec.interlaced;
+    }
 }
 
 // --- The OpenImageIO module -----------------------------------------------------------
