@@ -41,8 +41,9 @@ struct ImageDecodeOptions {
     // decoded (each pixel the rounded mean of its block, in the stored values). Its
     // Image::width and height are then the reduced ones; UVs address the same image.
     // PNGs with alpha (averaging colour with transparent texels would bleed into the
-    // edges) and WebP images are decoded at full size. The total budget counts a
-    // JPEG's decoded pixels and the full size of the others.
+    // edges) and WebP images are decoded at full size. The total budget still counts
+    // every image at its declared size (a progressive JPEG's coefficients take
+    // full-size memory at any scale).
     uint32_t min_texture_side = 0;
 };
 

@@ -307,9 +307,10 @@ json render_one(const ThumbJob& job, const ThumbConfig& cfg) {
 std::string canonical_settings(const ThumbConfig& cfg, const std::string& env_sha) {
     const RenderArgs& a = cfg.render;
     return fmt::format(
-        "glint {}|size {}|textures {}|{}|timeout {}|az {}|el {}|fill {}|fov {}|anim {}|"
-        "time {}|loop {}|scene {}|variant {}|fdo {}",
-        GLINT_VERSION, cfg.size, effective_texture_size(cfg), canonical_render_args(a, env_sha),
+        "glint {}|size {}|textures {}|max memory {}|{}|timeout {}|az {}|el {}|fill {}|fov {}|"
+        "anim {}|time {}|loop {}|scene {}|variant {}|fdo {}",
+        GLINT_VERSION, cfg.size, effective_texture_size(cfg), cfg.max_memory_mb,
+        canonical_render_args(a, env_sha),
         a.time_budget_s > 0 ? 0.0 : cfg.timeout_s, cfg.azimuth_deg, cfg.elevation_deg,
         cfg.fill, cfg.yfov_deg, cfg.pose.animation, cfg.pose.time_s, cfg.pose.loop,
         cfg.pose.scene, cfg.pose.variant, cfg.freedesktop);

@@ -7,6 +7,7 @@
 #include <cstring>
 
 #if defined(__x86_64__) && defined(__GNUC__)
+#include <cpuid.h>
 #include <immintrin.h>
 #endif
 
@@ -128,9 +129,16 @@ __attribute__((target("sha,sse4.1,ssse3"))) void compress_sha_ni(uint32_t* state
 
 bool Sha256::hardware_available() {
 #if defined(GLINT_SHA_NI)
-    static const bool available = __builtin_cpu_supports("sha") &&
-                                  __builtin_cpu_supports("sse4.1") &&
-                                  __builtin_cpu_supports("ssse3");
+    // CPUID (Intel SDM vol. 2A, "CPUID"): leaf 7 subleaf 0 EBX bit 29 is SHA; leaf 1
+    // ECX bits 19 and 9 are SSE4.1 and SSSE3. Read directly: clang's
+    // __builtin_cpu_supports knows no "sha".
+    static const bool available = [] {
+        unsigned eax = 0, ebx = 0, ecx = 0, edx = 0;
+        if (!__get_cpuid(1, &eax, &ebx, &ecx, &edx)) return false;
+        const bool sse = ((ecx >> 19) & 1u) != 0 && ((ecx >> 9) & 1u) != 0;
+        if (!__get_cpuid_count(7, 0, &eax, &ebx, &ecx, &edx)) return false;
+        return sse && ((ebx >> 29) & 1u) != 0;
+    }();
     return available;
 #else
     return false;

@@ -51,7 +51,7 @@ void rgba8_to_float_image(const Rgba8Image& rgba, std::vector<std::string> chann
                                             int scale_denominator = 1);
 // A side of `size` pixels decoded at 1 / scale_denominator: libjpeg rounds up.
 inline int jpeg_scaled_size(int size, int scale_denominator) {
-    return (size + scale_denominator - 1) / scale_denominator;
+    return static_cast<int>((int64_t(size) + scale_denominator - 1) / scale_denominator);
 }
 // Still WebP, lossy or lossless, with or without alpha. Animated WebP is a problem.
 [[nodiscard]] std::string decode_webp_rgba8(const uint8_t* data, size_t size, int expect_w,

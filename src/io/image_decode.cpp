@@ -79,8 +79,7 @@ int texture_scale_denominator(int w, int h, uint32_t min_texture_side) {
     if (min_texture_side == 0) return 1;
     const int64_t side = std::max<int64_t>(std::max(w, h), 0);
     int d = 1;
-    while (d < 8 && jpeg_scaled_size(static_cast<int>(side), 2 * d) >=
-                        static_cast<int64_t>(min_texture_side))
+    while (d < 8 && (side + 2 * d - 1) / (2 * d) >= static_cast<int64_t>(min_texture_side))
         d *= 2;
     return d;
 }
@@ -159,23 +158,18 @@ void decode_images(Scene& scene, const ImageDecodeOptions& options,
                           std::to_string(options.max_texture_pixels) + " pixels per image";
             continue;
         }
-        if (h.format == EncodedFormat::Jpeg || h.format == EncodedFormat::Png)
-            scale[i] = texture_scale_denominator(h.width, h.height, options.min_texture_side);
-        // A JPEG is always decoded at its scale; a PNG only when it has no alpha, which
-        // its header does not tell (tRNS comes later): the budget counts its full size.
-        const int budget_scale = h.format == EncodedFormat::Jpeg ? scale[i] : 1;
-        const uint64_t decoded = uint64_t(jpeg_scaled_size(h.width, budget_scale)) *
-                                 uint64_t(jpeg_scaled_size(h.height, budget_scale));
-        if (decoded > options.max_total_texture_pixels - budget_used) {
-            problems[i] = "declared size " + dims +
-                          (budget_scale > 1 ? " (decoded at 1/" + std::to_string(budget_scale) + ")"
-                                            : std::string()) +
-                          " would exceed the total texture budget of " +
-                          std::to_string(options.max_total_texture_pixels) + " pixels (" +
-                          std::to_string(budget_used) + " already used)";
+        // The budget counts the declared size even for an image decoded smaller
+        // (min_texture_side): a progressive JPEG's coefficients take full-size memory at
+        // any scale, and a PNG is reduced only when it turns out to have no alpha.
+        if (pixels > options.max_total_texture_pixels - budget_used) {
+            problems[i] = "declared size " + dims + " would exceed the total texture "
+                          "budget of " + std::to_string(options.max_total_texture_pixels) +
+                          " pixels (" + std::to_string(budget_used) + " already used)";
             continue;
         }
-        budget_used += decoded;
+        budget_used += pixels;
+        if (h.format == EncodedFormat::Jpeg || h.format == EncodedFormat::Png)
+            scale[i] = texture_scale_denominator(h.width, h.height, options.min_texture_side);
         to_decode[i] = 1;
     }
 

@@ -147,6 +147,11 @@ std::string decode_jpeg_rgba8(const uint8_t* data, size_t size, int expect_w, in
     JpegSession* s = reader.session();
     if (!jpeg_begin(s, data, size, scale_denominator))
         return std::string("corrupt image data: ") + s->errors.message;
+    // The frame's own size first: at 1/8 up to eight widths give the same output.
+    if (int64_t(s->cinfo.image_width) != expect_w || int64_t(s->cinfo.image_height) != expect_h)
+        return "decoder reports " + std::to_string(s->cinfo.image_width) + "x" +
+               std::to_string(s->cinfo.image_height) + " but the header declares " +
+               std::to_string(expect_w) + "x" + std::to_string(expect_h);
     const JDIMENSION w = s->cinfo.output_width, h = s->cinfo.output_height;
     const int want_w = jpeg_scaled_size(expect_w, scale_denominator);
     const int want_h = jpeg_scaled_size(expect_h, scale_denominator);

@@ -815,23 +815,31 @@ TEST(DecodeImages, TruncationAtEveryLengthNeverCrashes) {
     for (size_t i = 0; i < rgb.size(); ++i) rgb[i] = uint8_t(i * 3 % 256);
     std::vector<uint8_t> png;
     ASSERT_EQ(encode_png_rgba8(rgba.data(), 24, 24, {}, png), "");
-    const std::vector<std::vector<uint8_t>> inputs = {png, encode_jpeg(24, 24, 3, JCS_RGB, rgb, 80),
-                                                      webp_lossless(rgba, 24, 24)};
-    for (const auto& full : inputs) {
-        Scene scene;
-        // Up to 2 bytes short of the end: a RIFF pad byte is not needed to decode.
-        for (size_t len = 0; len + 2 <= full.size(); len += 5) {
-            Image image;
-            image.name = std::to_string(len);
-            image.encoded.assign(full.begin(), full.begin() + long(len));
-            scene.images.push_back(std::move(image));
-        }
-        Diagnostics diagnostics;
-        decode_images(scene, ImageDecodeOptions{}, diagnostics);
-        for (const Image& image : scene.images) {
-            if (image.name == "0") continue;  // no bytes: left alone by contract
-            EXPECT_TRUE(image.decode_failed) << image.name;
-            EXPECT_FALSE(image.decoded()) << image.name;
+    // An RGB PNG too: without alpha it is the one averaged as its rows decode.
+    const std::vector<std::vector<uint8_t>> inputs = {
+        png, make_png(png_spec(24, 24, 2, 8), std::vector<int>(rgb.begin(), rgb.end())),
+        encode_jpeg(24, 24, 3, JCS_RGB, rgb, 80), webp_lossless(rgba, 24, 24)};
+    // At full size and at the smallest scale (min_texture_side 1: JPEGs at 1/8, the
+    // RGB PNG averaged in 8 x 8 blocks).
+    for (const uint32_t min_side : {0u, 1u}) {
+        for (const auto& full : inputs) {
+            Scene scene;
+            // Up to 2 bytes short of the end: a RIFF pad byte is not needed to decode.
+            for (size_t len = 0; len + 2 <= full.size(); len += 5) {
+                Image image;
+                image.name = std::to_string(len);
+                image.encoded.assign(full.begin(), full.begin() + long(len));
+                scene.images.push_back(std::move(image));
+            }
+            Diagnostics diagnostics;
+            ImageDecodeOptions options;
+            options.min_texture_side = min_side;
+            decode_images(scene, options, diagnostics);
+            for (const Image& image : scene.images) {
+                if (image.name == "0") continue;  // no bytes: left alone by contract
+                EXPECT_TRUE(image.decode_failed) << image.name;
+                EXPECT_FALSE(image.decoded()) << image.name;
+            }
         }
     }
 }
@@ -839,7 +847,7 @@ TEST(DecodeImages, TruncationAtEveryLengthNeverCrashes) {
 // ImageDecodeOptions::min_texture_side: a JPEG is decoded at the smallest of 1/2, 1/4
 // and 1/8 that keeps its larger side at least that long, in libjpeg's DCT domain (each
 // output pixel about the mean of its block); a PNG with alpha stays at full size, and
-// the budget counts the JPEG's decoded pixels.
+// the budget counts declared sizes.
 TEST(DecodeImages, MinTextureSideDecodesJpegsSmaller) {
     EXPECT_EQ(texture_scale_denominator(2048, 2048, 0), 1);
     EXPECT_EQ(texture_scale_denominator(2048, 2048, 1024), 2);
@@ -896,14 +904,29 @@ TEST(DecodeImages, MinTextureSideDecodesJpegsSmaller) {
         EXPECT_EQ(scene.images[1].width, 16) << min_side;  // RGBA PNG: full size
         EXPECT_EQ(scene.images[1].pixels, rgba) << min_side;
     }
-    // The budget: the PNG's 256 pixels plus the JPEG's 64 at 1/2 fit in 320, its 256 at
-    // full size do not.
-    const Scene small = decode(8, 320);
-    EXPECT_TRUE(small.images[0].decoded());
-    EXPECT_TRUE(small.images[1].decoded());
-    const Scene full = decode(0, 320);
-    EXPECT_TRUE(full.images[0].decoded());
-    EXPECT_TRUE(full.images[1].decode_failed);
+    // The budget counts declared sizes (a progressive JPEG's coefficients take full-size
+    // memory at any scale): at 1/2 as at full size, the JPEG's 256 pixels fit in 320 and
+    // the PNG's 256 after them do not.
+    for (const uint32_t min_side : {0u, 8u}) {
+        const Scene scene = decode(min_side, 320);
+        EXPECT_TRUE(scene.images[0].decoded()) << min_side;
+        EXPECT_TRUE(scene.images[1].decode_failed) << min_side;
+    }
+    // A frame that disagrees with the declared size is a problem at every scale, also
+    // where the scaled sizes agree (37 and 38 are both 5 at 1/8).
+    std::vector<uint8_t> odd(37 * 41 * 3, 128);
+    const std::vector<uint8_t> odd_jpeg = encode_jpeg(37, 41, 3, JCS_RGB, odd, 90);
+    for (const int scale : {1, 2, 4, 8}) {
+        Rgba8Image out;
+        EXPECT_EQ(decode_jpeg_rgba8(odd_jpeg.data(), odd_jpeg.size(), 37, 41, out, scale), "")
+            << scale;
+        EXPECT_EQ(out.width, jpeg_scaled_size(37, scale));
+        for (const auto& [w, h] : {std::pair{38, 41}, std::pair{36, 41}, std::pair{37, 40}}) {
+            Rgba8Image bad;
+            EXPECT_NE(decode_jpeg_rgba8(odd_jpeg.data(), odd_jpeg.size(), w, h, bad, scale), "")
+                << scale << " " << w << "x" << h;
+        }
+    }
 }
 
 // A PNG without alpha is box-averaged as its rows are decoded (interlaced too, after
@@ -948,6 +971,63 @@ TEST(DecodeImages, MinTextureSideAveragesOpaquePngs) {
         EXPECT_EQ(out.width, 3) << spec.interlaced;
         EXPECT_EQ(out.height, 2) << spec.interlaced;
         EXPECT_EQ(out.pixels, expected) << spec.interlaced;
+    }
+}
+
+// The same averaging over blocks that span libpng's 16-row chunks, at 1/4 and 1/8,
+// for gray, palette and 16-bit RGB images of 37 x 41, against the test's own box
+// average of the full-size decode.
+TEST(DecodeImages, MinTextureSideAveragesAcrossRowChunks) {
+    constexpr int kW = 37, kH = 41;
+    auto box = [](const Image& full, int f) {
+        std::vector<uint8_t> out;
+        for (int oy = 0; oy < (full.height + f - 1) / f; ++oy)
+            for (int ox = 0; ox < (full.width + f - 1) / f; ++ox)
+                for (int c = 0; c < 4; ++c) {
+                    int sum = 0, n = 0;
+                    for (int y = oy * f; y < std::min(full.height, oy * f + f); ++y)
+                        for (int x = ox * f; x < std::min(full.width, ox * f + f); ++x, ++n)
+                            sum += full.pixels[size_t((y * full.width + x) * 4 + c)];
+                    out.push_back(uint8_t((sum + n / 2) / n));
+                }
+        return out;
+    };
+    std::vector<int> gray, index, rgb16;
+    for (int i = 0; i < kW * kH; ++i) {
+        gray.push_back((i * 37 + i / kW * 11) % 256);
+        index.push_back(i % 4);
+    }
+    for (int i = 0; i < kW * kH * 3; ++i) rgb16.push_back(257 * ((i * 29 + 3) % 256));
+    PngSpec palette = png_spec(kW, kH, 3, 8);
+    palette.plte = {10, 20, 30, 200, 100, 50, 0, 255, 0, 90, 90, 250};
+    const std::vector<std::pair<PngSpec, std::vector<int>>> cases = {
+        {png_spec(kW, kH, 0, 8), gray}, {palette, index}, {png_spec(kW, kH, 2, 16), rgb16}};
+    // min side 10: 1/4 (ceil(41 / 4) = 11, ceil(41 / 8) = 6); min side 5: 1/8.
+    for (const auto& [min_side, factor] : {std::pair{10u, 4}, std::pair{5u, 8}}) {
+        for (const auto& [spec, samples] : cases) {
+            Scene scene;
+            for (int k = 0; k < 2; ++k) {
+                Image image;
+                image.encoded = make_png(spec, samples);
+                scene.images.push_back(std::move(image));
+            }
+            // Image 0 at full size (the reference), image 1 reduced: decoded separately.
+            Diagnostics diagnostics;
+            Scene reduced;
+            reduced.images.push_back(std::move(scene.images[1]));
+            scene.images.pop_back();
+            decode_images(scene, ImageDecodeOptions{}, diagnostics);
+            ImageDecodeOptions options;
+            options.min_texture_side = min_side;
+            decode_images(reduced, options, diagnostics);
+            ASSERT_TRUE(diagnostics.empty()) << diagnostics.warnings.front();
+            const Image& out = reduced.images[0];
+            EXPECT_EQ(out.width, (kW + factor - 1) / factor) << spec.color_type;
+            EXPECT_EQ(out.height, (kH + factor - 1) / factor) << spec.color_type;
+            EXPECT_EQ(out.pixels, box(scene.images[0], factor))
+                << "colour type " << spec.color_type << ", depth " << spec.depth << ", 1/"
+                << factor;
+        }
     }
 }
 

@@ -145,6 +145,15 @@ TEST(ThumbCli, ResumableForceAndSettingsHash) {
     EXPECT_NE(r.out.find("3 rendered, 0 skipped"), std::string::npos) << r.out;
     r = run_glint(dir, "thumb lib -o out --size 40 --spp 3");
     EXPECT_NE(r.out.find("3 rendered, 0 skipped"), std::string::npos) << r.out;
+    // --max-memory bounds what the import accepts (textures, triangles), so it is part
+    // of the settings too: a thumbnail made under a tight budget is not kept under
+    // another.
+    r = run_glint(dir, "thumb lib -o out --size 40 --spp 3 --max-memory 512");
+    EXPECT_NE(r.out.find("3 rendered, 0 skipped"), std::string::npos) << r.out;
+    r = run_glint(dir, "thumb lib -o out --size 40 --spp 3 --max-memory 512");
+    EXPECT_NE(r.out.find("0 rendered, 3 skipped"), std::string::npos) << r.out;
+    r = run_glint(dir, "thumb lib -o out --size 40 --spp 3");
+    EXPECT_NE(r.out.find("3 rendered, 0 skipped"), std::string::npos) << r.out;
     // A changed input: only that one is rendered again.
     write_json(dir / "lib/cubes_0.gltf", two_cubes_gltf(3.0f));
     r = run_glint(dir, "thumb lib -o out --size 40 --spp 3");
