@@ -47,8 +47,8 @@ struct ImageDecodeOptions {
     uint32_t min_texture_side = 0;
 };
 
-// The JPEG scale denominator (1, 2, 4 or 8) that ImageDecodeOptions::min_texture_side
-// picks for an image of w x h.
+// The scale denominator (1, 2, 4 or 8) that ImageDecodeOptions::min_texture_side picks
+// for an image of w x h.
 int texture_scale_denominator(int w, int h, uint32_t min_texture_side);
 
 // The decode limits that go with an importer configuration.

@@ -61,9 +61,10 @@ struct ThumbConfig {
     uint64_t max_memory_mb = 0;
     // --texture-size: JPEG and opaque PNG textures are decoded at 1/2, 1/4 or 1/8 size
     // while their larger side stays at least this (ImageDecodeOptions::
-    // min_texture_side); -1: 4 x size, 0: full size. At 4 texels per thumbnail pixel along the larger side the
-    // difference is below the noise of the default 16 spp (DamagedHelmet at 256: RMS
-    // 0.007 against 0.017 between two seeds), and the decode takes half the memory.
+    // min_texture_side); -1: 4 x size, 0: full size. At 4 texels per thumbnail pixel
+    // along the larger side the difference is below the noise of the default 16 spp
+    // (DamagedHelmet at 256: RMS 0.007 against 0.017 between two seeds), and the worker
+    // needs about half the memory.
     int texture_size = -1;
     ImportLimits limits;
     int worker_threads = 0;

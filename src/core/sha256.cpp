@@ -31,7 +31,7 @@ constexpr uint32_t kRoundConstants[64] = {
 inline uint32_t rotr(uint32_t x, int n) { return (x >> n) | (x << (32 - n)); }
 
 // The portable compression of one block (6.2.2).
-void compress_portable(std::array<uint32_t, 8>& state_, const uint8_t* block) {
+void compress_portable(std::array<uint32_t, 8>& state, const uint8_t* block) {
     // Message schedule W[0..63] (6.2.2 step 1), functions from 4.1.2.
     uint32_t w[64];
     for (int t = 0; t < 16; ++t) {
@@ -44,8 +44,8 @@ void compress_portable(std::array<uint32_t, 8>& state_, const uint8_t* block) {
         w[t] = w[t - 16] + s0 + w[t - 7] + s1;
     }
     // Compression rounds (6.2.2 steps 2-4).
-    uint32_t a = state_[0], b = state_[1], c = state_[2], d = state_[3];
-    uint32_t e = state_[4], f = state_[5], g = state_[6], h = state_[7];
+    uint32_t a = state[0], b = state[1], c = state[2], d = state[3];
+    uint32_t e = state[4], f = state[5], g = state[6], h = state[7];
     for (int t = 0; t < 64; ++t) {
         const uint32_t big_s1 = rotr(e, 6) ^ rotr(e, 11) ^ rotr(e, 25);
         const uint32_t ch = (e & f) ^ (~e & g);
@@ -62,14 +62,14 @@ void compress_portable(std::array<uint32_t, 8>& state_, const uint8_t* block) {
         b = a;
         a = t1 + t2;
     }
-    state_[0] += a;
-    state_[1] += b;
-    state_[2] += c;
-    state_[3] += d;
-    state_[4] += e;
-    state_[5] += f;
-    state_[6] += g;
-    state_[7] += h;
+    state[0] += a;
+    state[1] += b;
+    state[2] += c;
+    state[3] += d;
+    state[4] += e;
+    state[5] += f;
+    state[6] += g;
+    state[7] += h;
 }
 
 #if defined(__x86_64__) && defined(__GNUC__)
