@@ -13,6 +13,19 @@ namespace {
 // Small and fast: the tests check behaviour, not image quality.
 const std::string kFast = " --size 40 --spp 2 ";
 
+// Whether this test (and so the glint it runs, built alike) uses AddressSanitizer.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kAddressSanitizer = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kAddressSanitizer = true;
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+#else
+constexpr bool kAddressSanitizer = false;
+#endif
+
 // A folder of generated two-cube assets (no shared assets needed).
 fs::path make_generated_library(const fs::path& dir, int count) {
     const fs::path lib = dir / "lib";
@@ -147,13 +160,16 @@ TEST(ThumbCli, ResumableForceAndSettingsHash) {
     EXPECT_NE(r.out.find("3 rendered, 0 skipped"), std::string::npos) << r.out;
     // --max-memory bounds what the import accepts (textures, triangles), so it is part
     // of the settings too: a thumbnail made under a tight budget is not kept under
-    // another.
-    r = run_glint(dir, "thumb lib -o out --size 40 --spp 3 --max-memory 512");
-    EXPECT_NE(r.out.find("3 rendered, 0 skipped"), std::string::npos) << r.out;
-    r = run_glint(dir, "thumb lib -o out --size 40 --spp 3 --max-memory 512");
-    EXPECT_NE(r.out.find("0 rendered, 3 skipped"), std::string::npos) << r.out;
-    r = run_glint(dir, "thumb lib -o out --size 40 --spp 3");
-    EXPECT_NE(r.out.find("3 rendered, 0 skipped"), std::string::npos) << r.out;
+    // another. Not under AddressSanitizer: its workers' address-space limit leaves no
+    // room for the sanitizer's shadow memory, so every worker fails.
+    if (!kAddressSanitizer) {
+        r = run_glint(dir, "thumb lib -o out --size 40 --spp 3 --max-memory 512");
+        EXPECT_NE(r.out.find("3 rendered, 0 skipped"), std::string::npos) << r.out;
+        r = run_glint(dir, "thumb lib -o out --size 40 --spp 3 --max-memory 512");
+        EXPECT_NE(r.out.find("0 rendered, 3 skipped"), std::string::npos) << r.out;
+        r = run_glint(dir, "thumb lib -o out --size 40 --spp 3");
+        EXPECT_NE(r.out.find("3 rendered, 0 skipped"), std::string::npos) << r.out;
+    }
     // A changed input: only that one is rendered again.
     write_json(dir / "lib/cubes_0.gltf", two_cubes_gltf(3.0f));
     r = run_glint(dir, "thumb lib -o out --size 40 --spp 3");
