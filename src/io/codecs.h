@@ -45,12 +45,15 @@ void rgba8_to_float_image(const Rgba8Image& rgba, std::vector<std::string> chann
 // data) is a problem. `scale_denominator` 2, 4 or 8 decodes at that fraction of the
 // size (libjpeg's DCT-domain scaling: each output pixel is about the mean of a 2 x 2,
 // 4 x 4 or 8 x 8 block, for less inverse-DCT work and memory); the output is then
-// jpeg_scaled_size(expect_w) x jpeg_scaled_size(expect_h).
+// scaled_side(expect_w) x scaled_side(expect_h).
 [[nodiscard]] std::string decode_jpeg_rgba8(const uint8_t* data, size_t size, int expect_w,
                                             int expect_h, Rgba8Image& out,
                                             int scale_denominator = 1);
-// A side of `size` pixels decoded at 1 / scale_denominator: libjpeg rounds up.
-inline int jpeg_scaled_size(int size, int scale_denominator) {
+// The texture decoders' scales (ImageDecodeOptions::min_texture_side): 1, 2, 4 or 8.
+inline bool is_scale_denominator(int d) { return d == 1 || d == 2 || d == 4 || d == 8; }
+// A side of `size` pixels decoded at 1 / scale_denominator: rounded up, as libjpeg does
+// and as the PNG reduction's narrower edge blocks give.
+inline int scaled_side(int size, int scale_denominator) {
     return static_cast<int>((int64_t(size) + scale_denominator - 1) / scale_denominator);
 }
 // Still WebP, lossy or lossless, with or without alpha. Animated WebP is a problem.

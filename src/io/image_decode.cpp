@@ -77,10 +77,9 @@ std::string unsupported_problem(const Image& image, const EncodedHeader& header)
 
 int texture_scale_denominator(int w, int h, uint32_t min_texture_side) {
     if (min_texture_side == 0) return 1;
-    const int64_t side = std::max<int64_t>(std::max(w, h), 0);
+    const int side = std::max(w, h);
     int d = 1;
-    while (d < 8 && (side + 2 * d - 1) / (2 * d) >= static_cast<int64_t>(min_texture_side))
-        d *= 2;
+    while (d < 8 && scaled_side(side, 2 * d) >= static_cast<int64_t>(min_texture_side)) d *= 2;
     return d;
 }
 
@@ -94,7 +93,7 @@ void decode_images(Scene& scene, const ImageDecodeOptions& options,
     std::vector<EncodedHeader> headers(count);
     std::vector<std::string> problems(count);
     std::vector<char> to_decode(count, 0);
-    std::vector<int> scale(count, 1);  // JPEG scale denominators (min_texture_side)
+    std::vector<int> scale(count, 1);  // scale denominators (min_texture_side)
     // Images the renderer samples (ImageDecodeOptions::only_rendered_images).
     std::vector<char> rendered(count, options.only_rendered_images ? 0 : 1);
     if (options.only_rendered_images) {

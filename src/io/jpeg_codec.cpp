@@ -140,8 +140,7 @@ private:
 
 std::string decode_jpeg_rgba8(const uint8_t* data, size_t size, int expect_w, int expect_h,
                               Rgba8Image& out, int scale_denominator) {
-    if (scale_denominator != 1 && scale_denominator != 2 && scale_denominator != 4 &&
-        scale_denominator != 8)
+    if (!is_scale_denominator(scale_denominator))
         return "JPEG scale 1/" + std::to_string(scale_denominator) + " is not 1, 1/2, 1/4 or 1/8";
     JpegReader reader;
     JpegSession* s = reader.session();
@@ -153,8 +152,8 @@ std::string decode_jpeg_rgba8(const uint8_t* data, size_t size, int expect_w, in
                std::to_string(s->cinfo.image_height) + " but the header declares " +
                std::to_string(expect_w) + "x" + std::to_string(expect_h);
     const JDIMENSION w = s->cinfo.output_width, h = s->cinfo.output_height;
-    const int want_w = jpeg_scaled_size(expect_w, scale_denominator);
-    const int want_h = jpeg_scaled_size(expect_h, scale_denominator);
+    const int want_w = scaled_side(expect_w, scale_denominator);
+    const int want_h = scaled_side(expect_h, scale_denominator);
     if (int64_t(w) != want_w || int64_t(h) != want_h)
         return "decoder reports " + std::to_string(w) + "x" + std::to_string(h) +
                " but the header declares " + std::to_string(expect_w) + "x" +

@@ -270,8 +270,7 @@ int png_write_all(PngWriteSession* s, const uint8_t* rgba, int w, int h, png_tex
 
 std::string decode_png_rgba8(const uint8_t* data, size_t size, int expect_w, int expect_h,
                              Rgba8Image& out, int scale_denominator) {
-    if (scale_denominator != 1 && scale_denominator != 2 && scale_denominator != 4 &&
-        scale_denominator != 8)
+    if (!is_scale_denominator(scale_denominator))
         return "PNG scale 1/" + std::to_string(scale_denominator) + " is not 1, 1/2, 1/4 or 1/8";
     PngReader reader(data, size);
     PngLayout layout;
@@ -286,8 +285,8 @@ std::string decode_png_rgba8(const uint8_t* data, size_t size, int expect_w, int
     if (layout.channels != 4 || layout.bit_depth != 8 ||
         layout.rowbytes != size_t(layout.width) * 4)
         return "libpng did not produce 8-bit RGBA rows";
-    out.width = int((layout.width + uint32_t(factor) - 1) / uint32_t(factor));
-    out.height = int((layout.height + uint32_t(factor) - 1) / uint32_t(factor));
+    out.width = scaled_side(int(layout.width), factor);
+    out.height = scaled_side(int(layout.height), factor);
     out.source_channels = layout.source_channels;
     out.pixels = std::move(pixels);
     return "";

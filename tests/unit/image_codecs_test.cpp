@@ -920,7 +920,7 @@ TEST(DecodeImages, MinTextureSideDecodesJpegsSmaller) {
         Rgba8Image out;
         EXPECT_EQ(decode_jpeg_rgba8(odd_jpeg.data(), odd_jpeg.size(), 37, 41, out, scale), "")
             << scale;
-        EXPECT_EQ(out.width, jpeg_scaled_size(37, scale));
+        EXPECT_EQ(out.width, scaled_side(37, scale));
         for (const auto& [w, h] : {std::pair{38, 41}, std::pair{36, 41}, std::pair{37, 40}}) {
             Rgba8Image bad;
             EXPECT_NE(decode_jpeg_rgba8(odd_jpeg.data(), odd_jpeg.size(), w, h, bad, scale), "")
