@@ -148,6 +148,37 @@ void Environment::build_distribution() {
         coarse[c] = static_cast<float>(acc);
     }
     coarse_.build(coarse.data(), static_cast<int>(cw), static_cast<int>(ch));
+
+    // Cell cones. A direction of row y's cell lies within dtheta / 2 of the centre's
+    // latitude and then, along that latitude circle (no shorter than the great circle),
+    // within sin(theta) dphi / 2 of its azimuth: the angle to the centre is at most
+    // dtheta / 2 + max sin(theta) dphi / 2 over the row. The margin (1e-3 in the
+    // cosine) dwarfs the mapping's rounding (about 1e-6, core/fast_math.h).
+    constexpr double kMargin = 1e-3;
+    constexpr double pi = 3.14159265358979323846;
+    const double dtheta = pi / static_cast<double>(ch);
+    const double dphi = 2.0 * pi / static_cast<double>(cw);
+    cell_rows_.assign(ch, CellRow{});
+    for (size_t y = 0; y < ch; ++y) {
+        const double t0 = dtheta * static_cast<double>(y), t1 = t0 + dtheta;
+        const double tc = 0.5 * (t0 + t1);
+        const double max_sin =
+            t0 <= 0.5 * pi && t1 >= 0.5 * pi ? 1.0 : std::max(std::sin(t0), std::sin(t1));
+        const double angle = 0.5 * dtheta + max_sin * 0.5 * dphi;
+        CellRow& row = cell_rows_[y];
+        row.sin_theta = static_cast<float>(std::sin(tc));
+        row.cos_theta = static_cast<float>(std::cos(tc));
+        row.below = angle < 0.5 * pi ? static_cast<float>(std::sin(angle) + kMargin) : 2.0f;
+    }
+    cell_columns_.assign(cw, vec2(0.0f));
+    for (size_t x = 0; x < cw; ++x) {
+        // equirect_to_direction at the equator: (sin phi, 0, -cos phi), then rotated.
+        const double phi =
+            2.0 * pi * ((static_cast<double>(x) + 0.5) / static_cast<double>(cw) - 0.5);
+        const vec3 world = to_world(vec3(static_cast<float>(std::sin(phi)), 0.0f,
+                                         static_cast<float>(-std::cos(phi))));
+        cell_columns_[x] = vec2(world.x, world.z);
+    }
 }
 
 size_t Environment::texel_index(int x, int y) const {
@@ -222,6 +253,10 @@ EnvironmentSample Environment::sample(const vec2& u) const {
 }
 
 EnvironmentCell Environment::choose_cell(const vec2& u) const {
+    return choose_cell(u, vec3(0.0f));
+}
+
+EnvironmentCell Environment::choose_cell(const vec2& u, const vec3& above) const {
     EnvironmentCell c;
     if (kind_ == Kind::Uniform) {
         c.fx = u.x;
@@ -238,6 +273,14 @@ EnvironmentCell Environment::choose_cell(const vec2& u) const {
     // The cell is the one the distribution chose, not floor(at * size): rounding in the
     // continuous coordinate can reach the next cell, which may have no weight.
     const int cw = coarse_.width();
+    // A cell wholly below the caller's surface: no sample, and no read of its records
+    // (an opaque surface rejects about half of a map's samples so).
+    const CellRow& cone = cell_rows_[row];
+    const vec2& azimuth = cell_columns_[column];
+    if (cone.sin_theta * (azimuth.x * above.x + azimuth.y * above.z) +
+            cone.cos_theta * above.y <
+        -cone.below)
+        return c;
     c.cx = static_cast<int>(column);
     c.cy = static_cast<int>(row);
     c.fx = std::clamp(at.x * static_cast<float>(cw) - static_cast<float>(c.cx), 0.0f,

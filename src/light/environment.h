@@ -88,6 +88,12 @@ public:
     // coarse level and prefetches the cell's records; sample_cell() then picks the
     // texel and gives sample(u). For a uniform environment choose_cell keeps u only.
     EnvironmentCell choose_cell(const vec2& u) const;
+    // choose_cell(u) for a caller that discards every direction d with dot(d, above)
+    // <= 0 (above: unit; the geometric normal of an opaque surface): a cell that lies
+    // wholly there (judged from its bounding cone, with a margin far above the mapping's
+    // rounding) gives no sample, and its records are not read. Every cell it does give
+    // is choose_cell(u)'s, and a cell it drops would only have given such directions.
+    EnvironmentCell choose_cell(const vec2& u, const vec3& above) const;
     EnvironmentSample sample_cell(const EnvironmentCell& cell) const;
     // Solid-angle density of sample() producing `dir`.
     float pdf(const vec3& dir) const;
@@ -126,6 +132,15 @@ private:
     // cell's records, 256 bytes at this size.
     static constexpr int kMaxBlock = 4;
     Distribution2D coarse_;
+    // The coarse cells' bounding cones in world space, for choose_cell(u, above): the
+    // centre of cell (x, y) is (row.sin_theta * column.x, row.cos_theta,
+    // row.sin_theta * column.y); `below` is the sine of the row's cone angle plus the
+    // margin (2: never dropped).
+    struct CellRow {
+        float sin_theta = 0.0f, cos_theta = 0.0f, below = 2.0f;
+    };
+    std::vector<CellRow> cell_rows_;
+    std::vector<vec2> cell_columns_;  // world (x, z) of each column centre's azimuth
     float fine_mean_ = 0.0f;
     int block_ = 1;
     int block_shift_ = 0;  // log2(block_)

@@ -76,12 +76,16 @@ LightSample LightSampler::sample(const vec3& p, float u_select, const vec2& u) c
 }
 
 LightChoice LightSampler::choose(float u_select, const vec2& u) const {
+    return choose(u_select, u, vec3(0.0f));
+}
+
+LightChoice LightSampler::choose(float u_select, const vec2& u, const vec3& above) const {
     LightChoice c;
     if (empty()) return c;
     c.slot = select_.sample_discrete(u_select, &c.pmf);
     c.u = u;
     if (environment_ && c.slot == 0 && c.pmf > 0.0f) {
-        c.cell = environment_->choose_cell(u);
+        c.cell = environment_->choose_cell(u, above);
     } else if (c.slot >= triangle_offset_ && c.pmf > 0.0f) {
 #if defined(__GNUC__)
         // The triangle's vertices and derived data, read by sample(): as for the

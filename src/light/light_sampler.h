@@ -73,6 +73,11 @@ public:
     // integrator calls it before shading, so that an environment cell is read from
     // memory meanwhile); sample(p, choose(u_select, u)) is sample(p, u_select, u).
     LightChoice choose(float u_select, const vec2& u) const;
+    // choose(u_select, u) for a caller that discards every direction d with dot(d, above)
+    // <= 0 (above: unit, or 0 for none): an environment cell wholly there is dropped
+    // (Environment::choose_cell), so that sample() gives nothing for it and its records
+    // are not read. The same samples count as with choose(u_select, u).
+    LightChoice choose(float u_select, const vec2& u, const vec3& above) const;
     LightSample sample(const vec3& p, const LightChoice& choice) const;
     // sample(p, choice) without a triangle's emitted radiance (li stays 0 and `valid`
     // does not yet know whether it is black), which radiance() then gives: the

@@ -304,11 +304,8 @@ ShadingPoint compute_shading_point(const Scene& scene, const Material& m,
     if (!m.unlit) sp.emission = emission_at(m, textures, bound.emissive());
 
     // Geometric normal facing wo (glTF 2.0, 3.9.5: back faces see reversed normals).
-    vec3 ng = a.geometric_normal;
-    if (!is_finite(ng) || !(glm::dot(ng, ng) > 0.0f)) ng = vec3(0.0f, 0.0f, 1.0f);
-    ng = glm::normalize(ng);
-    const float side = glm::dot(ng, wo) < 0.0f ? -1.0f : 1.0f;
-    sp.back_face = side < 0.0f;
+    const vec3 ng = facing_geometric_normal(a, wo, &sp.back_face);
+    const float side = sp.back_face ? -1.0f : 1.0f;
     // A single-sided material seen from the back does not emit: glint treats emission as
     // leaving the front face only unless the material is double-sided.
     if (sp.back_face && !m.double_sided && !m.unlit) sp.emission = vec3(0.0f);
@@ -316,7 +313,7 @@ ShadingPoint compute_shading_point(const Scene& scene, const Material& m,
     // Interpolated shading normal, then the normal map in its TBN frame (3.9.3).
     vec3 ns = a.shading_normal;
     if (!is_finite(ns) || !(glm::dot(ns, ns) > 1e-20f))  // 1e-20: a zero normal
-        ns = ng;
+        ns = side * ng;  // the winding's normal, like the interpolated one
     ns = glm::normalize(ns);
     const vec3 tangent = vec3(a.tangent);
     Frame tbn = Frame::from_normal_tangent(ns, is_finite(tangent) ? tangent : vec3(0.0f),
@@ -327,7 +324,6 @@ ShadingPoint compute_shading_point(const Scene& scene, const Material& m,
         ns = normal_mapped(ns, tbn, textures.eval(bound.normal(), ColorSpace::Linear),
                            m.normal_texture.scale);
     ns *= side;
-    ng *= side;
     sp.geometric_normal = ng;
     ns = bend_normal(ns, ng, wo);
 

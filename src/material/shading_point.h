@@ -116,6 +116,17 @@ ShadingPoint compute_shading_point(const Scene& scene, const Material& material,
                                    const SurfaceAttributes& attributes,
                                    const vec3& wo_world);
 
+// The geometric normal of `a` turned to face wo (unit; +Z when it is degenerate), as the
+// shading point's geometric_normal; *back_face: wo sees the back (glTF 2.0, 3.9.5).
+inline vec3 facing_geometric_normal(const SurfaceAttributes& a, const vec3& wo,
+                                    bool* back_face) {
+    vec3 ng = a.geometric_normal;
+    if (!is_finite(ng) || !(glm::dot(ng, ng) > 0.0f)) ng = vec3(0.0f, 0.0f, 1.0f);
+    ng = glm::normalize(ng);
+    *back_face = glm::dot(ng, wo) < 0.0f;
+    return *back_face ? -ng : ng;
+}
+
 // The material, or the default material when the index is invalid.
 const Material& material_or_default(const Scene& scene, int32_t material_index);
 

@@ -324,11 +324,21 @@ FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
         // The light for next-event estimation is chosen before shading, in the same
         // sampler order: an environment map's cell is then read from memory while the
         // surface is shaded. The last bounce samples no light.
+        // An opaque surface keeps only light above its geometric surface (the test
+        // before the shadow ray below), so environment cells wholly beneath it are
+        // dropped unread; a transmitting one (which shading cannot make of an opaque
+        // material) keeps both sides.
         LightChoice light_choice;
         if (bounce < ctx.max_bounces) {
             const float u_light = sampler.next_1d();
             const vec2 u_point = sampler.next_2d();
-            light_choice = lights.choose(u_light, u_point);
+            vec3 above(0.0f);
+            if (!(material.transmission_factor > 0.0f) &&
+                !(material.diffuse_transmission_factor > 0.0f)) {
+                bool back_face = false;
+                above = facing_geometric_normal(attributes, wo, &back_face);
+            }
+            light_choice = lights.choose(u_light, u_point, above);
         }
         ShadingPoint sp = shade(ctx, material, hit, attributes, wo);
 

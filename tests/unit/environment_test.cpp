@@ -280,6 +280,64 @@ TEST(Environment, CellSamplingIsExactForEveryCellSize) {
     }
 }
 
+// choose_cell(u, above) drops a cell only when every direction it could give lies below
+// the plane of `above` (the integrator then rejects the sample anyway, so images do not
+// change), and otherwise gives choose_cell(u)'s cell exactly. Normals include the axes
+// and near-horizon ones, maps include rotation, uneven cell grids and cells too wide to
+// bound.
+TEST(Environment, DroppedCellsHoldOnlyDirectionsBelowTheSurface) {
+    struct Case {
+        int w, h;
+        float rotation;
+    };
+    for (const Case c : {Case{1024, 512, 0.4f}, Case{1001, 500, 0.0f}, Case{2048, 1024, -2.0f},
+                         Case{64, 32, 0.7f}, Case{4, 2, 0.0f}}) {
+        const Environment env = make_test_map(c.w, c.h, c.rotation);
+        Pcg32 rng(5);
+        std::vector<vec3> normals = {vec3(0, 1, 0), vec3(0, -1, 0), vec3(1, 0, 0),
+                                     vec3(0, 0, -1), glm::normalize(vec3(1, 1e-3f, 0))};
+        for (int i = 0; i < 60; ++i)
+            normals.push_back(sample_uniform_sphere(vec2(rng.next_float(), rng.next_float())));
+        int dropped = 0, total = 0;
+        float closest = -1.0f;  // the highest dot(wi, above) of a dropped cell's sample
+        for (const vec3& above : normals)
+            for (int i = 0; i < 2000; ++i) {
+                const vec2 u(rng.next_float(), rng.next_float());
+                const EnvironmentCell all = env.choose_cell(u);
+                const EnvironmentCell kept = env.choose_cell(u, above);
+                ASSERT_TRUE(all.records) << c.w;
+                ++total;
+                if (kept.records) {
+                    ASSERT_EQ(kept.records, all.records);
+                    ASSERT_EQ(kept.cx, all.cx);
+                    ASSERT_EQ(kept.cy, all.cy);
+                    ASSERT_EQ(kept.fx, all.fx);
+                    ASSERT_EQ(kept.fy, all.fy);
+                    continue;
+                }
+                ++dropped;
+                // Positions across the dropped cell (its texels by weight), not only u's.
+                for (float fy : {0.0f, 0.3f, 0.7f, kOneMinusEpsilon})
+                    for (float fx : {0.0f, 0.5f, kOneMinusEpsilon}) {
+                        EnvironmentCell probe = all;
+                        probe.fx = fx;
+                        probe.fy = fy;
+                        const EnvironmentSample s = env.sample_cell(probe);
+                        if (s.pdf > 0.0f) closest = std::max(closest, glm::dot(s.wi, above));
+                    }
+                ASSERT_LT(closest, 0.0f) << c.w << " above " << above.x << " " << above.y
+                                         << " " << above.z;
+            }
+        // About half of all cells lie below a plane; cells that straddle it are kept.
+        if (c.w >= 64) {
+            EXPECT_GT(dropped, total * 4 / 10) << c.w;
+        } else {
+            EXPECT_EQ(dropped, 0);  // 1 x 1 texel cells of a 4 x 2 map span 90 degrees
+        }
+        EXPECT_LT(dropped, total * 6 / 10) << c.w;
+    }
+}
+
 // Sample numbers outside [0, 1) or NaN (glint's sampler never makes them) give either
 // no sample or a valid one, and never read outside the map (the sanitizer build checks).
 TEST(Environment, SampleOfBadNumbersIsSafe) {
