@@ -2,6 +2,7 @@
 // lights, and the matching pdfs for multiple importance sampling.
 #include "light/light_sampler.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -40,15 +41,10 @@ void LightSampler::build(const Scene& scene, const Environment* environment,
     triangle_offset_ = punctual_offset_ + static_cast<uint32_t>(punctual_.size());
     std::vector<float> power(triangle_offset_ + triangles_.size(), 0.0f);
     // Environment: the power through a disk of the scene's radius, pi r^2 x the
-    // integral of the radiance over the sphere. A uniform environment is left to the
-    // BSDF's own samples (power 0: never chosen, so escaped rays take MIS weight 1):
-    // for a constant radiance they already sample f |cos| in proportion, which a light
-    // sample (uniform on the sphere, half of them below the surface) can only match, so
-    // its shadow ray bought nothing. Measured on DamagedHelmet, 256 x 256 x 64 spp,
-    // uniform white, 3 seeds against a 2048-spp reference: RMSE 0.00574 without
-    // against 0.00576 with, for 8% less render CPU time (1.185 against 1.293 s).
-    if (has_env && environment_->kind() != Environment::Kind::Uniform)
-        power[0] = kPi * radius * radius * environment_->luminance_integral();
+    // integral of the radiance over the sphere.
+    const float env_power =
+        has_env ? kPi * radius * radius * environment_->luminance_integral() : 0.0f;
+    if (has_env && environment_->kind() != Environment::Kind::Uniform) power[0] = env_power;
     for (size_t i = 0; i < punctual_.size(); ++i)
         power[punctual_offset_ + i] = punctual_power(punctual_[i], radius);
     // Lambertian emitter: pi x area x radiance per emitting face.
@@ -56,11 +52,46 @@ void LightSampler::build(const Scene& scene, const Environment* environment,
         power[triangle_offset_ + i] = kPi * info_[i].area *
                                       luminance(info_[i].average_emission) *
                                       (info_[i].two_sided ? 2.0f : 1.0f);
+    // A uniform environment is left to the BSDF's own samples (escaped rays take MIS
+    // weight 1): for a constant radiance they already sample f |cos| in proportion,
+    // which a light sample (uniform on the sphere, half of them below the surface) can
+    // only match, so its shadow ray bought nothing. Measured on DamagedHelmet, 256 x 256
+    // x 64 spp, uniform white, 3 seeds against a 2048-spp reference: RMSE 0.00574
+    // without against 0.00576 with, for 8% less render CPU time.
+    // Emissive triangles, when together they carry less than a tenth (1 / kMinorShare) of
+    // such an environment's power, get a light sample at only kMinorShare x (their power
+    // / its power) of the vertices: the environment's slot takes the rest of the
+    // choices, which give no light sample (beside a map of that power it would take
+    // them with samples of its own). Measured on 2026-12-24, 12 seeds at 256 x 256 x 64
+    // spp against a 4096-spp reference: DamagedHelmet's emissive texture makes every
+    // triangle a faint emitter (0.6% of the white environment's power), and 99.7% of
+    // their samples were wasted on the back of the emitter or below the surface;
+    // sampling them at 6% of the vertices left the RMSE where it was (0.005636) for
+    // 6.3% less render CPU time. scenes/emissive_quad.gltf in a grey 5 environment
+    // (its lamp sampled at 48% of the vertices): RMSE 0.0386 against 0.0399, 9% less
+    // time. Stronger lights keep a sample at every vertex: by power alone (kMinorShare
+    // 1), the sphere under that lamp in a grey 0.2 environment got 35% more RMSE for 8%
+    // less time. Not with punctual lights, which BSDF samples never reach: a minor one
+    // (a narrow spot) may still light its spot alone.
+    double others = 0.0;
+    for (size_t i = punctual_offset_; i < power.size(); ++i) others += power[i];
+    constexpr double kMinorShare = 10.0;
+    if (has_env && environment_->kind() == Environment::Kind::Uniform && punctual_.empty() &&
+        others > 0.0)
+        power[0] = static_cast<float>(std::max(0.0, env_power / kMinorShare - others));
     select_.build(power.data(), power.size());
 }
 
+bool LightSampler::environment_sampled() const {
+    return environment_ && environment_->kind() != Environment::Kind::Uniform;
+}
+
 float LightSampler::environment_selection_probability() const {
-    return environment_ ? select_.pmf(0) : 0.0f;
+    return environment_sampled() ? select_.pmf(0) : 0.0f;
+}
+
+float LightSampler::unsampled_probability() const {
+    return environment_ && !environment_sampled() ? select_.pmf(0) : 0.0f;
 }
 
 float LightSampler::punctual_selection_probability(uint32_t index) const {
@@ -84,7 +115,9 @@ LightChoice LightSampler::choose(float u_select, const vec2& u, const vec3& abov
     if (empty()) return c;
     c.slot = select_.sample_discrete(u_select, &c.pmf);
     c.u = u;
-    if (environment_ && c.slot == 0 && c.pmf > 0.0f) {
+    if (environment_ && c.slot == 0 && !environment_sampled()) {
+        c.pmf = 0.0f;  // the uniform environment's share: no light sample
+    } else if (environment_ && c.slot == 0 && c.pmf > 0.0f) {
         c.cell = environment_->choose_cell(u, above);
     } else if (c.slot >= triangle_offset_ && c.pmf > 0.0f) {
 #if defined(__GNUC__)
@@ -175,12 +208,12 @@ LightSample LightSampler::sample(const vec3& p, const LightChoice& choice,
 }
 
 float LightSampler::pdf_environment(const vec3& dir) const {
-    if (!environment_ || empty()) return 0.0f;
+    if (!environment_sampled() || empty()) return 0.0f;
     return select_.pmf(0) * environment_->pdf(dir);
 }
 
 float LightSampler::environment_pmf() const {
-    return environment_ && !empty() ? select_.pmf(0) : 0.0f;
+    return environment_sampled() && !empty() ? select_.pmf(0) : 0.0f;
 }
 
 float LightSampler::pdf_triangle(uint32_t index, const vec3& p_ref,

@@ -89,8 +89,12 @@ public:
     // The sample's li: sample()'s value also for a deferred triangle sample.
     vec3 radiance(const LightSample& s) const;
 
-    // Probability of choosing each light (for tests and diagnostics).
+    // Probability of choosing each light (for tests and diagnostics). A uniform
+    // environment is never light-sampled (0); unsampled_probability() is the share of
+    // choose() calls that its slot takes when the other lights are minor (see build()),
+    // which give no light sample.
     float environment_selection_probability() const;
+    float unsampled_probability() const;
     float punctual_selection_probability(uint32_t index) const;
     float triangle_selection_probability(uint32_t index) const;
 
@@ -112,6 +116,8 @@ public:
 
 private:
     LightSample sample(const vec3& p, const LightChoice& choice, bool with_radiance) const;
+    // An environment other than a uniform one: its samples are directions.
+    bool environment_sampled() const;
 
     const Scene* scene_ = nullptr;
     const Environment* environment_ = nullptr;

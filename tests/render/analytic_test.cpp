@@ -324,13 +324,10 @@ Scene make_mis_scene() {
     return std::move(b.scene);
 }
 
-TEST(Mis, NeeAndBsdfOnlyConvergeToTheSameMean) {
-    const Scene scene = make_mis_scene();
-    const FloatImage sky = make_sky_map(128, 64);
-    RenderSettings s = look_at(48, 512, vec3(0.0f, 2.0f, 4.0f), vec3(0.0f, 0.4f, 0.0f), 45.0f);
-    s.environment.mode = EnvironmentMode::Map;
-    s.environment.map = &sky;
-    s.max_bounces = 8;
+// Renders `s` with next-event estimation and with BSDF sampling alone (another seed) and
+// checks that they agree over the image and in 4 x 4 blocks (48 x 48 images), and that
+// light sampling made the image less noisy.
+void expect_nee_matches_bsdf_only(const Scene& scene, RenderSettings s, const char* label) {
     const RenderResult nee = render_or_die(scene, s);
     s.next_event_estimation = false;
     s.seed = 8;  // independent samples, so that the two estimates' errors add in quadrature
@@ -339,6 +336,7 @@ TEST(Mis, NeeAndBsdfOnlyConvergeToTheSameMean) {
     ASSERT_FALSE(bsdf.image.empty());
     const Channels c(nee.image);
     ASSERT_TRUE(c.complete());
+    EXPECT_GT(nee.stats.shadow_rays, 0u) << label;
 
     // Whole image and 4 x 4 blocks of 12 x 12 pixels (17 tests: 4 sigma keeps the chance
     // of any false alarm near 1e-3 while a few-percent bias anywhere shows).
@@ -348,17 +346,51 @@ TEST(Mis, NeeAndBsdfOnlyConvergeToTheSameMean) {
         const Estimate b = region_mean(bsdf.image, in, [&](int x, int y) { return pixel_luminance(bsdf.image, c, x, y); });
         const double se = std::hypot(a.stderr_, b.stderr_);
         EXPECT_LE(std::fabs(a.mean - b.mean), 4.0 * se)
-            << what << " [" << x0 << "," << y0 << ")-(" << x1 << "," << y1 << "): NEE " << a.mean
-            << " +- " << a.stderr_ << ", BSDF only " << b.mean << " +- " << b.stderr_;
+            << label << ", " << what << " [" << x0 << "," << y0 << ")-(" << x1 << "," << y1
+            << "): NEE " << a.mean << " +- " << a.stderr_ << ", BSDF only " << b.mean << " +- "
+            << b.stderr_;
         return std::make_pair(a, b);
     };
     const auto [a, b] = compare(0, 0, 48, 48, "image");
-    std::printf("MIS: NEE+MIS mean %.5f +- %.5f, BSDF-only mean %.5f +- %.5f (z = %.2f)\n", a.mean,
-                a.stderr_, b.mean, b.stderr_, (a.mean - b.mean) / std::hypot(a.stderr_, b.stderr_));
+    std::printf("MIS (%s): NEE+MIS mean %.5f +- %.5f, BSDF-only mean %.5f +- %.5f (z = %.2f)\n",
+                label, a.mean, a.stderr_, b.mean, b.stderr_,
+                (a.mean - b.mean) / std::hypot(a.stderr_, b.stderr_));
     // NEE is the point of the exercise: it must be less noisy here.
-    EXPECT_LT(a.stderr_, b.stderr_);
+    EXPECT_LT(a.stderr_, b.stderr_) << label;
     for (int by = 0; by < 4; ++by)
         for (int bx = 0; bx < 4; ++bx) compare(bx * 12, by * 12, bx * 12 + 12, by * 12 + 12, "block");
+}
+
+TEST(Mis, NeeAndBsdfOnlyConvergeToTheSameMean) {
+    const Scene scene = make_mis_scene();
+    const FloatImage sky = make_sky_map(128, 64);
+    RenderSettings s = look_at(48, 512, vec3(0.0f, 2.0f, 4.0f), vec3(0.0f, 0.4f, 0.0f), 45.0f);
+    s.environment.mode = EnvironmentMode::Map;
+    s.environment.map = &sky;
+    s.max_bounces = 8;
+    expect_nee_matches_bsdf_only(scene, s, "sky map");
+}
+
+// Under a uniform environment with more than 10x its power (LightSampler::build), the
+// quad is sampled at only a share of the vertices (here 61%: its pi x 7.31 = 23 W against
+// a tenth of the environment's pi r^2 x 4 pi x 0.5 = 375 W, r = 4.36 m) and weighted for
+// it: still the same mean, and still less noise than BSDF sampling alone.
+TEST(Mis, MinorLightsBesideAUniformEnvironmentStayUnbiased) {
+    const Scene scene = make_mis_scene();
+    RenderSettings s = look_at(48, 512, vec3(0.0f, 2.0f, 4.0f), vec3(0.0f, 0.4f, 0.0f), 45.0f);
+    s.environment.mode = EnvironmentMode::Uniform;
+    s.environment.color = vec3(0.5f);
+    s.max_bounces = 8;
+    expect_nee_matches_bsdf_only(scene, s, "uniform 0.5");
+    // The share is in effect: a tenth of the radiance makes the quad a major light again,
+    // sampled at every vertex (the paths are the same: roulette follows the throughput).
+    RenderSettings small = s;
+    small.spp = 64;
+    const RenderResult minor = render_or_die(scene, small);
+    small.environment.color = vec3(0.05f);
+    const RenderResult major = render_or_die(scene, small);
+    EXPECT_LT(minor.stats.shadow_rays * 10, major.stats.shadow_rays * 7);
+    EXPECT_GT(minor.stats.shadow_rays * 10, major.stats.shadow_rays * 5);
 }
 
 // ---------------------------------------------------------------------------------------

@@ -279,27 +279,63 @@ TEST(LightSampler, EnvironmentSelectionAndPdf) {
     EXPECT_FALSE(none.sample(vec3(0.0f), 0.5f, vec2(0.5f)).valid);
 }
 
-// A uniform environment is never chosen (LightSampler::build: BSDF sampling is its
-// importance sampling): the other lights share all the selection, escaped rays have
-// light density 0, and a uniform environment alone leaves nothing to sample.
+// A uniform environment is never light-sampled (LightSampler::build: BSDF sampling is its
+// importance sampling): escaped rays have light density 0. Emissive triangles with less
+// than a tenth of its power are sampled at a matching share of the vertices (10 x their
+// power over its), and the rest of the choices give no light sample; stronger ones, and
+// all lights of a scene with punctual lights, keep all of them. A uniform environment
+// alone leaves nothing to sample.
 TEST(LightSampler, UniformEnvironmentIsNotLightSampled) {
     const Scene scene = make_scene();
-    const Environment env = Environment::make_uniform(vec3(1.0f));
     Bounds3 bounds;
     bounds.extend(vec3(-1.0f));
-    bounds.extend(vec3(1.0f));
-    LightSampler ls;
-    ls.build(scene, &env, {}, {tri(0, 0, 1, 1, 0)}, bounds);
-    EXPECT_EQ(ls.environment_selection_probability(), 0.0f);
-    EXPECT_EQ(ls.environment_pmf(), 0.0f);
-    EXPECT_EQ(ls.pdf_environment(glm::normalize(vec3(0.3f, 0.5f, 0.2f))), 0.0f);
-    EXPECT_FLOAT_EQ(ls.triangle_selection_probability(0), 1.0f);
-    for (const float u : {0.0f, 0.5f, 0.999f})
-        EXPECT_EQ(ls.sample(vec3(0.0f, 0.0f, 1.0f), u, vec2(0.25f, 0.5f)).kind, LightKind::Triangle);
-    LightSampler alone;
-    alone.build(scene, &env, {}, {}, bounds);
-    EXPECT_TRUE(alone.empty());
-    EXPECT_FALSE(alone.sample(vec3(0.0f), 0.5f, vec2(0.5f)).valid);
+    bounds.extend(vec3(1.0f));  // radius sqrt(3)
+    // Powers: the environment pi r^2 x 4 pi x radiance = 12 pi^2 radiance, the triangle
+    // pi * 0.5 * 2 = pi: minor beside radiance 1 (pi < 1.2 pi^2), not beside 0.05.
+    const double pt = kPi;
+    for (const float radiance : {1.0f, 0.05f}) {
+        const Environment env = Environment::make_uniform(vec3(radiance));
+        LightSampler ls;
+        ls.build(scene, &env, {}, {tri(0, 0, 1, 1, 0)}, bounds);
+        EXPECT_EQ(ls.environment_selection_probability(), 0.0f);
+        EXPECT_EQ(ls.environment_pmf(), 0.0f);
+        EXPECT_EQ(ls.pdf_environment(glm::normalize(vec3(0.3f, 0.5f, 0.2f))), 0.0f);
+        const double pe = 12.0 * kPi * kPi * radiance;
+        const double q = std::min(1.0, 10.0 * pt / pe);
+        EXPECT_NEAR(ls.triangle_selection_probability(0), q, 1e-5) << radiance;
+        EXPECT_NEAR(ls.unsampled_probability(), 1.0 - q, 1e-5) << radiance;
+        // The triangle's samples carry its selection probability; the rest are empty.
+        const vec3 p(0.2f, 0.0f, 0.2f);
+        Pcg32 rng(6);
+        int triangles = 0;
+        constexpr int kN = 20000;
+        for (int i = 0; i < kN; ++i) {
+            const vec2 u(rng.next_float(), rng.next_float());
+            const LightSample s = ls.sample(p, rng.next_float(), u);
+            if (!s.valid) {
+                ASSERT_EQ(s.pdf, 0.0f);
+                continue;
+            }
+            ++triangles;
+            ASSERT_EQ(s.kind, LightKind::Triangle);
+            ASSERT_NEAR(s.pdf, ls.pdf_triangle(0, p, p + s.wi * s.distance), 1e-4f * s.pdf);
+        }
+        EXPECT_NEAR(triangles, kN * q, 5.0 * std::sqrt(kN * q * (1.0 - q)) + 1e-9) << radiance;
+        LightSampler alone;
+        alone.build(scene, &env, {}, {}, bounds);
+        EXPECT_TRUE(alone.empty());
+        EXPECT_FALSE(alone.sample(vec3(0.0f), 0.5f, vec2(0.5f)).valid);
+        // Punctual lights (which BSDF samples never reach) keep every vertex's sample,
+        // and so does the triangle beside them.
+        Light l;
+        l.intensity = 0.01f;
+        LightSampler spot;
+        spot.build(scene, &env, {make_punctual_light(l, vec3(0, 5, 0), vec3(0, 0, -1))},
+                   {tri(0, 0, 1, 1, 0)}, bounds);
+        EXPECT_EQ(spot.unsampled_probability(), 0.0f);
+        EXPECT_NEAR(spot.punctual_selection_probability(0) + spot.triangle_selection_probability(0),
+                    1.0f, 1e-6f);
+    }
 }
 
 // The integrator chooses the light before it knows the shaded point (so that an
