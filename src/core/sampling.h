@@ -343,6 +343,10 @@ public:
         return vec2(bits_to_unit_float(x), bits_to_unit_float(y));
     }
 
+    // Consumes one dimension without computing its number (a 1D or 2D request that is
+    // not needed), so that the numbers after it stay the same.
+    void skip() { ++dimension_; }
+
     // Skip to a given dimension (e.g. a fixed dimension per bounce so that a path's
     // alpha-test decisions do not shift the later numbers).
     void set_dimension(uint32_t d) { dimension_ = d; }

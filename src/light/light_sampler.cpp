@@ -111,15 +111,26 @@ LightChoice LightSampler::choose(float u_select, const vec2& u) const {
 }
 
 LightChoice LightSampler::choose(float u_select, const vec2& u, const vec3& above) const {
+    LightChoice c = select(u_select);
+    choose_point(c, u, above);
+    return c;
+}
+
+LightChoice LightSampler::select(float u_select) const {
     LightChoice c;
     if (empty()) return c;
     c.slot = select_.sample_discrete(u_select, &c.pmf);
+    // The uniform environment's share: no light sample.
+    if (environment_ && c.slot == 0 && !environment_sampled()) c.pmf = 0.0f;
+    return c;
+}
+
+void LightSampler::choose_point(LightChoice& c, const vec2& u, const vec3& above) const {
     c.u = u;
-    if (environment_ && c.slot == 0 && !environment_sampled()) {
-        c.pmf = 0.0f;  // the uniform environment's share: no light sample
-    } else if (environment_ && c.slot == 0 && c.pmf > 0.0f) {
+    if (!(c.pmf > 0.0f)) return;
+    if (environment_ && c.slot == 0) {
         c.cell = environment_->choose_cell(u, above);
-    } else if (c.slot >= triangle_offset_ && c.pmf > 0.0f) {
+    } else if (c.slot >= triangle_offset_) {
 #if defined(__GNUC__)
         // The triangle's vertices and derived data, read by sample(): as for the
         // environment's cell, the integrator shades the surface meanwhile.
@@ -128,7 +139,6 @@ LightChoice LightSampler::choose(float u_select, const vec2& u, const vec3& abov
         __builtin_prefetch(&info_[i]);
 #endif
     }
-    return c;
 }
 
 LightSample LightSampler::sample(const vec3& p, const LightChoice& choice) const {

@@ -78,6 +78,11 @@ public:
     // (Environment::choose_cell), so that sample() gives nothing for it and its records
     // are not read. The same samples count as with choose(u_select, u).
     LightChoice choose(float u_select, const vec2& u, const vec3& above) const;
+    // choose(u_select, u, above) in two steps, for a caller that draws u only when a
+    // light was selected: select() picks the light (pmf 0: no light sample, and
+    // choose_point() has nothing to do), choose_point() the numbers for a point on it.
+    LightChoice select(float u_select) const;
+    void choose_point(LightChoice& choice, const vec2& u, const vec3& above) const;
     LightSample sample(const vec3& p, const LightChoice& choice) const;
     // sample(p, choice) without a triangle's emitted radiance (li stays 0 and `valid`
     // does not yet know whether it is black), which radiance() then gives: the

@@ -328,17 +328,23 @@ FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
         // before the shadow ray below), so environment cells wholly beneath it are
         // dropped unread; a transmitting one (which shading cannot make of an opaque
         // material) keeps both sides.
+        // The point's numbers are drawn only for a selected light: beside a uniform
+        // environment most vertices select none (LightSampler::build).
         LightChoice light_choice;
         if (bounce < ctx.max_bounces) {
-            const float u_light = sampler.next_1d();
-            const vec2 u_point = sampler.next_2d();
-            vec3 above(0.0f);
-            if (!(material.transmission_factor > 0.0f) &&
-                !(material.diffuse_transmission_factor > 0.0f)) {
-                bool back_face = false;
-                above = facing_geometric_normal(attributes, wo, &back_face);
+            light_choice = lights.select(sampler.next_1d());
+            if (light_choice.pmf > 0.0f) {
+                const vec2 u_point = sampler.next_2d();
+                vec3 above(0.0f);
+                if (!(material.transmission_factor > 0.0f) &&
+                    !(material.diffuse_transmission_factor > 0.0f)) {
+                    bool back_face = false;
+                    above = facing_geometric_normal(attributes, wo, &back_face);
+                }
+                lights.choose_point(light_choice, u_point, above);
+            } else {
+                sampler.skip();
             }
-            light_choice = lights.choose(u_light, u_point, above);
         }
         ShadingPoint sp = shade(ctx, material, hit, attributes, wo);
 
