@@ -81,6 +81,7 @@ void Distribution1D::build(const float* values, size_t n) {
         func_[i] = (v > 0.0f && is_finite(v)) ? v : 0.0f;
         sum += func_[i];
     }
+    pmf_.assign(n, 0.0f);
     if (n == 0 || !(sum > 0.0)) {
         integral_ = 0.0f;
         for (size_t i = 1; i <= n; ++i)
@@ -96,6 +97,15 @@ void Distribution1D::build(const float* values, size_t n) {
         cdf_[i + 1] = static_cast<float>(run * inv_sum);
     }
     cdf_[n] = 1.0f;
+    // find_bin() returns i for the grid points k 2^-24 with cdf[i] <= k 2^-24 <
+    // cdf[i + 1], i.e. ceil(cdf[i] 2^24) <= k < ceil(cdf[i + 1] 2^24) (exact in double:
+    // a float times a power of two). Bins of zero weight hold none: cdf[i] = cdf[i + 1].
+    constexpr double kGrid = 16777216.0;  // 2^24
+    for (size_t i = 0; i < n; ++i) {
+        const double lo = std::ceil(static_cast<double>(cdf_[i]) * kGrid);
+        const double hi = std::ceil(static_cast<double>(cdf_[i + 1]) * kGrid);
+        pmf_[i] = func_[i] > 0.0f ? static_cast<float>((hi - lo) / kGrid) : 0.0f;
+    }
     build_guide();
 }
 

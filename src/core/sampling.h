@@ -87,10 +87,14 @@ public:
     // [0,1) inside the chosen bin, a fresh uniform number for further use. O(log n).
     uint32_t sample_discrete(float u, float* pmf = nullptr, float* u_remapped = nullptr) const;
 
-    float pmf(size_t i) const {
-        return integral_ > 0.0f ? func_[i] / (integral_ * static_cast<float>(func_.size()))
-                                : 0.0f;
-    }
+    // The probability that sample_discrete() returns bin i for a u on the grid of
+    // glint's samplers (multiples of 2^-24, bits_to_unit_float): the share of the grid
+    // inside [cdf[i], cdf[i + 1]), not value(i) / sum, from which it differs when a bin
+    // spans few grid steps (a faint emitter among thousands, or in the top part of the
+    // CDF, where floats are as coarse as the grid). Estimators that weight by the
+    // probability (next-event estimation and its MIS weights) are then exact; a bin too
+    // narrow to hold a grid point has probability 0 and is never chosen.
+    float pmf(size_t i) const { return pmf_[i]; }
     // Density at x in [0,1) (0 outside).
     float pdf(float x) const;
 
@@ -111,6 +115,7 @@ private:
 
     std::vector<float> func_;
     std::vector<float> cdf_;  // size n + 1, cdf_[0] = 0, cdf_[n] = 1
+    std::vector<float> pmf_;  // size n, see pmf()
     // Guide table (Chen and Ruan's 'guide table' method for discrete inversion): for u
     // in guide_cell k, the bin search only needs cdf_ entries guide_[k] .. guide_[k + 1].
     // g + 1 entries for g = min(n, 2^20) cells (the cap bounds the table at 4 MiB; past

@@ -2,8 +2,10 @@
 // KHR_lights_punctual lights and the emissive triangles, chosen in proportion to their
 // estimated power (CDF binary search, O(log n)), with the pdfs MIS needs when a
 // BSDF-sampled ray hits an emissive triangle or escapes to the environment. A uniform
-// environment is never chosen: BSDF sampling alone is its importance sampling (see
-// build()).
+// environment is never light-sampled: BSDF sampling alone is its importance sampling.
+// Its slot stays empty, or, beside emissive triangles that together emit less than a
+// tenth of its power, takes the share of the choices those do not get, which then give
+// no light sample (see build()).
 #pragma once
 
 #include <cstdint>

@@ -145,6 +145,48 @@ TEST(Distribution1D, PmfPdfAndSampling) {
     }
 }
 
+// pmf(i) is the probability with which sample_discrete returns i for the numbers glint's
+// samplers make (every multiple of 2^-24 in [0, 1) equally likely), exactly: next-event
+// estimation divides by it and MIS weighs by it. Bins that hold few grid points are the
+// hard case: thousands of faint emitters beside one dominant light, with the dominant
+// one first (the faint ones in the top part of the CDF, where floats are as coarse as
+// the grid) or last, and bins too narrow for any grid point.
+TEST(Distribution1D, PmfIsTheProbabilityOnTheSamplersGrid) {
+    constexpr uint32_t kGrid = 1u << 24;
+    std::vector<float> faint(3000);
+    Pcg32 rng(12);
+    for (float& v : faint) v = 1e-9f + 2e-6f * rng.next_float();
+    std::vector<float> first = {1.0f}, last = faint;
+    first.insert(first.end(), faint.begin(), faint.end());
+    last.push_back(1.0f);
+    last.insert(last.begin() + 7, 0.0f);  // a bin of zero weight among them
+    for (const std::vector<float>* values : {&first, &last}) {
+        const Distribution1D d(*values);
+        std::vector<uint32_t> counts(values->size(), 0), first_k(values->size(), 0);
+        for (uint32_t k = 0; k < kGrid; ++k) {
+            const uint32_t i = d.find_bin(static_cast<float>(k) * 0x1p-24f);
+            if (counts[i]++ == 0) first_k[i] = k;
+        }
+        int never = 0;
+        double total = 0.0;
+        for (size_t i = 0; i < values->size(); ++i) {
+            ASSERT_EQ(d.pmf(i), static_cast<float>(counts[i]) * 0x1p-24f) << i;
+            float pmf = -1.0f;
+            if (counts[i] > 0) {
+                // sample_discrete reports the same probability for the bin it returns.
+                EXPECT_EQ(d.sample_discrete(static_cast<float>(first_k[i]) * 0x1p-24f, &pmf), i);
+                EXPECT_EQ(pmf, d.pmf(i));
+            }
+            never += counts[i] == 0 && (*values)[i] > 0.0f;
+            total += d.pmf(i);
+        }
+        EXPECT_EQ(total, 1.0);
+        // The faint bins hold 0 to about 34 grid points each beside the dominant one:
+        // some hold none, which value(i) / sum would have given a probability.
+        EXPECT_GT(never, 0);
+    }
+}
+
 TEST(Distribution1D, AllZeroAndNonFinite) {
     const std::vector<float> z = {0.0f, -1.0f, NAN};
     Distribution1D d(z);
