@@ -207,6 +207,15 @@ function(glint_add_executable target library)
 endfunction()
 
 glint_add_executable(glint glint_lib)
+if(GLINT_SANITIZE)
+  # Sanitizer builds load OpenImageIO (and the libraries it brings, several with thread-
+  # local storage) at start-up instead of by dlopen() on first use: LeakSanitizer's
+  # exit-time scan of dlopen()ed modules' dynamic TLS (clang 14 with Debian 12's glibc)
+  # can read a garbage range and crash its own tracer, failing a run that has no leak
+  # (seen on `glint turntable`, whose GIF goes through the OpenImageIO module).
+  target_link_libraries(glint PRIVATE "-Wl,--no-as-needed" OpenImageIO::OpenImageIO
+                        "-Wl,--as-needed")
+endif()
 install(TARGETS glint RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 if(GLINT_X86_64_V3_ACTIVE)
   # Beside glint in the build tree; in libexec/glint when installed.
