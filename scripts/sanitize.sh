@@ -20,23 +20,6 @@ cmake --build "$b" -j2
 # Leaks are checked (ASan's default on Linux); UB stops the process with a stack.
 # --timeout 900: no single test comes near it (the slowest sanitized test takes well under
 # a minute); it only bounds a hang.
-export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:detect_stack_use_after_return=0}
-export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
-log=$(mktemp)
-trap 'rm -f "$log"' EXIT
-if ctest --test-dir "$b" --output-on-failure -j2 --timeout 900 2>&1 | tee "$log"; then
-    exit 0
-fi
-# LeakSanitizer's own tracer, which stops the process's threads for the exit-time leak
-# scan, occasionally crashes ("Tracer caught signal 11 ... LeakSanitizer has encountered
-# a fatal error"; seen once in TurntableCli.FramesSheetGifAndConstantFraming, which
-# passed the unsanitized run). That failure says nothing about glint, so the failed
-# tests run once more, but only when every failure is accounted for by such a crash;
-# any other failure fails the pass as it stands.
-failed=$(sed -n 's/.*tests passed, \([0-9]*\) tests failed out of.*/\1/p' "$log" | tail -1)
-crashes=$(grep -c "LeakSanitizer has encountered a fatal error" "$log" || true)
-if [ -z "$failed" ] || [ "$failed" -eq 0 ] || [ "$crashes" -lt "$failed" ]; then
-    exit 1
-fi
-echo "sanitize: $failed failed test(s), all with LeakSanitizer's tracer crash; running them once more"
-ctest --test-dir "$b" --output-on-failure --rerun-failed --timeout 900
+ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:detect_stack_use_after_return=0} \
+UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1} \
+    ctest --test-dir "$b" --output-on-failure -j2 --timeout 900
