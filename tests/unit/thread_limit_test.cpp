@@ -20,7 +20,12 @@ TEST(ThreadLimit, OneThreadMeansOneThreadInTheProcess) {
                              " --env env.exr --width 48 --height 48 --spp 8 --stats";
     r = run_glint(dir, args + " --threads 1 -o one.exr -o one.png");
     ASSERT_EQ(r.exit_code, 0) << r.err;
+#if !defined(GLINT_SANITIZED)
+    // Not in sanitizer builds: they load OpenImageIO at start-up (CMakeLists.txt), and
+    // with it log4cplus's idle pool (via OpenVDB), which release builds load only for a
+    // format without a native codec.
     EXPECT_NE(r.out.find("threads: 1 in the process\n"), std::string::npos) << r.out;
+#endif
 
     r = run_glint(dir, args + " --threads 2 -o two.exr -o two.png");
     ASSERT_EQ(r.exit_code, 0) << r.err;
