@@ -139,6 +139,11 @@ uint32_t Distribution1D::find_bin(float u) const {
     // most of the mass, so the bisection's branches predict well, while the branch-free
     // loop always pays log2(n) dependent loads (5.7% of a DamagedHelmet render). The
     // guide table narrows the search to the entries of u's cell: the same index.
+    // The first bin first: light selection's CDF starts with the environment, which
+    // usually holds most of the mass (a uniform environment's no-sample share
+    // included), and its guide entry is a cache miss for a random u. The same index:
+    // cdf[0] = 0 <= u < cdf[1].
+    if (func_.size() > 1 && u < cdf_[1]) return 0;
     auto first = cdf_.begin(), last = cdf_.end();
     if (!guide_.empty() && u >= 0.0f && u < 1.0f) {
         const size_t k = guide_cell(u);
@@ -187,30 +192,91 @@ void Distribution2D::build(const float* values, int nu, int nv) {
     nv_ = std::max(nv, 0);
     const auto w = static_cast<size_t>(nu_);
     const auto h = static_cast<size_t>(nv_);
-    rows_.resize(h);
-    std::vector<float> row_integral(h);
+    stride_ = (w + 1 + kLine - 1) / kLine * kLine;
+    const size_t lines = stride_ / kLine;
+    heads_stride_ = (lines - 1 + kLine - 1) / kLine * kLine;
+    row_cdf_.assign(h * stride_, 2.0f);
+    heads_.assign(h * heads_stride_, 2.0f);
+    values_.resize(w * h);
+    row_integral_.resize(h);
+    // Each row's tables are Distribution1D's own, so that the samples are the ones a
+    // bisection of its CDF gives, bit for bit.
+    Distribution1D row;
     for (size_t y = 0; y < h; ++y) {
-        rows_[y].build(values + y * w, w);
-        row_integral[y] = rows_[y].integral();
+        row.build(values + y * w, w);
+        const std::vector<float>& cdf = row.cdf();
+        std::copy(cdf.begin(), cdf.end(), row_cdf_.begin() + static_cast<std::ptrdiff_t>(y * stride_));
+        for (size_t g = 1; g < lines; ++g)
+            heads_[y * heads_stride_ + g - 1] = row_cdf_[y * stride_ + g * kLine];
+        for (size_t x = 0; x < w; ++x) values_[y * w + x] = row.value(x);
+        row_integral_[y] = row.integral();
     }
-    marginal_.build(row_integral.data(), h);
+    marginal_.build(row_integral_.data(), h);
+}
+
+uint32_t Distribution2D::find_column(uint32_t row, float u, const float** cdf_out) const {
+    // Counting entries <= u in a sorted table gives upper_bound's index (minus one for
+    // the entry 0 counted implicitly); whole lines of kLine are counted so that the
+    // compiler vectorises the comparisons.
+    const float* heads = heads_.data() + static_cast<size_t>(row) * heads_stride_;
+    size_t line = 0;
+    for (size_t j = 0; j < heads_stride_; j += kLine) {
+        size_t count = 0;
+        for (size_t k = 0; k < kLine; ++k) count += heads[j + k] <= u ? 1u : 0u;
+        line += count;
+    }
+    const float* cdf = row_cdf_.data() + static_cast<size_t>(row) * stride_;
+    const float* entries = cdf + line * kLine;
+    size_t count = 0;
+    for (size_t k = 1; k < kLine; ++k) count += entries[k] <= u ? 1u : 0u;
+    *cdf_out = cdf;
+    return static_cast<uint32_t>(std::min(line * kLine + count, static_cast<size_t>(nu_) - 1));
+}
+
+bool Distribution2D::sample_point(const vec2& u, vec2* p, uint32_t* column_out,
+                                  uint32_t* row_out) const {
+    *column_out = 0;
+    *row_out = 0;
+    *p = vec2(0.0f);
+    if (nu_ == 0 || nv_ == 0) return false;
+    float pdf_v = 0.0f;
+    uint32_t row = 0;
+    const float v = marginal_.sample_continuous(u.y, &pdf_v, &row);
+    const float* cdf = nullptr;
+    const uint32_t i = find_column(row, u.x, &cdf);
+    // As Distribution1D::sample_continuous computes it.
+    const float width = cdf[i + 1] - cdf[i];
+    float du = width > 0.0f ? (u.x - cdf[i]) / width : 0.0f;
+    du = std::clamp(du, 0.0f, kOneMinusEpsilon);
+    const float x = std::min((static_cast<float>(i) + du) / static_cast<float>(nu_),
+                             kOneMinusEpsilon);
+    *column_out = i;
+    *row_out = row;
+    *p = vec2(x, v);
+    // A bin is chosen only for u inside it, so a chosen bin of zero width (zero value)
+    // means a row or a function of zeros, which sample uniformly with density 0.
+    return pdf_v > 0.0f && width > 0.0f && row_integral_[row] > 0.0f;
 }
 
 vec2 Distribution2D::sample_continuous(const vec2& u, float* pdf_out, uint32_t* column_out,
                                        uint32_t* row_out) const {
-    if (column_out) *column_out = 0;
-    if (row_out) *row_out = 0;
-    if (nu_ == 0 || nv_ == 0) {
-        if (pdf_out) *pdf_out = 0.0f;
-        return vec2(0.0f);
-    }
-    float pdf_v = 0.0f, pdf_u = 0.0f;
-    uint32_t row = 0;
-    const float v = marginal_.sample_continuous(u.y, &pdf_v, &row);
-    const float x = rows_[row].sample_continuous(u.x, &pdf_u, column_out);
+    uint32_t column = 0, row = 0;
+    vec2 p(0.0f);
+    sample_point(u, &p, &column, &row);
+    if (column_out) *column_out = column;
     if (row_out) *row_out = row;
-    if (pdf_out) *pdf_out = pdf_v * pdf_u;
-    return vec2(x, v);
+    if (pdf_out) {
+        float pdf_v = 0.0f;
+        if (nu_ > 0 && nv_ > 0) {
+            const float mean = marginal_.integral();
+            pdf_v = mean > 0.0f ? marginal_.value(row) / mean : 0.0f;
+            const float ri = row_integral_[row];
+            const float pdf_u = ri > 0.0f ? values_[static_cast<size_t>(row) * static_cast<size_t>(nu_) + column] / ri : 0.0f;
+            pdf_v *= pdf_u;
+        }
+        *pdf_out = pdf_v;
+    }
+    return p;
 }
 
 float Distribution2D::pdf(const vec2& p) const {
@@ -219,7 +285,7 @@ float Distribution2D::pdf(const vec2& p) const {
     if (!(p.x >= 0.0f && p.x < 1.0f && p.y >= 0.0f && p.y < 1.0f)) return 0.0f;
     const int x = std::min(static_cast<int>(p.x * static_cast<float>(nu_)), nu_ - 1);
     const int y = std::min(static_cast<int>(p.y * static_cast<float>(nv_)), nv_ - 1);
-    return rows_[static_cast<size_t>(y)].value(static_cast<size_t>(x)) / total;
+    return values_[static_cast<size_t>(y) * static_cast<size_t>(nu_) + static_cast<size_t>(x)] / total;
 }
 
 }  // namespace glint

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "core/aligned_allocator.h"
 #include "core/rng.h"
 #include "glint/math.h"
 
@@ -126,7 +127,7 @@ private:
 
 // A piecewise-constant density on [0,1)^2 over an nu x nv grid of values stored row by
 // row (row v, column u, index v * nu + u). Sampling picks a row from the marginal and a
-// column from that row's conditional distribution: O(log nu + log nv).
+// column from that row's conditional distribution: O(log nv + nu / 16).
 class Distribution2D {
 public:
     Distribution2D() = default;
@@ -142,15 +143,35 @@ public:
     // *pdf = 0 when the function is zero everywhere.
     vec2 sample_continuous(const vec2& u, float* pdf, uint32_t* column = nullptr,
                            uint32_t* row = nullptr) const;
+    // sample_continuous(u)'s point, column and row without its density, which needs
+    // one more table read: true when the density there is positive, which it is for
+    // every u in [0,1)^2 unless the function is zero everywhere.
+    bool sample_point(const vec2& u, vec2* p, uint32_t* column, uint32_t* row) const;
     float pdf(const vec2& p) const;
 
 private:
+    // The column inside `row` for u: the largest i with cdf[i] <= u, clamped to
+    // [0, nu - 1] (std::upper_bound's answer minus one), and the row's CDF.
+    uint32_t find_column(uint32_t row, float u, const float** cdf) const;
+
     int nu_ = 0;
     int nv_ = 0;
-    // The conditional distribution of each row, with its guide table: a row is chosen
-    // at random for every sample, so an unguided bisection of its CDF would be a chain
-    // of dependent cache misses (it was the environment sampler's largest stall).
-    std::vector<Distribution1D> rows_;  // nv, each holding its nu values (clamped to >= 0)
+    // Each row's CDF (Distribution1D's: nu + 1 entries from 0 to 1) at row_cdf_[row *
+    // stride_], padded to whole cache lines of kLine floats with 2 (above every u).
+    // A row is chosen at random for every sample, so its search is a cache miss: a
+    // bisection (or a guide table, then the CDF, then the value) was a chain of
+    // dependent misses. Instead `heads_` holds, per row, the first entry of each of
+    // its CDF lines after the first (padded with 2 as well; 1 line per row for a 1k
+    // map's 256 x 128 cells, 8 KiB for all rows): counting the heads <= u names the
+    // CDF line, counting inside it the column. One read of the row's CDF, and no
+    // data-dependent branches.
+    static constexpr size_t kLine = 16;
+    size_t stride_ = 0;        // floats per row in row_cdf_, a multiple of kLine
+    size_t heads_stride_ = 0;  // floats per row in heads_, a multiple of kLine (or 0)
+    std::vector<float, AlignedAllocator<float, 64>> row_cdf_;
+    std::vector<float, AlignedAllocator<float, 64>> heads_;
+    std::vector<float> values_;         // nv x nu, clamped to >= 0 as Distribution1D does
+    std::vector<float> row_integral_;   // nv: the mean of each row's values
     Distribution1D marginal_;
 };
 

@@ -265,11 +265,11 @@ EnvironmentCell Environment::choose_cell(const vec2& u, const vec3& above) const
     }
     if (is_black()) return c;
     // Level 1: a cell of the coarse grid, and the position inside it.
-    float pdf_cell = 0.0f;
     uint32_t column = 0, row = 0;
-    const vec2 at = coarse_.sample_continuous(u, &pdf_cell, &column, &row);
+    vec2 at(0.0f);
+    const bool positive = coarse_.sample_point(u, &at, &column, &row);
     // A non-finite u (never from glint's sampler) gives a non-finite position: no sample.
-    if (!(pdf_cell > 0.0f) || !is_finite(at)) return c;
+    if (!positive || !is_finite(at)) return c;
     // The cell is the one the distribution chose, not floor(at * size): rounding in the
     // continuous coordinate can reach the next cell, which may have no weight.
     const int cw = coarse_.width();

@@ -8,6 +8,7 @@
 #include <limits>
 #include <random>
 #include <set>
+#include <string>
 #include <vector>
 
 #include "core/rng.h"
@@ -230,19 +231,24 @@ TEST(Distribution2D, PdfNormalisedAndSamplesMatch) {
     }
 }
 
-// Each row's conditional distribution has a guide table; the samples must be the ones
-// an unguided bisection of the same row CDF gives (the CDF built as Distribution2D
-// always built it: double running sums times 1 / sum, the last entry 1), bit for bit,
-// including rows of zeros (uniform) and rows with a single non-zero value.
-TEST(Distribution2D, GuidedRowsGiveTheBisectionsSamples) {
-    constexpr int kNu = 256, kNv = 9;
-    std::vector<float> f(kNu * kNv, 0.0f);
+// Each row's column is found by counting CDF entries in whole cache lines (the row's
+// line heads, then one line); the samples must be the ones a bisection of the same row
+// CDF gives (the CDF built as Distribution2D always built it: double running sums times
+// 1 / sum, the last entry 1), bit for bit, including rows of zeros (uniform) and rows
+// with a single non-zero value, for widths below one line, at a line's size, between
+// lines and over several lines of heads; sample_point() gives the same point, column
+// and row without the density.
+TEST(Distribution2D, CountedRowsGiveTheBisectionsSamples) {
+    for (const int kNu : {7, 15, 16, 255, 256, 700}) {
+    SCOPED_TRACE("width " + std::to_string(kNu));
+    constexpr int kNv = 9;
+    std::vector<float> f(static_cast<size_t>(kNu) * kNv, 0.0f);
     Pcg32 fill(21);
     for (int y = 0; y < kNv; ++y)
         for (int x = 0; x < kNu; ++x) {
             float v = 0.0f;
-            if (y == 3) v = 0.0f;                       // all zero
-            else if (y == 5) v = x == 77 ? 4.0f : 0.0f;  // one texel
+            if (y == 3) v = 0.0f;                                // all zero
+            else if (y == 5) v = x == kNu / 3 ? 4.0f : 0.0f;     // one texel
             else v = fill.next_float() < 0.3f ? 0.0f : std::pow(fill.next_float(), 4.0f);
             f[y * kNu + x] = v;
         }
@@ -266,23 +272,36 @@ TEST(Distribution2D, GuidedRowsGiveTheBisectionsSamples) {
     const Distribution1D marginal(row_integral);
     Pcg32 rng(8);
     for (int i = 0; i < 100000; ++i) {
-        const vec2 u(rng.next_float(), rng.next_float());
-        float pdf = 0.0f;
-        const vec2 p = d.sample_continuous(u, &pdf);
+        // Every 16th u is a CDF entry itself, the boundary a search must get right.
+        vec2 u(rng.next_float(), rng.next_float());
         float pdf_v = 0.0f;
         uint32_t row = 0;
         const float v = marginal.sample_continuous(u.y, &pdf_v, &row);
         const std::vector<float>& cdf = cdfs[row];
+        if (i % 16 == 0) u.x = cdf[rng.next_u32() % static_cast<uint32_t>(kNu)];
+        float pdf = 0.0f;
+        uint32_t column_out = 0, row_out = 0;
+        const vec2 p = d.sample_continuous(u, &pdf, &column_out, &row_out);
         const size_t end = upper_bound_index(cdf.data(), cdf.size(), u.x);
         const size_t col = std::min<size_t>(end > 0 ? end - 1 : 0, kNu - 1);
         const float width = cdf[col + 1] - cdf[col];
         const float du =
             std::clamp(width > 0.0f ? (u.x - cdf[col]) / width : 0.0f, 0.0f, kOneMinusEpsilon);
-        const float x = std::min((static_cast<float>(col) + du) / kNu, kOneMinusEpsilon);
+        const float x = std::min((static_cast<float>(col) + du) / static_cast<float>(kNu), kOneMinusEpsilon);
         const float ri = row_integral[row];
         const float pdf_u = ri > 0.0f ? f[row * kNu + col] / ri : 0.0f;
         ASSERT_EQ(p, vec2(x, v)) << u.x << " " << u.y;
         ASSERT_EQ(pdf, pdf_v * pdf_u);
+        ASSERT_EQ(column_out, col);
+        ASSERT_EQ(row_out, row);
+        vec2 q(-1.0f);
+        uint32_t qc = 0, qr = 0;
+        const bool positive = d.sample_point(u, &q, &qc, &qr);
+        ASSERT_EQ(q, p);
+        ASSERT_EQ(qc, col);
+        ASSERT_EQ(qr, row);
+        ASSERT_EQ(positive, pdf > 0.0f);
+    }
     }
 }
 
@@ -353,22 +372,27 @@ TEST(PixelSampler, EqualsTheComposedScrambles) {
 
 // The guide table only narrows the search: find_bin must return what std::upper_bound
 // over the whole CDF gives, for u on and next to every CDF entry and guide-cell edge,
-// for spiky, sparse (zero bins), uniform and all-zero functions of many sizes.
+// for spiky, sparse (zero bins), uniform and all-zero functions of many sizes, and for
+// a first bin that holds most of the mass (an environment beside faint emitters, which
+// find_bin answers before the guide table) or none of it.
 TEST(Distribution1D, GuidedSearchEqualsFullSearch) {
     std::mt19937 rng(3);
     std::uniform_real_distribution<float> value(0.0f, 1.0f);
     for (size_t n : {size_t{1}, size_t{15}, size_t{16}, size_t{17}, size_t{100}, size_t{1000},
                      size_t{15452}}) {
-        for (int kind = 0; kind < 4; ++kind) {
+        for (int kind = 0; kind < 6; ++kind) {
             std::vector<float> f(n);
             for (size_t i = 0; i < n; ++i) {
                 const float r = value(rng);
                 f[i] = kind == 0 ? r * r * r * r                     // spiky
                        : kind == 1 ? (r < 0.7f ? 0.0f : r)           // sparse
                        : kind == 2 ? 1.0f                            // uniform
-                                   : 0.0f;                           // all zero
+                       : kind == 3 ? 0.0f                            // all zero
+                                   : r;
             }
             if (kind == 0 && n > 2) f[n / 2] = 1e6f;  // one emitter holding most power
+            if (kind == 4) f[0] = 1e5f;               // the environment holding most
+            if (kind == 5) f[0] = 0.0f;               // a first bin of no weight
             const Distribution1D d(f);
             const std::vector<float>& cdf = d.cdf();
             auto reference = [&](float u) {
