@@ -218,6 +218,15 @@ uint32_t Distribution2D::find_column(uint32_t row, float u, const float** cdf_ou
     // Counting entries <= u in a sorted table gives upper_bound's index (minus one for
     // the entry 0 counted implicitly); whole lines of kLine are counted so that the
     // compiler vectorises the comparisons.
+    const float* cdf = row_cdf_.data() + static_cast<size_t>(row) * stride_;
+    *cdf_out = cdf;
+    // u >= 1 or NaN (never from glint's samplers): the bisection's answer, since the
+    // padding would count for u >= 2 and NaN compares false with every entry.
+    if (!(u < 1.0f)) {
+        const float* end = cdf + static_cast<size_t>(nu_) + 1;
+        const auto i = static_cast<size_t>(std::upper_bound(cdf, end, u) - cdf);
+        return static_cast<uint32_t>(std::min(i > 0 ? i - 1 : 0, static_cast<size_t>(nu_) - 1));
+    }
     const float* heads = heads_.data() + static_cast<size_t>(row) * heads_stride_;
     size_t line = 0;
     for (size_t j = 0; j < heads_stride_; j += kLine) {
@@ -225,11 +234,9 @@ uint32_t Distribution2D::find_column(uint32_t row, float u, const float** cdf_ou
         for (size_t k = 0; k < kLine; ++k) count += heads[j + k] <= u ? 1u : 0u;
         line += count;
     }
-    const float* cdf = row_cdf_.data() + static_cast<size_t>(row) * stride_;
     const float* entries = cdf + line * kLine;
     size_t count = 0;
     for (size_t k = 1; k < kLine; ++k) count += entries[k] <= u ? 1u : 0u;
-    *cdf_out = cdf;
     return static_cast<uint32_t>(std::min(line * kLine + count, static_cast<size_t>(nu_) - 1));
 }
 
@@ -239,6 +246,7 @@ bool Distribution2D::sample_point(const vec2& u, vec2* p, uint32_t* column_out,
     *row_out = 0;
     *p = vec2(0.0f);
     if (nu_ == 0 || nv_ == 0) return false;
+    const bool inside = u.x >= 0.0f && u.x < 1.0f && u.y >= 0.0f && u.y < 1.0f;
     float pdf_v = 0.0f;
     uint32_t row = 0;
     const float v = marginal_.sample_continuous(u.y, &pdf_v, &row);
@@ -255,7 +263,7 @@ bool Distribution2D::sample_point(const vec2& u, vec2* p, uint32_t* column_out,
     *p = vec2(x, v);
     // A bin is chosen only for u inside it, so a chosen bin of zero width (zero value)
     // means a row or a function of zeros, which sample uniformly with density 0.
-    return pdf_v > 0.0f && width > 0.0f && row_integral_[row] > 0.0f;
+    return inside && pdf_v > 0.0f && width > 0.0f && row_integral_[row] > 0.0f;
 }
 
 vec2 Distribution2D::sample_continuous(const vec2& u, float* pdf_out, uint32_t* column_out,

@@ -144,8 +144,10 @@ public:
     vec2 sample_continuous(const vec2& u, float* pdf, uint32_t* column = nullptr,
                            uint32_t* row = nullptr) const;
     // sample_continuous(u)'s point, column and row without its density, which needs
-    // one more table read: true when the density there is positive, which it is for
-    // every u in [0,1)^2 unless the function is zero everywhere.
+    // one more table read. True when the chosen cell has positive width in both CDFs,
+    // which holds for every u in [0,1)^2 unless the function is zero everywhere; false
+    // for u outside [0,1)^2 (NaN included). The density itself can still round to 0
+    // where the function spans more than the float range (values 1e-38 beside 1e10).
     bool sample_point(const vec2& u, vec2* p, uint32_t* column, uint32_t* row) const;
     float pdf(const vec2& p) const;
 

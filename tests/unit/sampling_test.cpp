@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <random>
 #include <set>
@@ -231,6 +232,13 @@ TEST(Distribution2D, PdfNormalisedAndSamplesMatch) {
     }
 }
 
+// The bits of f, so that NaNs compare equal when they are the same NaN.
+uint32_t float_bits(float f) {
+    uint32_t bits = 0;
+    std::memcpy(&bits, &f, sizeof(bits));
+    return bits;
+}
+
 // Each row's column is found by counting CDF entries in whole cache lines (the row's
 // line heads, then one line); the samples must be the ones a bisection of the same row
 // CDF gives (the CDF built as Distribution2D always built it: double running sums times
@@ -270,8 +278,13 @@ TEST(Distribution2D, CountedRowsGiveTheBisectionsSamples) {
         row_integral[y] = static_cast<float>(sum / kNu);
     }
     const Distribution1D marginal(row_integral);
+    // u.x outside [0, 1) (never from glint's samplers): the same answers, NaN included,
+    // and no sample from sample_point().
+    const float specials[] = {std::nanf(""), -1.0f, -0.0f, 1.0f, 1.5f, 2.0f, 3.0f,
+                              std::numeric_limits<float>::infinity(),
+                              -std::numeric_limits<float>::infinity()};
     Pcg32 rng(8);
-    for (int i = 0; i < 100000; ++i) {
+    for (int i = 0; i < 100000 + 9 * 16; ++i) {
         // Every 16th u is a CDF entry itself, the boundary a search must get right.
         vec2 u(rng.next_float(), rng.next_float());
         float pdf_v = 0.0f;
@@ -279,6 +292,7 @@ TEST(Distribution2D, CountedRowsGiveTheBisectionsSamples) {
         const float v = marginal.sample_continuous(u.y, &pdf_v, &row);
         const std::vector<float>& cdf = cdfs[row];
         if (i % 16 == 0) u.x = cdf[rng.next_u32() % static_cast<uint32_t>(kNu)];
+        if (i >= 100000) u.x = specials[(i - 100000) / 16];
         float pdf = 0.0f;
         uint32_t column_out = 0, row_out = 0;
         const vec2 p = d.sample_continuous(u, &pdf, &column_out, &row_out);
@@ -290,17 +304,21 @@ TEST(Distribution2D, CountedRowsGiveTheBisectionsSamples) {
         const float x = std::min((static_cast<float>(col) + du) / static_cast<float>(kNu), kOneMinusEpsilon);
         const float ri = row_integral[row];
         const float pdf_u = ri > 0.0f ? f[row * kNu + col] / ri : 0.0f;
-        ASSERT_EQ(p, vec2(x, v)) << u.x << " " << u.y;
+        // Bit patterns: a NaN point must be the same NaN.
+        ASSERT_EQ(float_bits(p.x), float_bits(x)) << u.x << " " << u.y;
+        ASSERT_EQ(p.y, v);
         ASSERT_EQ(pdf, pdf_v * pdf_u);
         ASSERT_EQ(column_out, col);
         ASSERT_EQ(row_out, row);
         vec2 q(-1.0f);
         uint32_t qc = 0, qr = 0;
         const bool positive = d.sample_point(u, &q, &qc, &qr);
-        ASSERT_EQ(q, p);
+        ASSERT_EQ(float_bits(q.x), float_bits(p.x));
+        ASSERT_EQ(q.y, p.y);
         ASSERT_EQ(qc, col);
         ASSERT_EQ(qr, row);
-        ASSERT_EQ(positive, pdf > 0.0f);
+        const bool inside = u.x >= 0.0f && u.x < 1.0f;  // -0 is inside
+        ASSERT_EQ(positive, inside && pdf > 0.0f) << u.x;
     }
     }
 }
