@@ -491,14 +491,19 @@ FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
         if (ctx.next_event_estimation && ls.valid && ls.pdf > 0.0f &&
             (light_side > 0.0f || (light_side < 0.0f && transmits))) {
             const vec3 wi_local = sp.frame.to_local(ls.wi);
+            const bool same_side = (wi_local.z > 0.0f) == (light_side > 0.0f);
+            // A triangle sample's emission is looked up only once the BSDF says it can
+            // count (sample_geometry): most samples of an emitter fall below the surface
+            // or where the BSDF is 0. A radiance that comes with the sample (a map, a
+            // punctual light) lets the shadow ray go first instead, and the BSDF is
+            // evaluated only for light that arrives.
+            const bool ray_first = !ls.radiance_deferred;
             float bsdf_pdf = 0.0f;
-            const vec3 f = (wi_local.z > 0.0f) == (light_side > 0.0f)
-                               ? eval_bsdf_pdf(sp.bsdf, wo_local, wi_local, &bsdf_pdf)
-                               : vec3(0.0f);
-            // A triangle sample's emission is looked up only now (sample_geometry): most
-            // samples of an emitter fall below the surface or where the BSDF is 0.
-            const vec3 li =
-                f.x > 0.0f || f.y > 0.0f || f.z > 0.0f ? lights.radiance(ls) : vec3(0.0f);
+            vec3 f(0.0f);
+            if (same_side && !ray_first) f = eval_bsdf_pdf(sp.bsdf, wo_local, wi_local, &bsdf_pdf);
+            const vec3 li = ray_first ? (same_side ? ls.li : vec3(0.0f))
+                            : f.x > 0.0f || f.y > 0.0f || f.z > 0.0f ? lights.radiance(ls)
+                                                                     : vec3(0.0f);
             if (li.x > 0.0f || li.y > 0.0f || li.z > 0.0f) {
                 Ray shadow;
                 shadow.origin = offset_origin(p, ng, ls.wi);
@@ -521,7 +526,10 @@ FilmSample trace_path(const IntegratorContext& ctx, uint32_t px, uint32_t py,
                 } else if (in_medium) {
                     arriving *= medium_transmittance(sigma, ls.distance);
                 }
-                if (arriving.x > 0.0f || arriving.y > 0.0f || arriving.z > 0.0f) {
+                if (ray_first && (arriving.x > 0.0f || arriving.y > 0.0f || arriving.z > 0.0f))
+                    f = eval_bsdf_pdf(sp.bsdf, wo_local, wi_local, &bsdf_pdf);
+                if ((arriving.x > 0.0f || arriving.y > 0.0f || arriving.z > 0.0f) &&
+                    (f.x > 0.0f || f.y > 0.0f || f.z > 0.0f)) {
                     const float w =
                         ls.delta ? 1.0f : power_heuristic(1.0f, ls.pdf, 1.0f, bsdf_pdf);
                     radiance += beta * f * li * arriving * std::fabs(wi_local.z) * (w / ls.pdf);
