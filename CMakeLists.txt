@@ -87,10 +87,18 @@ endif()
 # follows every sqrtf with a test and a call to libm for negative inputs (126 such calls
 # in the x86-64-v3 glint), which also pins registers around them. The results are the
 # same floats (sqrt is correctly rounded either way), so images stay bit-identical;
-# DamagedHelmet white renders 1.5-3% faster (interleaved runs). For every target, so
-# that all units and the LTO link agree on it.
+# DamagedHelmet white renders 1.5-3% faster (interleaved runs).
+# -fno-trapping-math: glint never enables floating-point traps or reads the exception
+# flags, so GCC may evaluate a float operation whose result a branch may discard and
+# turn such branches into selects. It changes no value that is computed (unlike
+# -ffast-math's other parts, it allows no reassociation, no contraction and no
+# assumption about NaN, infinity or signed zero), so images stay bit-identical (EXR
+# files compared pixel for pixel on DamagedHelmet, six other assets and the bundled
+# scenes, in both builds); DamagedHelmet renders 1.8% (white) and 0.6% (HDR map) faster
+# (render CPU, medians of 6 interleaved runs over 3 copies of each executable).
+# For every target, so that all units and the LTO link agree on them.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
-  add_compile_options(-fno-math-errno)
+  add_compile_options(-fno-math-errno -fno-trapping-math)
 endif()
 
 # --- The library -------------------------------------------------------------------------
