@@ -205,7 +205,8 @@ void Distribution2D::build(const float* values, int nu, int nv) {
     for (size_t y = 0; y < h; ++y) {
         row.build(values + y * w, w);
         const std::vector<float>& cdf = row.cdf();
-        std::copy(cdf.begin(), cdf.end(), row_cdf_.begin() + static_cast<std::ptrdiff_t>(y * stride_));
+        std::copy(cdf.begin(), cdf.end(),
+                  row_cdf_.begin() + static_cast<std::ptrdiff_t>(y * stride_));
         for (size_t g = 1; g < lines; ++g)
             heads_[y * heads_stride_ + g - 1] = row_cdf_[y * stride_ + g * kLine];
         for (size_t x = 0; x < w; ++x) values_[y * w + x] = row.value(x);
@@ -279,7 +280,7 @@ vec2 Distribution2D::sample_continuous(const vec2& u, float* pdf_out, uint32_t* 
             const float mean = marginal_.integral();
             pdf_v = mean > 0.0f ? marginal_.value(row) / mean : 0.0f;
             const float ri = row_integral_[row];
-            const float pdf_u = ri > 0.0f ? values_[static_cast<size_t>(row) * static_cast<size_t>(nu_) + column] / ri : 0.0f;
+            const float pdf_u = ri > 0.0f ? value(row, column) / ri : 0.0f;
             pdf_v *= pdf_u;
         }
         *pdf_out = pdf_v;
@@ -293,7 +294,7 @@ float Distribution2D::pdf(const vec2& p) const {
     if (!(p.x >= 0.0f && p.x < 1.0f && p.y >= 0.0f && p.y < 1.0f)) return 0.0f;
     const int x = std::min(static_cast<int>(p.x * static_cast<float>(nu_)), nu_ - 1);
     const int y = std::min(static_cast<int>(p.y * static_cast<float>(nv_)), nv_ - 1);
-    return values_[static_cast<size_t>(y) * static_cast<size_t>(nu_) + static_cast<size_t>(x)] / total;
+    return value(static_cast<size_t>(y), static_cast<size_t>(x)) / total;
 }
 
 }  // namespace glint

@@ -155,6 +155,10 @@ private:
     // The column inside `row` for u: the largest i with cdf[i] <= u, clamped to
     // [0, nu - 1] (std::upper_bound's answer minus one), and the row's CDF.
     uint32_t find_column(uint32_t row, float u, const float** cdf) const;
+    // The (clamped) function value of one cell.
+    float value(size_t row, size_t column) const {
+        return values_[row * static_cast<size_t>(nu_) + column];
+    }
 
     int nu_ = 0;
     int nv_ = 0;

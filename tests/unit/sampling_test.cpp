@@ -301,7 +301,8 @@ TEST(Distribution2D, CountedRowsGiveTheBisectionsSamples) {
         const float width = cdf[col + 1] - cdf[col];
         const float du =
             std::clamp(width > 0.0f ? (u.x - cdf[col]) / width : 0.0f, 0.0f, kOneMinusEpsilon);
-        const float x = std::min((static_cast<float>(col) + du) / static_cast<float>(kNu), kOneMinusEpsilon);
+        const float x = std::min((static_cast<float>(col) + du) / static_cast<float>(kNu),
+                                 kOneMinusEpsilon);
         const float ri = row_integral[row];
         const float pdf_u = ri > 0.0f ? f[row * kNu + col] / ri : 0.0f;
         // Bit patterns: a NaN point must be the same NaN.
