@@ -94,11 +94,18 @@ endif()
 # -ffast-math's other parts, it allows no reassociation, no contraction and no
 # assumption about NaN, infinity or signed zero), so images stay bit-identical (EXR
 # files compared pixel for pixel on DamagedHelmet, six other assets and the bundled
-# scenes, in both builds); DamagedHelmet renders 1.8% (white) and 0.6% (HDR map) faster
-# (render CPU, medians of 6 interleaved runs over 3 copies of each executable).
+# scenes, in both builds). With the next flag, DamagedHelmet white takes 2.0% less render
+# CPU time; with the HDR map no less (0.1%; medians of 6 interleaved runs over 3 copies
+# of each executable).
+# -fno-semantic-interposition: the code is position-independent (for the OpenImageIO
+# module), and nothing interposes glint's own functions, so calls between them need not
+# allow for it (the same images).
 # For every target, so that all units and the LTO link agree on them.
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
   add_compile_options(-fno-math-errno -fno-trapping-math)
+endif()
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  add_compile_options(-fno-semantic-interposition)
 endif()
 
 # --- The library -------------------------------------------------------------------------
