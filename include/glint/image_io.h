@@ -38,10 +38,12 @@ struct ImageDecodeOptions {
     // decoded at 1/2, 1/4 or 1/8 of its size, the smallest of these that keeps its
     // larger side at least this: a JPEG by libjpeg's DCT-domain scaling (so also for
     // less work), a PNG without alpha by averaging blocks of its rows as they are
-    // decoded (each pixel the rounded mean of its block, in the stored values). Its
+    // decoded (each pixel the rounded mean of its block, in the stored values), a WebP
+    // without alpha by libwebp's rescaler (an area average) as it decodes. Its
     // Image::width and height are then the reduced ones; UVs address the same image.
-    // PNGs with alpha (averaging colour with transparent texels would bleed into the
-    // edges) and WebP images are decoded at full size. The total budget still counts
+    // PNGs and WebPs with alpha (averaging colour with transparent texels would bleed
+    // into the edges, and averaged coverage would move alpha-MASK cutoffs) are decoded
+    // at full size. The total budget still counts
     // every image at its declared size (a progressive JPEG's coefficients take
     // full-size memory at any scale).
     uint32_t min_texture_side = 0;

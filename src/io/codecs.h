@@ -57,8 +57,12 @@ inline int scaled_side(int size, int scale_denominator) {
     return static_cast<int>((int64_t(size) + scale_denominator - 1) / scale_denominator);
 }
 // Still WebP, lossy or lossless, with or without alpha. Animated WebP is a problem.
+// `scale_denominator` 2, 4 or 8 reduces an image without alpha to scaled_side(expect_w)
+// x scaled_side(expect_h) as it decodes (libwebp's rescaler, an area average); an image
+// with alpha keeps its size.
 [[nodiscard]] std::string decode_webp_rgba8(const uint8_t* data, size_t size, int expect_w,
-                                            int expect_h, Rgba8Image& out);
+                                            int expect_h, Rgba8Image& out,
+                                            int scale_denominator = 1);
 
 // ---------------------------------------------------------------------------------------
 // Files read as stored (read_image): integer formats scaled to [0, 1], channels named as

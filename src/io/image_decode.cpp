@@ -39,7 +39,8 @@ std::string decode_one(Image& image, const EncodedHeader& header, int scale_deno
                                         scale_denominator);
             break;
         case EncodedFormat::WebP:
-            problem = decode_webp_rgba8(data, size, header.width, header.height, out);
+            problem = decode_webp_rgba8(data, size, header.width, header.height, out,
+                                        scale_denominator);
             break;
         default: return "no decoder for this format";
     }
@@ -167,7 +168,8 @@ void decode_images(Scene& scene, const ImageDecodeOptions& options,
             continue;
         }
         budget_used += pixels;
-        if (h.format == EncodedFormat::Jpeg || h.format == EncodedFormat::Png)
+        if (h.format == EncodedFormat::Jpeg || h.format == EncodedFormat::Png ||
+            h.format == EncodedFormat::WebP)
             scale[i] = texture_scale_denominator(h.width, h.height, options.min_texture_side);
         to_decode[i] = 1;
     }

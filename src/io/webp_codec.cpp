@@ -20,9 +20,10 @@ std::string status_text(VP8StatusCode status) {
     }
 }
 
-// Decodes into `out` (allocated here). Returns "" or the problem.
+// Decodes into `out` (allocated here), at 1 / scale_denominator of the size when the
+// image has no alpha. Returns "" or the problem.
 std::string webp_decode(const uint8_t* data, size_t size, int expect_w, int expect_h,
-                        bool check_size, Rgba8Image& out) {
+                        bool check_size, int scale_denominator, Rgba8Image& out) {
     WebPDecoderConfig config;
     if (!WebPInitDecoderConfig(&config)) return "libwebp version mismatch";
     const VP8StatusCode features = WebPGetFeatures(data, size, &config.input);
@@ -36,19 +37,30 @@ std::string webp_decode(const uint8_t* data, size_t size, int expect_w, int expe
                " but the header declares " + std::to_string(expect_w) + "x" +
                std::to_string(expect_h);
     if (f.width <= 0 || f.height <= 0) return "corrupt image data: WebP has no pixels";
+    // libwebp's rescaler averages the decoded pixels over each output pixel's area while
+    // it decodes (less memory, and no full-size buffer). As for PNG, an image with alpha
+    // keeps its size: averaged coverage would move an alpha-MASK cutoff's edges.
+    int out_w = f.width, out_h = f.height;
+    if (scale_denominator > 1 && !f.has_alpha) {
+        out_w = scaled_side(f.width, scale_denominator);
+        out_h = scaled_side(f.height, scale_denominator);
+        config.options.use_scaling = 1;
+        config.options.scaled_width = out_w;
+        config.options.scaled_height = out_h;
+    }
     std::vector<uint8_t> pixels;
-    resize_pixel_buffer(pixels, size_t(f.width) * size_t(f.height) * 4);
+    resize_pixel_buffer(pixels, size_t(out_w) * size_t(out_h) * 4);
     config.output.colorspace = MODE_RGBA;
     config.output.is_external_memory = 1;
     config.output.u.RGBA.rgba = pixels.data();
-    config.output.u.RGBA.stride = f.width * 4;
+    config.output.u.RGBA.stride = out_w * 4;
     config.output.u.RGBA.size = pixels.size();
     const VP8StatusCode status = WebPDecode(data, size, &config);
     WebPFreeDecBuffer(&config.output);  // external memory: frees nothing of ours
     if (status != VP8_STATUS_OK)
         return "truncated or corrupt image data: " + status_text(status);
-    out.width = f.width;
-    out.height = f.height;
+    out.width = out_w;
+    out.height = out_h;
     out.source_channels = f.has_alpha ? 4 : 3;
     out.pixels = std::move(pixels);
     return "";
@@ -57,14 +69,16 @@ std::string webp_decode(const uint8_t* data, size_t size, int expect_w, int expe
 }  // namespace
 
 std::string decode_webp_rgba8(const uint8_t* data, size_t size, int expect_w, int expect_h,
-                              Rgba8Image& out) {
-    return webp_decode(data, size, expect_w, expect_h, true, out);
+                              Rgba8Image& out, int scale_denominator) {
+    if (!is_scale_denominator(scale_denominator))
+        return "WebP scale 1/" + std::to_string(scale_denominator) + " is not 1, 1/2, 1/4 or 1/8";
+    return webp_decode(data, size, expect_w, expect_h, true, scale_denominator, out);
 }
 
 std::string read_webp_file(const uint8_t* data, size_t size, FloatImage& out,
                            ImageFileInfo& info) {
     Rgba8Image rgba;
-    const std::string problem = webp_decode(data, size, 0, 0, false, rgba);
+    const std::string problem = webp_decode(data, size, 0, 0, false, 1, rgba);
     if (!problem.empty()) return problem;
     rgba8_to_float_image(rgba, rgba.source_channels == 4
                                    ? std::vector<std::string>{"R", "G", "B", "A"}

@@ -815,12 +815,18 @@ TEST(DecodeImages, TruncationAtEveryLengthNeverCrashes) {
     for (size_t i = 0; i < rgb.size(); ++i) rgb[i] = uint8_t(i * 3 % 256);
     std::vector<uint8_t> png;
     ASSERT_EQ(encode_png_rgba8(rgba.data(), 24, 24, {}, png), "");
-    // An RGB PNG too: without alpha it is the one averaged as its rows decode.
+    // An RGB PNG and an RGB WebP too: without alpha they are the ones reduced as they
+    // decode.
+    uint8_t* webp_mem = nullptr;
+    const size_t webp_size = WebPEncodeRGB(rgb.data(), 24, 24, 24 * 3, 80.0f, &webp_mem);
+    const std::vector<uint8_t> webp_rgb(webp_mem, webp_mem + webp_size);
+    WebPFree(webp_mem);
+    ASSERT_FALSE(webp_rgb.empty());
     const std::vector<std::vector<uint8_t>> inputs = {
         png, make_png(png_spec(24, 24, 2, 8), std::vector<int>(rgb.begin(), rgb.end())),
-        encode_jpeg(24, 24, 3, JCS_RGB, rgb, 80), webp_lossless(rgba, 24, 24)};
+        encode_jpeg(24, 24, 3, JCS_RGB, rgb, 80), webp_lossless(rgba, 24, 24), webp_rgb};
     // At full size and at the smallest scale (min_texture_side 1: JPEGs at 1/8, the
-    // RGB PNG averaged in 8 x 8 blocks).
+    // RGB PNG averaged in 8 x 8 blocks, the RGB WebP rescaled to 3 x 3).
     for (const uint32_t min_side : {0u, 1u}) {
         for (const auto& full : inputs) {
             Scene scene;
@@ -1029,6 +1035,82 @@ TEST(DecodeImages, MinTextureSideAveragesAcrossRowChunks) {
                 << factor;
         }
     }
+}
+
+// A WebP without alpha is reduced by libwebp's rescaler as it decodes, to the scaled
+// sides that JPEG and PNG get; one with alpha keeps its size and its exact pixels.
+TEST(DecodeImages, MinTextureSideReducesOpaqueWebPs) {
+    // Four flat 8 x 8 blocks, lossless without alpha: each output pixel averages texels
+    // of one block only, so each quadrant keeps its block's colour.
+    const std::vector<std::vector<uint8_t>> colours = {
+        {255, 0, 0}, {0, 255, 0}, {0, 0, 255}, {200, 150, 50}};
+    const std::vector<uint8_t> rgb = four_blocks(3, colours);
+    uint8_t* mem = nullptr;
+    size_t size = WebPEncodeLosslessRGB(rgb.data(), 16, 16, 16 * 3, &mem);
+    ASSERT_GT(size, 0u);
+    const std::vector<uint8_t> opaque(mem, mem + size);
+    WebPFree(mem);
+    // Lossy, 37 x 41: the reduced sides round up as scaled_side() says.
+    const std::vector<uint8_t> odd_rgb(37 * 41 * 3, 90);
+    mem = nullptr;
+    size = WebPEncodeRGB(odd_rgb.data(), 37, 41, 37 * 3, 90.0f, &mem);
+    ASSERT_GT(size, 0u);
+    const std::vector<uint8_t> odd(mem, mem + size);
+    WebPFree(mem);
+    // With alpha (a cut-out corner): full size whatever the scale.
+    std::vector<uint8_t> rgba;
+    for (size_t i = 0; i < rgb.size(); i += 3)
+        rgba.insert(rgba.end(), {rgb[i], rgb[i + 1], rgb[i + 2], uint8_t(i < 48 ? 0 : 255)});
+    const std::vector<uint8_t> with_alpha = webp_lossless(rgba, 16, 16);
+    auto decode = [](const std::vector<uint8_t>& bytes, uint32_t min_side) {
+        Scene scene;
+        Image image;
+        image.encoded = bytes;
+        scene.images.push_back(std::move(image));
+        ImageDecodeOptions options;
+        options.min_texture_side = min_side;
+        Diagnostics diagnostics;
+        decode_images(scene, options, diagnostics);
+        EXPECT_TRUE(diagnostics.empty()) << diagnostics.warnings.front();
+        return std::move(scene.images[0]);
+    };
+    const Image full_alpha = decode(with_alpha, 0);
+    ASSERT_TRUE(full_alpha.decoded());
+    for (const auto& [min_side, side] : std::vector<std::pair<uint32_t, int>>{
+             {0, 16}, {9, 16}, {8, 8}, {4, 4}, {2, 2}, {1, 2}}) {
+        const Image out = decode(opaque, min_side);
+        ASSERT_TRUE(out.decoded()) << min_side;
+        EXPECT_EQ(out.width, side) << min_side;
+        EXPECT_EQ(out.height, side) << min_side;
+        EXPECT_EQ(out.source_channels, 3) << min_side;
+        int worst = 0;
+        const int half = out.width / 2;
+        for (int y = 0; y < out.height; ++y)
+            for (int x = 0; x < out.width; ++x) {
+                const auto& c = colours[size_t((y / half) * 2 + x / half)];
+                const uint8_t* p = out.pixels.data() + size_t(y * out.width + x) * 4;
+                for (int k = 0; k < 3; ++k)
+                    worst = std::max(worst, std::abs(int(p[k]) - int(c[size_t(k)])));
+                EXPECT_EQ(p[3], 255);
+            }
+        EXPECT_LE(worst, 1) << min_side;
+        const Image alpha = decode(with_alpha, min_side);
+        EXPECT_EQ(alpha.width, 16) << min_side;
+        EXPECT_EQ(alpha.height, 16) << min_side;
+        EXPECT_EQ(alpha.pixels, full_alpha.pixels) << min_side;
+    }
+    for (const int scale : {1, 2, 4, 8}) {
+        Rgba8Image out;
+        EXPECT_EQ(decode_webp_rgba8(odd.data(), odd.size(), 37, 41, out, scale), "") << scale;
+        EXPECT_EQ(out.width, scaled_side(37, scale)) << scale;
+        EXPECT_EQ(out.height, scaled_side(41, scale)) << scale;
+        EXPECT_EQ(out.pixels.size(), size_t(out.width) * size_t(out.height) * 4) << scale;
+        // The declared size is still checked against the bitstream's at every scale.
+        Rgba8Image bad;
+        EXPECT_NE(decode_webp_rgba8(odd.data(), odd.size(), 38, 41, bad, scale), "") << scale;
+    }
+    Rgba8Image out;
+    EXPECT_NE(decode_webp_rgba8(odd.data(), odd.size(), 37, 41, out, 3), "");
 }
 
 // --- The OpenImageIO module -----------------------------------------------------------
