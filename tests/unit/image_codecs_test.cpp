@@ -850,6 +850,21 @@ TEST(DecodeImages, TruncationAtEveryLengthNeverCrashes) {
     }
 }
 
+// The largest difference of an RGB channel from its quadrant's colour in an image of
+// four blocks (colours in four_blocks' order), at whatever size it was decoded.
+int max_quadrant_error(const Image& image, const std::vector<std::vector<uint8_t>>& colours) {
+    int worst = 0;
+    const int half = image.width / 2;
+    for (int y = 0; y < image.height; ++y)
+        for (int x = 0; x < image.width; ++x) {
+            const auto& c = colours[size_t((y / half) * 2 + x / half)];
+            const uint8_t* p = image.pixels.data() + size_t(y * image.width + x) * 4;
+            for (int k = 0; k < 3; ++k)
+                worst = std::max(worst, std::abs(int(p[k]) - int(c[size_t(k)])));
+        }
+    return worst;
+}
+
 // ImageDecodeOptions::min_texture_side: a JPEG is decoded at the smallest of 1/2, 1/4
 // and 1/8 that keeps its larger side at least that long, in libjpeg's DCT domain (each
 // output pixel about the mean of its block); a PNG with alpha stays at full size, and
@@ -889,24 +904,13 @@ TEST(DecodeImages, MinTextureSideDecodesJpegsSmaller) {
     };
     // Each quadrant of the output holds its block's colour (tolerance 3, as in
     // GrayRgbProgressiveAndCmykDecodeToKnownColours).
-    auto max_quadrant_error = [&](const Image& image) {
-        int worst = 0;
-        const int half = image.width / 2;
-        for (int y = 0; y < image.height; ++y)
-            for (int x = 0; x < image.width; ++x) {
-                const auto& c = colours[size_t((y / half) * 2 + x / half)];
-                const uint8_t* p = image.pixels.data() + size_t(y * image.width + x) * 4;
-                for (int k = 0; k < 3; ++k) worst = std::max(worst, std::abs(int(p[k]) - int(c[size_t(k)])));
-            }
-        return worst;
-    };
     for (const auto& [min_side, side] : std::vector<std::pair<uint32_t, int>>{
              {0, 16}, {9, 16}, {8, 8}, {4, 4}, {2, 2}, {1, 2}}) {
         const Scene scene = decode(min_side, 1u << 20);
         ASSERT_TRUE(scene.images[0].decoded()) << min_side;
         EXPECT_EQ(scene.images[0].width, side) << min_side;
         EXPECT_EQ(scene.images[0].height, side) << min_side;
-        EXPECT_LE(max_quadrant_error(scene.images[0]), 3) << min_side;
+        EXPECT_LE(max_quadrant_error(scene.images[0], colours), 3) << min_side;
         EXPECT_EQ(scene.images[1].width, 16) << min_side;  // RGBA PNG: full size
         EXPECT_EQ(scene.images[1].pixels, rgba) << min_side;
     }
@@ -1083,17 +1087,10 @@ TEST(DecodeImages, MinTextureSideReducesOpaqueWebPs) {
         EXPECT_EQ(out.width, side) << min_side;
         EXPECT_EQ(out.height, side) << min_side;
         EXPECT_EQ(out.source_channels, 3) << min_side;
-        int worst = 0;
-        const int half = out.width / 2;
-        for (int y = 0; y < out.height; ++y)
-            for (int x = 0; x < out.width; ++x) {
-                const auto& c = colours[size_t((y / half) * 2 + x / half)];
-                const uint8_t* p = out.pixels.data() + size_t(y * out.width + x) * 4;
-                for (int k = 0; k < 3; ++k)
-                    worst = std::max(worst, std::abs(int(p[k]) - int(c[size_t(k)])));
-                EXPECT_EQ(p[3], 255);
-            }
-        EXPECT_LE(worst, 1) << min_side;
+        EXPECT_LE(max_quadrant_error(out, colours), 1) << min_side;
+        bool opaque_alpha = true;
+        for (size_t i = 3; i < out.pixels.size(); i += 4) opaque_alpha &= out.pixels[i] == 255;
+        EXPECT_TRUE(opaque_alpha) << min_side;
         const Image alpha = decode(with_alpha, min_side);
         EXPECT_EQ(alpha.width, 16) << min_side;
         EXPECT_EQ(alpha.height, 16) << min_side;
