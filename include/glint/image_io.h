@@ -43,9 +43,8 @@ struct ImageDecodeOptions {
     // Image::width and height are then the reduced ones; UVs address the same image.
     // PNGs and WebPs with alpha (averaging colour with transparent texels would bleed
     // into the edges, and averaged coverage would move alpha-MASK cutoffs) are decoded
-    // at full size. The total budget still counts
-    // every image at its declared size (a progressive JPEG's coefficients take
-    // full-size memory at any scale).
+    // at full size. The total budget still counts every image at its declared size (a
+    // progressive JPEG's coefficients take full-size memory at any scale).
     uint32_t min_texture_side = 0;
 };
 
