@@ -85,7 +85,10 @@ std::map<int32_t, std::set<std::string>> texture_uses(const Scene& scene) {
     return uses;
 }
 
-json describe(const Scene& scene, const GeometrySummary& rest, const Diagnostics& diag) {
+// `variant`: the KHR_materials_variants variant whose materials the primitives show
+// (kInvalidIndex: the default materials).
+json describe(const Scene& scene, const GeometrySummary& rest, const Diagnostics& diag,
+              int32_t variant) {
     json j;
     j["file"] = scene.source_path;
     j["generator"] = scene.generator;
@@ -100,6 +103,10 @@ json describe(const Scene& scene, const GeometrySummary& rest, const Diagnostics
     j["cameras"] = scene.cameras.size();
     j["lights"] = scene.lights.size();
     j["variants"] = scene.variants;  // KHR_materials_variants names, by index
+    // The variant the primitives' materials are shown for (null: the defaults).
+    j["variant"] = variant >= 0 && static_cast<size_t>(variant) < scene.variants.size()
+                       ? json({{"index", variant}, {"name", scene.variants[size_t(variant)]}})
+                       : json(nullptr);
 
     json scenes = json::array();
     for (const SceneRoot& s : scene.scenes) scenes.push_back({{"name", s.name}, {"nodes", s.nodes}});
@@ -348,6 +355,10 @@ void print_text(const json& j) {
         mi = 0;
         for (const json& v : j["variants"])
             line(fmt::format("    [{}] \"{}\"", mi++, v.get<std::string>()));
+        if (!j["variant"].is_null())
+            line(fmt::format("    primitives show variant [{}] \"{}\"'s materials",
+                             j["variant"]["index"].get<int>(),
+                             j["variant"]["name"].get<std::string>()));
     }
     line(fmt::format("  skins       {}", j["skins"].get<size_t>()));
     mi = 0;
@@ -381,8 +392,12 @@ int inspect_main(int argc, char** argv) {
     CLI::App app{"Print what a glTF 2.0 asset (.gltf or .glb) holds", "glint inspect"};
     std::string file;
     bool as_json = false;
+    std::string variant_selector;
     app.add_option("FILE", file, "the .gltf or .glb asset")->required();
     app.add_flag("--json", as_json, "print one JSON object on stdout");
+    app.add_option("--variant", variant_selector,
+                   "show the primitives' materials under this KHR_materials_variants "
+                   "variant, by index or name (default: the default materials)");
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
@@ -395,6 +410,14 @@ int inspect_main(int argc, char** argv) {
         std::fprintf(stderr, "glint inspect: %s\n", scene.error().message.c_str());
         return exit_code::kError;
     }
+    // As for pose and render: an unknown variant is a usage error listing the asset's.
+    const Result<int32_t> variant = find_material_variant(*scene, variant_selector);
+    if (!variant) {
+        std::fprintf(stderr, "glint inspect: %s: --variant: %s\n", file.c_str(),
+                     variant.error().message.c_str());
+        return exit_code::kUsage;
+    }
+    select_material_variant(*scene, *variant);
     decode_images(*scene, ImageDecodeOptions{}, diag);
     PoseOptions rest;
     rest.animation = kRestPose;
@@ -403,7 +426,7 @@ int inspect_main(int argc, char** argv) {
     const GeometrySummary summary = summarize_geometry(*scene, pose, pose_diag);
     diag.merge(pose_diag);
 
-    const json j = describe(*scene, summary, diag);
+    const json j = describe(*scene, summary, diag, *variant);
     if (as_json) std::printf("%s\n", j.dump(2).c_str());
     else print_text(j);
     return exit_code::kOk;

@@ -185,8 +185,8 @@ TEST(TurntableCli, AnimatedMaterialColourFollowsTheFrameTime) {
 }
 
 // KHR_materials_variants: --variant gives render, thumb and turntable the variant's
-// materials; thumb's up-to-date check tells variants apart; an unknown variant is a
-// usage error naming the asset's variants.
+// materials, and inspect shows them; thumb's up-to-date check tells variants apart; an
+// unknown variant is a usage error naming the asset's variants.
 TEST(VariantsCli, RenderThumbAndTurntableUseTheChosenVariant) {
     const fs::path dir = scratch("variants_cli");
     json g = one_cube();  // material 0 red (0.8, 0.1, 0.1), material 1 grey
@@ -232,6 +232,28 @@ TEST(VariantsCli, RenderThumbAndTurntableUseTheChosenVariant) {
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_NE(r.out.find("variants    2"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("[1] \"Blue\""), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.find("primitives show variant"), std::string::npos) << r.out;
+    // inspect --variant shows the primitives' materials under that variant.
+    r = run_glint(dir, "inspect cube.gltf --json");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    json inspected = json::parse(r.out);
+    EXPECT_TRUE(inspected["variant"].is_null());
+    EXPECT_EQ(inspected["mesh_list"][0]["primitives"][0]["material"], 0);
+    r = run_glint(dir, "inspect cube.gltf --json --variant Blue");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    inspected = json::parse(r.out);
+    EXPECT_EQ(inspected["variant"]["index"], 1);
+    EXPECT_EQ(inspected["variant"]["name"], "Blue");
+    EXPECT_EQ(inspected["mesh_list"][0]["primitives"][0]["material"], 2);
+    r = run_glint(dir, "inspect cube.gltf --variant 1");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("primitives show variant [1] \"Blue\"'s materials"),
+              std::string::npos) << r.out;
+    r = run_glint(dir, "inspect cube.gltf --variant Teal");
+    EXPECT_EQ(r.exit_code, 3);
+    EXPECT_NE(r.err.find("glint inspect: cube.gltf: --variant: "), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("no variant 'Teal'; the asset has 2 (0 'Red', 1 'Blue')"),
+              std::string::npos) << r.err;
 
     // A thumb manifest line picks its own variant.
     {

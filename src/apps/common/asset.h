@@ -48,8 +48,8 @@ struct LoadedAsset {
 
 // What a caller may add to load_posed_asset.
 struct AssetLoadExtras {
-    // ImageDecodeOptions::min_texture_side (thumb: JPEG and opaque PNG textures
-    // decoded at reduced size); 0: full size.
+    // ImageDecodeOptions::min_texture_side (thumb: JPEG textures and PNG and WebP ones
+    // without alpha decoded at reduced size); 0: full size.
     uint32_t min_texture_side = 0;
     // The file's SHA-256 when the caller already has it (thumb hashes first, to skip
     // up-to-date outputs): then it is not hashed again.
