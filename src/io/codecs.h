@@ -51,6 +51,12 @@ void rgba8_to_float_image(const Rgba8Image& rgba, std::vector<std::string> chann
                                             int scale_denominator = 1);
 // The texture decoders' scales (ImageDecodeOptions::min_texture_side): 1, 2, 4 or 8.
 inline bool is_scale_denominator(int d) { return d == 1 || d == 2 || d == 4 || d == 8; }
+// The decoders' answer to a scale they cannot take ("" for 1, 2, 4 and 8), naming the
+// format ("JPEG", "PNG", "WebP").
+inline std::string scale_denominator_problem(const char* format, int d) {
+    if (is_scale_denominator(d)) return "";
+    return std::string(format) + " scale 1/" + std::to_string(d) + " is not 1, 1/2, 1/4 or 1/8";
+}
 // A side of `size` pixels decoded at 1 / scale_denominator: rounded up, as libjpeg does
 // and as the PNG reduction's narrower edge blocks give.
 inline int scaled_side(int size, int scale_denominator) {

@@ -140,8 +140,9 @@ private:
 
 std::string decode_jpeg_rgba8(const uint8_t* data, size_t size, int expect_w, int expect_h,
                               Rgba8Image& out, int scale_denominator) {
-    if (!is_scale_denominator(scale_denominator))
-        return "JPEG scale 1/" + std::to_string(scale_denominator) + " is not 1, 1/2, 1/4 or 1/8";
+    if (std::string problem = scale_denominator_problem("JPEG", scale_denominator);
+        !problem.empty())
+        return problem;
     JpegReader reader;
     JpegSession* s = reader.session();
     if (!jpeg_begin(s, data, size, scale_denominator))

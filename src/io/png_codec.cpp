@@ -270,8 +270,9 @@ int png_write_all(PngWriteSession* s, const uint8_t* rgba, int w, int h, png_tex
 
 std::string decode_png_rgba8(const uint8_t* data, size_t size, int expect_w, int expect_h,
                              Rgba8Image& out, int scale_denominator) {
-    if (!is_scale_denominator(scale_denominator))
-        return "PNG scale 1/" + std::to_string(scale_denominator) + " is not 1, 1/2, 1/4 or 1/8";
+    if (std::string problem = scale_denominator_problem("PNG", scale_denominator);
+        !problem.empty())
+        return problem;
     PngReader reader(data, size);
     PngLayout layout;
     std::vector<uint8_t> pixels;

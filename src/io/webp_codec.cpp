@@ -70,8 +70,9 @@ std::string webp_decode(const uint8_t* data, size_t size, int expect_w, int expe
 
 std::string decode_webp_rgba8(const uint8_t* data, size_t size, int expect_w, int expect_h,
                               Rgba8Image& out, int scale_denominator) {
-    if (!is_scale_denominator(scale_denominator))
-        return "WebP scale 1/" + std::to_string(scale_denominator) + " is not 1, 1/2, 1/4 or 1/8";
+    if (std::string problem = scale_denominator_problem("WebP", scale_denominator);
+        !problem.empty())
+        return problem;
     return webp_decode(data, size, expect_w, expect_h, true, scale_denominator, out);
 }
 
