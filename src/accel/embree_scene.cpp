@@ -293,16 +293,6 @@ struct Builder {
     }
 };
 
-// Upper 3x3 inverse transpose, or false when the transform is singular or non-finite
-// (a node animated to scale 0 is a legitimate way to hide it).
-bool normal_matrix(const mat4& world_from_object, mat3& out) {
-    const mat3 linear(world_from_object);
-    const float det = glm::determinant(linear);
-    if (!is_finite(det) || det == 0.0f) return false;
-    out = glm::transpose(glm::inverse(linear));
-    return is_finite(out[0]) && is_finite(out[1]) && is_finite(out[2]);
-}
-
 }  // namespace
 
 Result<AccelScene> build_accel(const FlatScene& flat, const AccelOptions& options,

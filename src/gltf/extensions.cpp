@@ -29,8 +29,9 @@ const std::vector<ExtensionSupport>& known_extensions() {
         {"KHR_materials_ior", SupportLevel::Full, "dielectric Fresnel f0 from the ior"},
         {"KHR_materials_specular", SupportLevel::Full,
          "dielectric specular strength and F0 colour, factors and textures"},
-        {"KHR_materials_clearcoat", SupportLevel::Partial,
-         "GGX coat layer (strength, roughness, normal map); emission is not darkened by it"},
+        {"KHR_materials_clearcoat", SupportLevel::Full,
+         "GGX coat layer (strength, roughness, normal map) over the material and its "
+         "emission"},
         {"KHR_materials_sheen", SupportLevel::Full,
          "Charlie fibre layer over the material, albedo-scaled; beneath a clearcoat"},
         {"KHR_materials_iridescence", SupportLevel::Full,

@@ -3,10 +3,12 @@
 // sampled point), uniform area sampling and solid-angle pdfs for MIS.
 #pragma once
 
+#include <array>
 #include <cstdint>
 
 #include "glint/math.h"
 #include "glint/scene.h"
+#include "material/shading_point.h"
 
 namespace glint {
 
@@ -15,6 +17,15 @@ struct EmissiveTriangle {
     int32_t material = kInvalidIndex;   // Scene material (for emission and its texture)
     vec2 uv0{0.0f}, uv1{0.0f}, uv2{0.0f};  // the UV set the emissive texture reads
                                            // (material.emissive_texture.tex_coord)
+};
+
+// An emissive triangle's vertex attributes in world space, in the order of p0, p1, p2
+// (geometric_normal unused: the triangle's own normal is). Materials with a clearcoat
+// need them: KHR_materials_clearcoat dims emission by the coat's strength and normal
+// (textures, normal map) at the point, so a light sample shades its point as a ray
+// hit there is shaded.
+struct EmitterSurface {
+    std::array<SurfaceAttributes, 3> vertex;
 };
 
 // Derived per-triangle data, computed once by the light sampler.
@@ -27,11 +38,17 @@ struct EmissiveTriangleInfo {
 
 EmissiveTriangleInfo compute_emissive_info(const Scene& scene, const EmissiveTriangle& t);
 
-// Radiance leaving the triangle at barycentrics (b0, b1) (b2 = 1 - b0 - b1) toward a
-// point on side `front` (true: the normal's side). Zero on the back of a single-sided
-// material, matching compute_shading_point().
+// Radiance leaving the triangle at barycentrics (b0, b1) (b2 = 1 - b0 - b1) in
+// direction `toward` (unit, world), the value compute_shading_point() gives a ray hit
+// there as emission: zero on the back of a single-sided material, and dimmed by a
+// clearcoat, for which `surface` (may be null: no coat is applied) carries the
+// vertices' attributes.
 vec3 eval_triangle_emission(const Scene& scene, const EmissiveTriangle& t,
-                            const EmissiveTriangleInfo& info, const vec2& bary, bool front);
+                            const EmissiveTriangleInfo& info, const EmitterSurface* surface,
+                            const vec2& bary, const vec3& toward);
+
+// Whether eval_triangle_emission needs an EmitterSurface for a triangle of `material`.
+bool emission_needs_surface(const Material& material);
 
 // Whether a material emits at all (a non-zero emissive factor x strength).
 bool material_is_emissive(const Material& material);

@@ -16,11 +16,14 @@ namespace glint {
 void LightSampler::build(const Scene& scene, const Environment* environment,
                          std::vector<PunctualLight> punctual,
                          std::vector<EmissiveTriangle> triangles,
-                         const Bounds3& scene_bounds) {
+                         const Bounds3& scene_bounds,
+                         std::vector<EmitterSurface> surfaces) {
     scene_ = &scene;
     environment_ = environment;
     punctual_ = std::move(punctual);
     triangles_ = std::move(triangles);
+    surfaces_ = std::move(surfaces);
+    if (!surfaces_.empty()) surfaces_.resize(triangles_.size());
     info_.resize(triangles_.size());
     // A textured emitter's average emission takes 16 texture lookups per triangle (most
     // of the light set-up time); each task writes its own entries only.
@@ -149,9 +152,14 @@ LightSample LightSampler::sample_geometry(const vec3& p, const LightChoice& choi
     return sample(p, choice, false);
 }
 
+vec3 LightSampler::emission(uint32_t i, const vec2& bary, const vec3& toward) const {
+    return eval_triangle_emission(*scene_, triangles_[i], info_[i],
+                                  surfaces_.empty() ? nullptr : &surfaces_[i], bary, toward);
+}
+
 vec3 LightSampler::radiance(const LightSample& s) const {
     if (!s.radiance_deferred) return s.li;
-    return eval_triangle_emission(*scene_, triangles_[s.index], info_[s.index], s.bary, s.front);
+    return emission(s.index, s.bary, -s.wi);
 }
 
 LightSample LightSampler::sample(const vec3& p, const LightChoice& choice,
@@ -212,7 +220,7 @@ LightSample LightSampler::sample(const vec3& p, const LightChoice& choice,
         s.valid = is_finite(s.pdf) && (s.front || info.two_sided);
         return s;
     }
-    s.li = eval_triangle_emission(*scene_, t, info, b, s.front);
+    s.li = emission(i, b, -s.wi);
     s.valid = is_finite(s.pdf) && (s.li.x > 0.0f || s.li.y > 0.0f || s.li.z > 0.0f);
     return s;
 }
@@ -241,9 +249,10 @@ float LightSampler::pdf_triangle(uint32_t index, const vec3& p_ref,
 vec3 LightSampler::eval_triangle(uint32_t index, const vec2& bary, const vec3& p_ref) const {
     if (index >= triangles_.size()) return vec3(0.0f);
     const EmissiveTriangle& t = triangles_[index];
-    const EmissiveTriangleInfo& info = info_[index];
     const vec3 q = bary.x * t.p0 + bary.y * t.p1 + (1.0f - bary.x - bary.y) * t.p2;
-    return eval_triangle_emission(*scene_, t, info, bary, glm::dot(info.normal, p_ref - q) > 0.0f);
+    const vec3 d = p_ref - q;
+    const float len = glm::length(d);
+    return len > 0.0f ? emission(index, bary, d / len) : vec3(0.0f);
 }
 
 }  // namespace glint

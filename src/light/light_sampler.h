@@ -59,10 +59,12 @@ public:
     // given: the integrator keeps its own map from a hit (geometry, primitive) to that
     // index for pdf_triangle(). Emissive triangles with zero area or no emission are
     // kept (so indices stay valid) but never chosen. scene_bounds sizes the power
-    // estimate of the environment and directional lights.
+    // estimate of the environment and directional lights. `surfaces` is empty or holds
+    // one entry per triangle, which those of materials with emission_needs_surface()
+    // must fill (without one their emission is not dimmed by the coat).
     void build(const Scene& scene, const Environment* environment,
                std::vector<PunctualLight> punctual, std::vector<EmissiveTriangle> triangles,
-               const Bounds3& scene_bounds);
+               const Bounds3& scene_bounds, std::vector<EmitterSurface> surfaces = {});
 
     bool empty() const { return !(select_.integral() > 0.0f); }
     size_t triangle_count() const { return triangles_.size(); }
@@ -125,12 +127,15 @@ private:
     LightSample sample(const vec3& p, const LightChoice& choice, bool with_radiance) const;
     // An environment other than a uniform one: its samples are directions.
     bool environment_sampled() const;
+    // eval_triangle_emission of triangle i toward `toward`.
+    vec3 emission(uint32_t i, const vec2& bary, const vec3& toward) const;
 
     const Scene* scene_ = nullptr;
     const Environment* environment_ = nullptr;
     std::vector<PunctualLight> punctual_;
     std::vector<EmissiveTriangle> triangles_;
     std::vector<EmissiveTriangleInfo> info_;
+    std::vector<EmitterSurface> surfaces_;  // empty, or one per triangle
     Distribution1D select_;  // slots: [environment?] [punctual...] [triangles...]
     uint32_t punctual_offset_ = 0;
     uint32_t triangle_offset_ = 0;

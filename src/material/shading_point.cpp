@@ -356,8 +356,14 @@ ShadingPoint compute_shading_point(const Scene& scene, const Material& m,
     if (!m.unlit && (m.sheen_color_factor.x > 0.0f || m.sheen_color_factor.y > 0.0f ||
                      m.sheen_color_factor.z > 0.0f))
         add_sheen(m, bound, textures, sp);
-    if (m.clearcoat_factor > 0.0f)
+    if (m.clearcoat_factor > 0.0f) {
         add_clearcoat(m, bound, textures, tbn, has_tangent, interpolated, side, wo, sp);
+        // KHR_materials_clearcoat, "Emission": the coat lies over the emission too, which
+        // it dims by 1 - clearcoat x Fc(V.Nc). Emissive triangles sampled as lights get
+        // this same value (eval_triangle_emission shades the light point).
+        if (!m.unlit && sp.bsdf.coat > 0.0f)
+            sp.emission *= 1.0f - clearcoat_weight(sp.bsdf, sp.frame.to_local(wo));
+    }
     // KHR_materials_transmission must not be used with KHR_materials_unlit (the
     // extension's exclusions); an unlit surface stays unlit.
     if (m.transmission_factor > 0.0f && !m.unlit) add_transmission(m, bound, textures, wo, sp);

@@ -393,6 +393,35 @@ TEST(Mis, MinorLightsBesideAUniformEnvironmentStayUnbiased) {
     EXPECT_GT(minor.stats.shadow_rays * 10, major.stats.shadow_rays * 5);
 }
 
+// KHR_materials_clearcoat dims emission by the coat at the emitting point, seen from the
+// receiver. Light sampling must dim it as the path loop does, or the floor under a coated
+// lamp differs between the two estimators. The coat's normal map tilts it by about 74
+// degrees, so that the dimming varies strongly over the floor (from a few percent to
+// most of the light).
+TEST(Mis, CoatedEmitterLightsAlikeWithAndWithoutLightSampling) {
+    SceneBuilder b;
+    b.add_mesh(make_quad(vec3(0.0f), vec3(3, 0, 0), vec3(0, 0, -3),
+                         b.add_material(make_material(vec4(0.8f), 0.0f, 1.0f))));
+    Image tilt;
+    tilt.width = tilt.height = 1;
+    tilt.pixels = {240, 128, 160, 255};
+    b.scene.images.push_back(tilt);
+    Texture map;
+    map.image = 0;
+    b.scene.textures.push_back(map);
+    Material lamp = make_material(vec4(0.0f, 0.0f, 0.0f, 1.0f), 0.0f, 1.0f);
+    lamp.emissive_factor = vec3(1.0f, 0.9f, 0.8f);
+    lamp.emissive_strength = 6.0f;
+    lamp.clearcoat_factor = 1.0f;
+    lamp.clearcoat_normal_texture.texture = 0;
+    b.add_mesh(make_quad(vec3(0.0f, 1.2f, 0.0f), vec3(0.6f, 0, 0), vec3(0, 0, 0.6f),
+                         b.add_material(lamp)));
+    RenderSettings s = look_at(48, 512, vec3(0.0f, 2.0f, 4.0f), vec3(0.0f, 0.4f, 0.0f), 45.0f);
+    s.environment.mode = EnvironmentMode::None;
+    s.max_bounces = 8;
+    expect_nee_matches_bsdf_only(b.scene, s, "coated lamp");
+}
+
 // ---------------------------------------------------------------------------------------
 // Determinism
 

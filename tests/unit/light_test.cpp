@@ -9,6 +9,8 @@
 
 #include "core/rng.h"
 #include "light/light_sampler.h"
+#include "material/bsdf.h"
+#include "material/shading_point.h"
 
 namespace glint {
 namespace {
@@ -134,17 +136,90 @@ TEST(Emissive, SidednessAndTexturedEmission) {
     const EmissiveTriangleInfo info = compute_emissive_info(scene, t);
     EXPECT_NEAR(info.area, 0.5f, 1e-6f);
     EXPECT_NEAR(glm::length(info.normal - vec3(0, -1, 0)), 0.0f, 1e-6f);
-    EXPECT_EQ(eval_triangle_emission(scene, t, info, vec2(0.3f), true), vec3(2.0f));
-    EXPECT_EQ(eval_triangle_emission(scene, t, info, vec2(0.3f), false), vec3(0.0f));
+    const vec3 down(0, -1, 0);  // toward the front side
+    EXPECT_EQ(eval_triangle_emission(scene, t, info, nullptr, vec2(0.3f), down), vec3(2.0f));
+    EXPECT_EQ(eval_triangle_emission(scene, t, info, nullptr, vec2(0.3f), -down), vec3(0.0f));
     const EmissiveTriangle t1 = tri(0, 0, 1, 1, 1);
     const EmissiveTriangleInfo i1 = compute_emissive_info(scene, t1);
-    EXPECT_EQ(eval_triangle_emission(scene, t1, i1, vec2(0.3f), false), vec3(2.0f));
+    EXPECT_EQ(eval_triangle_emission(scene, t1, i1, nullptr, vec2(0.3f), -down), vec3(2.0f));
     const EmissiveTriangle t2 = tri(0, 0, 1, 1, 2);
     const EmissiveTriangleInfo i2 = compute_emissive_info(scene, t2);
-    const vec3 e = eval_triangle_emission(scene, t2, i2, vec2(0.2f), true);
+    const vec3 e = eval_triangle_emission(scene, t2, i2, nullptr, vec2(0.2f), down);
     EXPECT_NEAR(e.x, 0.5029f, 2e-4f);  // factor x sRGB-decoded code 188
     EXPECT_NEAR(e.y, 0.5f * 0.5029f, 2e-4f);
     EXPECT_NEAR(i2.average_emission.x, 0.5029f, 2e-4f);
+}
+
+// KHR_materials_clearcoat dims emission by the coat at the emitting point. A light
+// sample of a coated emitter shades its point as a ray hit there is shaded: the coat's
+// strength texture and its normal map at the point's UV, seen from the receiver.
+TEST(LightSampler, CoatedEmitterSamplesCarryTheShadedEmission) {
+    Scene scene = make_scene();
+    // Image 1: a coat normal map tilted toward +x (R 230); image 2: coat strength R 200.
+    for (const uint8_t r : {uint8_t{230}, uint8_t{200}}) {
+        Image img;
+        img.width = img.height = 1;
+        img.pixels = {r, 128, 200, 255};
+        scene.images.push_back(img);
+        Texture t;
+        t.image = static_cast<int32_t>(scene.images.size()) - 1;
+        scene.textures.push_back(t);
+    }
+    Material coated = scene.materials[2];  // textured emission, single-sided
+    coated.clearcoat_factor = 1.0f;
+    coated.clearcoat_normal_texture.texture = 1;
+    coated.clearcoat_texture.texture = 2;
+    coated.clearcoat_texture.tex_coord = 1;  // a UV set the emissive texture does not use
+    scene.materials.push_back(coated);
+    const auto material = static_cast<int32_t>(scene.materials.size()) - 1;
+
+    const EmissiveTriangle t = tri(-1, -1, 2, 1, material);  // in y = 1, facing -y
+    EmitterSurface surface;
+    const vec2 uv0[3] = {vec2(0.0f), vec2(1.0f, 0.0f), vec2(0.0f, 1.0f)};
+    for (int v = 0; v < 3; ++v) {
+        SurfaceAttributes& a = surface.vertex[static_cast<size_t>(v)];
+        a.shading_normal = vec3(0, -1, 0);
+        a.tangent = vec4(1, 0, 0, 1);
+        a.uv_count = 2;
+        a.uv = {uv0[v], vec2(0.5f), vec2(0.0f), vec2(0.0f)};
+    }
+    LightSampler ls;
+    ls.build(scene, nullptr, {}, {t}, Bounds3(), {surface});
+    LightSampler bare;  // the same triangle without its surface: undimmed
+    bare.build(scene, nullptr, {}, {t}, Bounds3());
+    Pcg32 rng(5);
+    int dimmed_more = 0;
+    for (int i = 0; i < 2000; ++i) {
+        const vec3 p(4.0f * rng.next_float() - 2.0f, -0.5f * rng.next_float(),
+                     4.0f * rng.next_float() - 2.0f);
+        const float u_select = rng.next_float();
+        const vec2 u(rng.next_float(), rng.next_float());
+        const LightSample s = ls.sample(p, u_select, u);
+        ASSERT_TRUE(s.valid);
+        // What a ray from p hitting that point would see.
+        const float b2 = 1.0f - s.bary.x - s.bary.y;
+        SurfaceAttributes hit;
+        hit.geometric_normal = vec3(0, -1, 0);
+        hit.shading_normal = vec3(0, -1, 0);
+        hit.tangent = vec4(1, 0, 0, 1);
+        hit.uv_count = 2;
+        hit.uv = {s.bary.y * uv0[1] + b2 * uv0[2], vec2(0.5f), vec2(0.0f), vec2(0.0f)};
+        const vec3 seen = compute_shading_point(scene, material, hit, -s.wi).emission;
+        ASSERT_NEAR(s.li.x, seen.x, 1e-4f * seen.x);
+        ASSERT_NEAR(s.li.y, seen.y, 1e-4f * seen.y);
+        // The integrator's deferred form and eval_triangle agree.
+        const LightSample g = ls.sample_geometry(p, ls.choose(u_select, u));
+        ASSERT_EQ(ls.radiance(g), s.li);
+        ASSERT_NEAR(ls.eval_triangle(0, s.bary, p).x, s.li.x, 1e-4f * s.li.x);
+        // Dimmed by the coat: at least by its strength x 0.04, at most entirely.
+        const vec3 undimmed = bare.sample(p, u_select, u).li;
+        const float strength = 200.0f / 255.0f;
+        ASSERT_LE(s.li.x, undimmed.x * (1.0f - strength * kDielectricF0) * (1.0f + 1e-5f));
+        ASSERT_GT(s.li.x, 0.0f);
+        // The tilted coat normal (toward +x) dims light leaving toward -x more.
+        if (s.wi.x > 0.5f && s.li.x < undimmed.x * (1.0f - strength * 0.1f)) ++dimmed_more;
+    }
+    EXPECT_GT(dimmed_more, 10);
 }
 
 TEST(LightSampler, SelectsInProportionToPower) {

@@ -298,6 +298,42 @@ TEST(ShadingPoint, ClearcoatFactorsTexturesAndNormal) {
     EXPECT_EQ(compute_shading_point(scene, 0, flat_up(), up).bsdf.coat, 0.0f);
 }
 
+// KHR_materials_clearcoat, "Emission": the coat lies over the emission too, which it
+// dims by 1 - clearcoat x Fc(V.Nc), Fc = 0.04 + 0.96 (1 - V.Nc)^5: by 2% facing a
+// half-strength coat, more toward grazing. Unlit surfaces stay undimmed.
+TEST(ShadingPoint, ClearcoatDimsEmission) {
+    Scene scene = make_scene();
+    Material m = scene.materials[0];  // emissive: (1, 0.5, 0) x sRGB 188 x 4
+    m.clearcoat_factor = 0.5f;
+    scene.materials.push_back(m);
+    Material unlit = scene.materials[2];
+    unlit.clearcoat_factor = 1.0f;
+    scene.materials.push_back(unlit);
+    const auto n = static_cast<int32_t>(scene.materials.size());
+    const vec3 up(0, 0, 1);
+    const vec3 bare = compute_shading_point(scene, 0, flat_up(), up).emission;
+    ASSERT_GT(bare.x, 1.0f);
+    const vec3 facing = compute_shading_point(scene, n - 2, flat_up(), up).emission;
+    EXPECT_NEAR(facing.x, bare.x * (1.0f - 0.5f * kDielectricF0), 1e-5f * bare.x);
+    EXPECT_NEAR(facing.y, bare.y * (1.0f - 0.5f * kDielectricF0), 1e-5f * bare.y);
+    const vec3 grazing = glm::normalize(vec3(1.0f, 0.0f, 0.2f));
+    const float m5 = std::pow(1.0f - grazing.z, 5.0f);
+    const float fc = kDielectricF0 + (1.0f - kDielectricF0) * m5;
+    // Emission itself does not depend on the direction: the coat alone changes it.
+    ASSERT_EQ(compute_shading_point(scene, 0, flat_up(), grazing).emission, bare);
+    const vec3 dimmed = compute_shading_point(scene, n - 2, flat_up(), grazing).emission;
+    EXPECT_NEAR(dimmed.x, bare.x * (1.0f - 0.5f * fc), 1e-4f * bare.x);
+    EXPECT_LT(dimmed.x, 0.85f * bare.x);  // 1 - 0.5 x 0.36
+    // The bound-texture path gives the same value.
+    const std::vector<MaterialTextures> bound = bind_scene_materials(scene);
+    EXPECT_EQ(compute_shading_point(scene, scene.materials[n - 2], textures_of(bound, n - 2),
+                                    flat_up(), grazing)
+                  .emission,
+              dimmed);
+    EXPECT_EQ(compute_shading_point(scene, n - 1, flat_up(), grazing).emission,
+              compute_shading_point(scene, 2, flat_up(), grazing).emission);
+}
+
 // KHR_materials_transmission: factor x texture R (linear). A smooth surface keeps the
 // transmitted light out of the BSDF as its straight transmittance; a rough one gets the
 // BTDF lobe; both keep the diffuse share 1 - transmission. Unlit stays unlit.
