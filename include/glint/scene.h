@@ -322,14 +322,20 @@ enum class AnimatedProperty : uint8_t {
     AnisotropyStrength, AnisotropyRotation, IridescenceFactor, IridescenceIor,
     IridescenceThicknessMinimum, IridescenceThicknessMaximum, TransmissionFactor,
     ThicknessFactor, AttenuationDistance, AttenuationColor, Dispersion,
-    DiffuseTransmissionFactor, DiffuseTransmissionColorFactor,
+    DiffuseTransmissionFactor, DiffuseTransmissionColorFactor, ClearcoatNormalScale,
     TextureOffset, TextureRotation, TextureScale,
     LightColor, LightIntensity, LightRange, LightInnerConeAngle, LightOuterConeAngle,
     CameraYfov, CameraAspectRatio, CameraZnear, CameraZfar, CameraXmag, CameraYmag,
 };
 
-// The texture slots whose KHR_texture_transform can be animated.
-enum class TextureSlot : uint8_t { None, BaseColor, MetallicRoughness, Normal, Occlusion, Emissive };
+// The texture slots whose KHR_texture_transform can be animated: the core material's
+// and those of the KHR_materials_* extensions glint renders.
+enum class TextureSlot : uint8_t {
+    None, BaseColor, MetallicRoughness, Normal, Occlusion, Emissive,
+    Specular, SpecularColor, Clearcoat, ClearcoatRoughness, ClearcoatNormal, SheenColor,
+    SheenRoughness, Anisotropy, Iridescence, IridescenceThickness, Transmission,
+    DiffuseTransmission, DiffuseTransmissionColor,
+};
 
 struct AnimationSampler {
     std::vector<float> times;   // seconds, strictly increasing after validation

@@ -354,6 +354,19 @@ TextureRef* texture_slot(Material& m, TextureSlot slot) {
         case TextureSlot::Normal: return &m.normal_texture;
         case TextureSlot::Occlusion: return &m.occlusion_texture;
         case TextureSlot::Emissive: return &m.emissive_texture;
+        case TextureSlot::Specular: return &m.specular_texture;
+        case TextureSlot::SpecularColor: return &m.specular_color_texture;
+        case TextureSlot::Clearcoat: return &m.clearcoat_texture;
+        case TextureSlot::ClearcoatRoughness: return &m.clearcoat_roughness_texture;
+        case TextureSlot::ClearcoatNormal: return &m.clearcoat_normal_texture;
+        case TextureSlot::SheenColor: return &m.sheen_color_texture;
+        case TextureSlot::SheenRoughness: return &m.sheen_roughness_texture;
+        case TextureSlot::Anisotropy: return &m.anisotropy_texture;
+        case TextureSlot::Iridescence: return &m.iridescence_texture;
+        case TextureSlot::IridescenceThickness: return &m.iridescence_thickness_texture;
+        case TextureSlot::Transmission: return &m.transmission_texture;
+        case TextureSlot::DiffuseTransmission: return &m.diffuse_transmission_texture;
+        case TextureSlot::DiffuseTransmissionColor: return &m.diffuse_transmission_color_texture;
         case TextureSlot::None: break;
     }
     return nullptr;
@@ -375,6 +388,7 @@ void apply_to_material(const Pose::PropertyValue& p, Material& m) {
         case AnimatedProperty::EmissiveStrength: m.emissive_strength = std::max(0.0f, v[0]); break;
         case AnimatedProperty::AlphaCutoff: m.alpha_cutoff = std::max(0.0f, v[0]); break;
         case AnimatedProperty::NormalScale: m.normal_texture.scale = v[0]; break;
+        case AnimatedProperty::ClearcoatNormalScale: m.clearcoat_normal_texture.scale = v[0]; break;
         case AnimatedProperty::OcclusionStrength: m.occlusion_texture.scale = v[0]; break;
         case AnimatedProperty::Ior: m.ior = v[0] == 0.0f || v[0] >= 1.0f ? v[0] : 1.5f; break;
         case AnimatedProperty::SpecularFactor: m.specular_factor = unit(v[0]); break;

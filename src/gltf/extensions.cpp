@@ -16,7 +16,8 @@ const std::vector<ExtensionSupport>& known_extensions() {
         {"EXT_texture_webp", SupportLevel::Full, "WebP decoded with libwebp"},
         {"KHR_animation_pointer", SupportLevel::Partial,
          "node translation/rotation/scale/weights, mesh weights, material factors, core "
-         "texture transforms, light and camera properties; other pointers ignored"},
+         "and extension texture transforms, light and camera properties; other pointers "
+         "(node visibility) ignored"},
         {"KHR_texture_basisu", SupportLevel::Ignored,
          "no KTX2/Basis decoder in Debian 12; the fallback image or the factor is used"},
         {"KHR_materials_transmission", SupportLevel::Full,

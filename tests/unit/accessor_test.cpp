@@ -2147,6 +2147,77 @@ TEST(ImportReferences, AnimationPointersToVolumeProperties) {
     EXPECT_TRUE(pd.empty()) << all_warnings(pd);
 }
 
+// KHR_animation_pointer on the KHR_materials_* extensions' texture slots: their
+// KHR_texture_transform (offset, rotation, scale) and the clearcoat normal map's scale.
+// The volume's thickness texture, which glint does not use, is not animated (warning).
+TEST(ImportReferences, AnimationPointersToExtensionTextureTransforms) {
+    const fs::path dir = test_dir();
+    GltfFixture f = triangle_fixture();
+    f.doc["textures"] = json::array({json::object()});
+    f.doc["materials"] = json::array(
+        {{{"extensions",
+           {{"KHR_materials_clearcoat",
+             {{"clearcoatFactor", 1.0},
+              {"clearcoatNormalTexture", {{"index", 0}, {"scale", 0.5}}}}},
+            {"KHR_materials_sheen", {{"sheenColorTexture", {{"index", 0}}}}},
+            {"KHR_materials_transmission",
+             {{"transmissionTexture",
+               {{"index", 0},
+                {"extensions", {{"KHR_texture_transform", {{"rotation", 0.3}}}}}}}}},
+            {"KHR_materials_volume", {{"thicknessTexture", {{"index", 0}}}}}}}}});
+    f.doc["meshes"][0]["primitives"][0]["material"] = 0;
+    const int in = f.add_accessor(f.add_view_of(std::vector<float>{0, 1}), kGlFloat, 2, "SCALAR");
+    const int scalar = f.add_accessor(f.add_view_of(std::vector<float>{0.0f, 2.0f}), kGlFloat, 2, "SCALAR");
+    const int vec2s = f.add_accessor(f.add_view_of(std::vector<float>{0, 0, 1, -2}), kGlFloat, 2, "VEC2");
+    const auto channel = pointer_channel;
+    const std::string ext = "/materials/0/extensions/";
+    f.push("animations",
+           {{"samplers", {{{"input", in}, {"output", scalar}}, {{"input", in}, {"output", vec2s}}}},
+            {"channels",
+             {channel(1, ext + "KHR_materials_clearcoat/clearcoatNormalTexture/extensions/"
+                               "KHR_texture_transform/offset"),
+              channel(0, ext + "KHR_materials_clearcoat/clearcoatNormalTexture/scale"),
+              channel(1, ext + "KHR_materials_sheen/sheenColorTexture/extensions/"
+                               "KHR_texture_transform/scale"),
+              channel(0, ext + "KHR_materials_transmission/transmissionTexture/extensions/"
+                               "KHR_texture_transform/rotation"),
+              channel(0, ext + "KHR_materials_volume/thicknessTexture/extensions/"
+                               "KHR_texture_transform/rotation")}}});
+    f.doc["extensionsUsed"] = {"KHR_animation_pointer", "KHR_materials_clearcoat",
+                               "KHR_materials_sheen", "KHR_materials_transmission",
+                               "KHR_materials_volume"};
+    Imported r = import(f.write_gltf(dir, "extension_texture_pointer"));
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    const Animation& a = r.scene->animations.at(0);
+    ASSERT_EQ(a.channels.size(), 4u) << all_warnings(r.diag);
+    EXPECT_EQ(a.channels[0].slot, TextureSlot::ClearcoatNormal);
+    EXPECT_EQ(a.channels[1].property, AnimatedProperty::ClearcoatNormalScale);
+    EXPECT_EQ(a.channels[2].slot, TextureSlot::SheenColor);
+    EXPECT_EQ(a.channels[3].slot, TextureSlot::Transmission);
+    EXPECT_WARNING(r.diag, "extension_texture_pointer.gltf: animations[0].channels[4].target."
+                           "extensions.KHR_animation_pointer.pointer: '" + ext +
+                               "KHR_materials_volume/thicknessTexture/extensions/"
+                               "KHR_texture_transform/rotation': 'extensions/KHR_materials_volume/"
+                               "thicknessTexture/extensions/KHR_texture_transform/rotation' is "
+                               "not a property glint animates");
+    Diagnostics pd;
+    const Material rest = r.scene->materials.at(0);
+    EXPECT_FALSE(rest.clearcoat_normal_texture.transform.present);
+    EXPECT_EQ(rest.clearcoat_normal_texture.scale, 0.5f);
+    const Material m = posed_material(*r.scene, 0.5f, pd);
+    EXPECT_TRUE(pd.empty()) << all_warnings(pd);
+    EXPECT_TRUE(m.clearcoat_normal_texture.transform.present);
+    EXPECT_EQ(m.clearcoat_normal_texture.transform.offset, vec2(0.5f, -1.0f));
+    EXPECT_EQ(m.clearcoat_normal_texture.scale, 1.0f);
+    EXPECT_TRUE(m.sheen_color_texture.transform.present);
+    EXPECT_EQ(m.sheen_color_texture.transform.scale, vec2(0.5f, -1.0f));
+    EXPECT_EQ(m.sheen_color_texture.transform.offset, vec2(0.0f));
+    EXPECT_FLOAT_EQ(m.transmission_texture.transform.rotation, 1.0f);
+    // Untouched slots keep what the asset gave them.
+    EXPECT_FALSE(m.base_color_texture.transform.present);
+    EXPECT_FALSE(m.iridescence_texture.transform.present);
+}
+
 // KHR_animation_pointer on KHR_materials_diffuse_transmission: the factor and the colour,
 // held to the importer's [0, 1].
 TEST(ImportReferences, AnimationPointersToDiffuseTransmission) {
