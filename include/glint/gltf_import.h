@@ -54,7 +54,8 @@ Result<std::string> external_file_sha256(const std::string& asset_path, const st
                                          uint64_t max_bytes, uint64_t* bytes_read = nullptr);
 
 // Triangles the scene `scene_index` draws at rest: every node instance and GPU instance
-// counted, degenerate triangles included.
-uint64_t count_scene_triangles(const Scene& scene, int32_t scene_index);
+// counted, degenerate triangles included; with skip_hidden, not those of nodes that
+// KHR_node_visibility hides at rest.
+uint64_t count_scene_triangles(const Scene& scene, int32_t scene_index, bool skip_hidden = false);
 
 }  // namespace glint

@@ -33,6 +33,9 @@ struct Pose {
     std::vector<mat4> world_from_node;           // every node, in or out of the scene
     std::vector<std::vector<float>> morph_weights;  // per node with a mesh; may be empty
     std::vector<bool> in_scene;                  // node reachable from the scene's roots
+    // KHR_node_visibility at time_s: the node and all its ancestors are visible (a hidden
+    // node's meshes and lights are not rendered; cameras are unaffected).
+    std::vector<bool> visible;
     // KHR_animation_pointer's material, light and camera values at time_s, in channel
     // order; apply_animated_properties() writes them into a Scene.
     struct PropertyValue {

@@ -260,6 +260,9 @@ struct Node {
     int32_t camera = kInvalidIndex;
     int32_t light = kInvalidIndex;  // KHR_lights_punctual
     std::vector<float> weights;     // morph weights overriding the mesh's
+    // KHR_node_visibility: false hides the node's meshes and lights and those of all its
+    // descendants (whatever theirs say); cameras stay usable.
+    bool visible = true;
     // EXT_mesh_gpu_instancing: one local transform per instance (applied before the
     // node's world transform). Empty: the node is drawn once.
     std::vector<mat4> instances;
@@ -310,7 +313,9 @@ struct Skin {
 enum class Interpolation { Step, Linear, CubicSpline };
 // Property: a KHR_animation_pointer target other than a node's TRS or weights (a
 // material, light or camera property; see AnimatedProperty).
-enum class AnimationPath { Translation, Rotation, Scale, Weights, Property };
+// Visibility: KHR_node_visibility's `visible`, through KHR_animation_pointer (a bool: 0 is
+// false, anything else true).
+enum class AnimationPath { Translation, Rotation, Scale, Weights, Visibility, Property };
 
 // The material, light and camera properties glint animates through KHR_animation_pointer
 // (pointer names in gltf/import.cpp). Texture* are KHR_texture_transform's offset,

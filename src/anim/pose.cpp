@@ -30,6 +30,7 @@ const char* path_name(AnimationPath path) {
         case AnimationPath::Rotation: return "rotation";
         case AnimationPath::Scale: return "scale";
         case AnimationPath::Weights: return "weights";
+        case AnimationPath::Visibility: return "visible";
         case AnimationPath::Property: return "pointer";
     }
     return "?";
@@ -158,9 +159,11 @@ Pose evaluate_pose(const Scene& scene, const PoseOptions& options,
 
     // --- Rest values ------------------------------------------------------------------
     std::vector<LocalTrs> local(node_count);
+    std::vector<uint8_t> visible_here(node_count, 1);  // KHR_node_visibility, own value
     pose.morph_weights.resize(node_count);
     for (size_t i = 0; i < node_count; ++i) {
         const Node& node = scene.nodes[i];
+        visible_here[i] = node.visible ? 1 : 0;
         local[i].translation = node.translation;
         local[i].rotation = unit_or_identity(node.rotation);
         local[i].scale = node.scale;
@@ -223,7 +226,7 @@ Pose evaluate_pose(const Scene& scene, const PoseOptions& options,
             }
             const AnimationSampler& sampler = anim.samplers[ch.sampler];
             const Node& node = scene.nodes[ch.node];
-            const bool trs = ch.path != AnimationPath::Weights;
+            const bool trs = ch.path != AnimationPath::Weights && ch.path != AnimationPath::Visibility;
             // glTF 2.0, 3.5.3: an animated node MUST NOT have a matrix. The matrix is the
             // authored intent, so it wins over the channel.
             if (trs && node.has_matrix) {
@@ -232,9 +235,10 @@ Pose evaluate_pose(const Scene& scene, const PoseOptions& options,
                                  "channel ignored");
                 continue;
             }
-            const int expected = ch.path == AnimationPath::Rotation ? 4
-                                 : ch.path == AnimationPath::Weights ? sampler.components
-                                                                      : 3;
+            const int expected = ch.path == AnimationPath::Rotation     ? 4
+                                 : ch.path == AnimationPath::Weights    ? sampler.components
+                                 : ch.path == AnimationPath::Visibility ? 1
+                                                                        : 3;
             if (sampler.components != expected || expected <= 0) {
                 diagnostics.warn(channel + ": sampler has " +
                                  std::to_string(sampler.components) +
@@ -273,6 +277,8 @@ Pose evaluate_pose(const Scene& scene, const PoseOptions& options,
                     std::copy_n(value.begin(), std::min(value.size(), w.size()), w.begin());
                     break;
                 }
+                // KHR_animation_pointer: a bool is 0 (false) or anything else (true).
+                case AnimationPath::Visibility: visible_here[ch.node] = value[0] != 0.0f; break;
                 case AnimationPath::Property: break;  // handled above
             }
         }
@@ -282,12 +288,15 @@ Pose evaluate_pose(const Scene& scene, const PoseOptions& options,
     // Every node gets one, in the scene or not: skins may name joints outside the scene's
     // subtree. Iterative walk from each root; the importer guarantees a forest, and the
     // visited flags keep a malformed graph from looping.
+    // KHR_node_visibility: a node is visible when it and all its ancestors are.
     pose.world_from_node.assign(node_count, mat4(1.0f));
+    pose.visible.assign(node_count, true);
     std::vector<bool> visited(node_count, false);
     std::vector<int32_t> stack;
     auto walk = [&](int32_t root) {
         visited[root] = true;
         pose.world_from_node[root] = local_matrix(scene.nodes[root], local[root]);
+        pose.visible[root] = visible_here[root] != 0;
         stack.push_back(root);
         while (!stack.empty()) {
             const int32_t n = stack.back();
@@ -298,6 +307,7 @@ Pose evaluate_pose(const Scene& scene, const PoseOptions& options,
                 visited[child] = true;
                 pose.world_from_node[child] =
                     pose.world_from_node[n] * local_matrix(scene.nodes[child], local[child]);
+                pose.visible[child] = pose.visible[n] && visible_here[child] != 0;
                 stack.push_back(child);
             }
         }

@@ -38,6 +38,7 @@ const char* path_name(AnimationPath p) {
         case AnimationPath::Rotation: return "rotation";
         case AnimationPath::Scale: return "scale";
         case AnimationPath::Weights: return "weights";
+        case AnimationPath::Visibility: return "visible";
         case AnimationPath::Property: return "property";
     }
     return "?";
@@ -93,11 +94,14 @@ json describe(const Scene& scene, const GeometrySummary& rest, const Diagnostics
     j["file"] = scene.source_path;
     j["generator"] = scene.generator;
     j["scene"] = scene.render_scene();
-    j["triangles"] = count_scene_triangles(scene, scene.render_scene());
+    j["triangles"] = count_scene_triangles(scene, scene.render_scene(), true);
     j["meshes"] = scene.meshes.size();
     j["materials"] = scene.materials.size();
     j["skins"] = scene.skins.size();
     j["nodes"] = scene.nodes.size();
+    // KHR_node_visibility: nodes hidden at rest (their own `visible`, not inherited).
+    j["hidden_nodes"] = std::count_if(scene.nodes.begin(), scene.nodes.end(),
+                                      [](const Node& n) { return !n.visible; });
     j["textures"] = scene.textures.size();
     j["images"] = scene.images.size();
     j["cameras"] = scene.cameras.size();
@@ -290,7 +294,12 @@ void print_text(const json& j) {
         line(fmt::format("  generator   {}", j["generator"].get<std::string>()));
     line(fmt::format("  scenes      {} (rendering scene {})", j["scene_list"].size(),
                      j["scene"].get<int>()));
-    line(fmt::format("  nodes       {}", j["nodes"].get<size_t>()));
+    if (const auto hidden = j["hidden_nodes"].get<size_t>(); hidden > 0)
+        line(fmt::format("  nodes       {} ({} hidden by KHR_node_visibility at rest, with "
+                         "their descendants)",
+                         j["nodes"].get<size_t>(), hidden));
+    else
+        line(fmt::format("  nodes       {}", j["nodes"].get<size_t>()));
     line(fmt::format("  triangles   {} drawn at rest", j["triangles"].get<uint64_t>()));
     if (!j["bounds"]["min"].empty())
         line(fmt::format("  bounds      min ({:.4g}, {:.4g}, {:.4g})  max ({:.4g}, {:.4g}, {:.4g})",

@@ -259,9 +259,11 @@ FlatScene flatten_scene(const Scene& scene, const Pose& pose, const FlattenOptio
         const Node& node = scene.nodes[ni];
         const int32_t node_index = static_cast<int32_t>(ni);
         const mat4& world = pose.world_from_node[ni];
+        // KHR_node_visibility: a hidden node keeps its camera, nothing else.
+        const bool visible = ni >= pose.visible.size() || pose.visible[ni];
 
         // --- Lights and cameras (they shine / look down the node's local -Z) -------------
-        if (node.light >= 0 && node.light < static_cast<int32_t>(scene.lights.size())) {
+        if (visible && node.light >= 0 && node.light < static_cast<int32_t>(scene.lights.size())) {
             PlacedLight l;
             l.light = node.light;
             l.node = node_index;
@@ -273,7 +275,8 @@ FlatScene flatten_scene(const Scene& scene, const Pose& pose, const FlattenOptio
         if (node.camera >= 0 && node.camera < static_cast<int32_t>(scene.cameras.size()))
             flat.cameras.push_back({node.camera, node_index, world});
 
-        if (node.mesh < 0 || node.mesh >= static_cast<int32_t>(scene.meshes.size())) continue;
+        if (!visible || node.mesh < 0 || node.mesh >= static_cast<int32_t>(scene.meshes.size()))
+            continue;
         const Mesh& mesh = scene.meshes[node.mesh];
         const std::vector<float>& weights =
             ni < pose.morph_weights.size() ? pose.morph_weights[ni] : kNoWeights;

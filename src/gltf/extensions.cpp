@@ -14,10 +14,12 @@ const std::vector<ExtensionSupport>& known_extensions() {
         {"KHR_lights_punctual", SupportLevel::Full, "point, spot and directional lights"},
         {"EXT_mesh_gpu_instancing", SupportLevel::Full, "instances placed"},
         {"EXT_texture_webp", SupportLevel::Full, "WebP decoded with libwebp"},
+        {"KHR_node_visibility", SupportLevel::Full,
+         "hidden nodes and their descendants draw no meshes or lights; animatable"},
         {"KHR_animation_pointer", SupportLevel::Partial,
          "node translation/rotation/scale/weights, mesh weights, material factors, core "
-         "and extension texture transforms, light and camera properties; other pointers "
-         "(node visibility) ignored"},
+         "and extension texture transforms, light and camera properties, node "
+         "visibility; other pointers ignored"},
         {"KHR_texture_basisu", SupportLevel::Ignored,
          "no KTX2/Basis decoder in Debian 12; the fallback image or the factor is used"},
         {"KHR_materials_transmission", SupportLevel::Full,

@@ -50,8 +50,8 @@ using gltf::BufferViewData;
 bool parse_animation_pointer(const std::string& pointer, const char* collection,
                              unsigned long* index, std::string* property) {
     char name[16] = {0};
-    char prop[32] = {0};
-    if (std::sscanf(pointer.c_str(), "/%15[a-z]/%lu/%31s", name, index, prop) != 3 ||
+    char prop[64] = {0};
+    if (std::sscanf(pointer.c_str(), "/%15[a-z]/%lu/%63s", name, index, prop) != 3 ||
         std::strcmp(name, collection) != 0)
         return false;
     *property = prop;
@@ -1839,6 +1839,8 @@ void Importer::read_nodes() {
         if (const json* w = member(nj, "weights"); w && w->is_array())
             for (const json& e : *w)
                 out.weights.push_back(morph_weight(e));
+        if (const json* nv = extension(nj, "KHR_node_visibility"))
+            out.visible = boolean(*nv, "visible", true, where + ".extensions.KHR_node_visibility");
         // EXT_mesh_gpu_instancing: TRANSLATION / ROTATION / SCALE accessors.
         if (const json* gi = extension(nj, "EXT_mesh_gpu_instancing")) {
             const std::string gw = where + ".extensions.EXT_mesh_gpu_instancing";
@@ -2036,6 +2038,7 @@ void Importer::read_animations() {
                 continue;
             }
             std::string path_name = string(*target, "path");
+            const bool is_pointer_path = path_name == "pointer";
             int32_t node = ref(*target, "node", scene_.nodes.size(), cw + ".target", "node",
                                "channel ignored");
             // Nodes the channel drives: `node`, and for a mesh weights pointer every node
@@ -2126,6 +2129,11 @@ void Importer::read_animations() {
             else if (path_name == "translation") { path = AnimationPath::Translation; comps = 3; }
             else if (path_name == "rotation") { path = AnimationPath::Rotation; comps = 4; }
             else if (path_name == "scale") { path = AnimationPath::Scale; comps = 3; }
+            else if (path_name == "extensions/KHR_node_visibility/visible" &&
+                     is_pointer_path) {
+                path = AnimationPath::Visibility;
+                comps = 1;
+            }
             else if (path_name == "weights") {
                 path = AnimationPath::Weights;
                 const Node& nd = scene_.nodes[static_cast<size_t>(node)];
@@ -2150,7 +2158,8 @@ void Importer::read_animations() {
             Node* animated_node = path == AnimationPath::Property
                                       ? nullptr
                                       : &scene_.nodes[static_cast<size_t>(node)];
-            if (animated_node && animated_node->has_matrix && path != AnimationPath::Weights) {
+            if (animated_node && animated_node->has_matrix && path != AnimationPath::Weights &&
+                path != AnimationPath::Visibility) {
                 Node& nd = *animated_node;
                 vec3 skew;
                 vec4 persp;
@@ -2221,6 +2230,14 @@ void Importer::read_animations() {
                 found = decoded.emplace(key, static_cast<int32_t>(out.samplers.size() - 1)).first;
             }
             const AnimationSampler& as = out.samplers[static_cast<size_t>(found->second)];
+            // KHR_animation_pointer: samplers of bool properties MUST use STEP.
+            if (path == AnimationPath::Visibility && as.interpolation != Interpolation::Step) {
+                warn(where + index_path(".samplers", static_cast<size_t>(sampler)),
+                     "animates KHR_node_visibility's bool 'visible' but does not use STEP "
+                     "interpolation (KHR_animation_pointer requires it)",
+                     "channel " + std::to_string(c) + " ignored");
+                continue;
+            }
             tmin = std::min(tmin, as.times.front());
             tmax = std::max(tmax, as.times.back());
             out.channels.push_back(AnimationChannel{found->second, node, path,

@@ -3,7 +3,7 @@
 
 namespace glint {
 
-uint64_t count_scene_triangles(const Scene& scene, int32_t scene_index) {
+uint64_t count_scene_triangles(const Scene& scene, int32_t scene_index, bool skip_hidden) {
     if (scene_index < 0 || scene_index >= static_cast<int32_t>(scene.scenes.size())) return 0;
     // Iterative walk; the importer guarantees the node graph is a forest (no cycles, one
     // parent per node), so every node is visited once.
@@ -13,6 +13,7 @@ uint64_t count_scene_triangles(const Scene& scene, int32_t scene_index) {
     while (!stack.empty()) {
         const Node& node = scene.nodes[stack.back()];
         stack.pop_back();
+        if (skip_hidden && !node.visible) continue;  // the whole subtree is hidden
         if (node.mesh != kInvalidIndex) {
             uint64_t mesh_triangles = 0;
             for (const Primitive& p : scene.meshes[node.mesh].primitives)

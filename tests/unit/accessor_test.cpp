@@ -13,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include "geom/render_mesh.h"
 #include "glint/gltf_import.h"
 #include "glint/hash.h"
 #include "glint/pose.h"
@@ -2216,6 +2217,82 @@ TEST(ImportReferences, AnimationPointersToExtensionTextureTransforms) {
     // Untouched slots keep what the asset gave them.
     EXPECT_FALSE(m.base_color_texture.transform.present);
     EXPECT_FALSE(m.iridescence_texture.transform.present);
+}
+
+// KHR_node_visibility: a hidden node hides its meshes and lights and those of all its
+// descendants, whatever theirs say, but keeps its camera. `visible` can be animated
+// through KHR_animation_pointer (a bool: unsigned bytes, 0 false, STEP only).
+TEST(ImportReferences, NodeVisibilityStaticAndAnimated) {
+    const fs::path dir = test_dir();
+    GltfFixture f = triangle_fixture();  // node 0 draws mesh 0
+    f.doc["extensions"]["KHR_lights_punctual"]["lights"] = json::array({{{"type", "point"}}});
+    f.doc["cameras"] = json::array({{{"type", "perspective"}, {"perspective", {{"yfov", 0.5}, {"znear", 0.1}}}}});
+    // Node 1 (hidden) holds node 2 (visible, with the light) and node 3 (the camera);
+    // node 4 says "visible": "no" (not a boolean: visible); node 5's visibility and
+    // node 6's are animated, node 6's with LINEAR (not allowed for a bool).
+    f.doc["nodes"].push_back({{"mesh", 0}, {"children", {2, 3}},
+                              {"extensions", {{"KHR_node_visibility", {{"visible", false}}}}}});
+    f.doc["nodes"].push_back({{"mesh", 0},
+                              {"extensions", {{"KHR_lights_punctual", {{"light", 0}}},
+                                              {"KHR_node_visibility", {{"visible", true}}}}}});
+    f.doc["nodes"].push_back({{"camera", 0}});
+    f.doc["nodes"].push_back({{"mesh", 0}, {"extensions", {{"KHR_node_visibility", {{"visible", "no"}}}}}});
+    f.doc["nodes"].push_back({{"mesh", 0}});
+    f.doc["nodes"].push_back({{"mesh", 0}});
+    for (int n : {1, 4, 5, 6}) f.doc["scenes"][0]["nodes"].push_back(n);
+    const int in = f.add_accessor(f.add_view_of(std::vector<float>{0, 1}), kGlFloat, 2, "SCALAR");
+    const int flags = f.add_accessor(f.add_view_of(std::vector<uint8_t>{1, 0}), kGlUnsignedByte, 2, "SCALAR");
+    f.push("animations",
+           {{"samplers", {{{"input", in}, {"output", flags}, {"interpolation", "STEP"}},
+                          {{"input", in}, {"output", flags}}}},
+            {"channels",
+             {pointer_channel(0, "/nodes/5/extensions/KHR_node_visibility/visible"),
+              pointer_channel(1, "/nodes/6/extensions/KHR_node_visibility/visible")}}});
+    f.doc["extensionsUsed"] = {"KHR_animation_pointer", "KHR_lights_punctual", "KHR_node_visibility"};
+    Imported r = import(f.write_gltf(dir, "visibility"));
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    const Scene& scene = *r.scene;
+    EXPECT_FALSE(scene.nodes[1].visible);
+    EXPECT_TRUE(scene.nodes[2].visible);
+    EXPECT_TRUE(scene.nodes[4].visible);
+    EXPECT_WARNING(r.diag, "visibility.gltf: nodes[4].extensions.KHR_node_visibility.visible: "
+                           "is not a boolean; default used");
+    EXPECT_WARNING(r.diag, "visibility.gltf: animations[0].samplers[1]: animates "
+                           "KHR_node_visibility's bool 'visible' but does not use STEP");
+    ASSERT_EQ(scene.animations.at(0).channels.size(), 1u) << all_warnings(r.diag);
+    EXPECT_EQ(scene.animations[0].channels[0].path, AnimationPath::Visibility);
+    EXPECT_EQ(scene.animations[0].channels[0].node, 5);
+    // At rest: nodes 0, 4, 5 and 6 draw; the hidden subtree draws nothing.
+    EXPECT_EQ(count_scene_triangles(scene, 0), 6u);
+    EXPECT_EQ(count_scene_triangles(scene, 0, true), 4u);
+
+    auto flat_at = [&](float t) {
+        PoseOptions options;
+        options.time_s = t;
+        Diagnostics pd;
+        const Pose pose = evaluate_pose(scene, options, pd);
+        EXPECT_TRUE(pd.empty()) << all_warnings(pd);
+        EXPECT_FALSE(pose.visible.at(1));
+        EXPECT_FALSE(pose.visible.at(2));  // its own true does not matter
+        EXPECT_FALSE(pose.visible.at(3));
+        return std::make_pair(pose, flatten_scene(scene, pose, FlattenOptions{}, pd));
+    };
+    auto drawn_at = [](const FlatScene& flat) {
+        size_t triangles = 0;
+        for (const RenderInstance& inst : flat.instances)
+            for (const RenderMesh& m : flat.prototypes.at(static_cast<size_t>(inst.prototype)).primitives)
+                triangles += m.triangle_count();
+        for (const RenderMesh& m : flat.baked) triangles += m.triangle_count();
+        return triangles;
+    };
+    const auto [p0, flat0] = flat_at(0.0f);
+    EXPECT_TRUE(p0.visible.at(5));  // STEP key 0: 1
+    EXPECT_EQ(drawn_at(flat0), 4u);
+    EXPECT_TRUE(flat0.lights.empty());       // the light's node is under the hidden one
+    ASSERT_EQ(flat0.cameras.size(), 1u);     // cameras are unaffected
+    const auto [p1, flat1] = flat_at(1.0f);
+    EXPECT_FALSE(p1.visible.at(5));  // key 1: 0
+    EXPECT_EQ(drawn_at(flat1), 3u);
 }
 
 // KHR_animation_pointer on KHR_materials_diffuse_transmission: the factor and the colour,
