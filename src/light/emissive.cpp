@@ -1,7 +1,9 @@
 // Emissive triangle data: area, orientation, texture-aware emission and its average.
 #include "light/emissive.h"
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "core/color.h"
 #include "core/sampling.h"
@@ -39,18 +41,92 @@ SurfaceAttributes interpolate_surface(const EmitterSurface& s, const vec3& norma
     return a;
 }
 
+// Vertex `i` of `mesh` in world space as the path loop interpolates it at a hit
+// (integrator.cpp): normals by the inverse transpose, tangents by the placement itself
+// with the handedness reversed by a mirroring one. The geometric normal is left unset.
+SurfaceAttributes world_vertex(const RenderMesh& mesh, uint32_t i, const mat4& world_from_object,
+                               const mat3& normal_from_object, float handedness) {
+    SurfaceAttributes a;
+    if (!mesh.normals.empty()) a.shading_normal = normal_from_object * mesh.normals[i];
+    if (!mesh.tangents.empty()) {
+        const vec4& t = mesh.tangents[i];
+        a.tangent = vec4(mat3(world_from_object) * vec3(t),
+                         (t.w < 0.0f ? -1.0f : 1.0f) * handedness);
+    }
+    a.uv_count = static_cast<int>(std::min<size_t>(mesh.texcoords.size(), kMaxUvSets));
+    for (int s = 0; s < a.uv_count; ++s) {
+        const auto& set = mesh.texcoords[static_cast<size_t>(s)];
+        if (!set.empty()) a.uv[static_cast<size_t>(s)] = set[i];
+    }
+    if (!mesh.colors.empty()) a.color = mesh.colors[i];
+    return a;
+}
+
 }  // namespace
+
+bool append_emissive_triangles(const Scene& scene, const RenderMesh& mesh,
+                               const mat4& world_from_object,
+                               std::vector<EmissiveTriangle>& triangles,
+                               EmitterSurfaces& surfaces) {
+    const Material& material = material_or_default(scene, mesh.material);
+    if (!material_is_emissive(material) || material.unlit) return false;
+    const int set = material.emissive_texture.tex_coord;
+    const bool has_uv = set >= 0 && static_cast<size_t>(set) < mesh.texcoords.size() &&
+                        !mesh.texcoords[static_cast<size_t>(set)].empty();
+    const bool mirrors = glm::determinant(mat3(world_from_object)) < 0.0f;
+    mat3 normal_from_object(1.0f);
+    const bool with_surface =
+        emission_needs_surface(material) && normal_matrix(world_from_object, normal_from_object);
+    // The index is parallel to the triangles once any emitter has a surface.
+    if (with_surface) surfaces.index.resize(triangles.size(), -1);
+    for (size_t t = 0; t < mesh.triangle_count(); ++t) {
+        EmissiveTriangle e;
+        const uint32_t i0 = mesh.indices[3 * t], i1 = mesh.indices[3 * t + 1],
+                       i2 = mesh.indices[3 * t + 2];
+        e.p0 = transform_point(world_from_object, mesh.positions[i0]);
+        e.p1 = transform_point(world_from_object, mesh.positions[i1]);
+        e.p2 = transform_point(world_from_object, mesh.positions[i2]);
+        // glTF 2.0, 3.7.4: a mirroring transform flips the winding; keep the emitter's
+        // front (normal) on the same side as the shading code sees it.
+        if (mirrors) std::swap(e.p1, e.p2);
+        e.material = mesh.material;
+        if (has_uv) {
+            const auto& uv = mesh.texcoords[static_cast<size_t>(set)];
+            e.uv0 = uv[i0];
+            e.uv1 = uv[i1];
+            e.uv2 = uv[i2];
+            if (mirrors) std::swap(e.uv1, e.uv2);
+        }
+        triangles.push_back(e);
+        if (with_surface) {
+            EmitterSurface surface;
+            const float handedness = mirrors ? -1.0f : 1.0f;
+            surface.vertex = {
+                world_vertex(mesh, i0, world_from_object, normal_from_object, handedness),
+                world_vertex(mesh, i1, world_from_object, normal_from_object, handedness),
+                world_vertex(mesh, i2, world_from_object, normal_from_object, handedness)};
+            if (mirrors) std::swap(surface.vertex[1], surface.vertex[2]);
+            surfaces.index.push_back(static_cast<int32_t>(surfaces.surfaces.size()));
+            surfaces.surfaces.push_back(surface);
+        } else if (!surfaces.index.empty()) {
+            surfaces.index.push_back(-1);
+        }
+    }
+    return true;
+}
 
 vec3 eval_triangle_emission(const Scene& scene, const EmissiveTriangle& t,
                             const EmissiveTriangleInfo& info, const EmitterSurface* surface,
-                            const vec2& bary, const vec3& toward) {
+                            const MaterialTextures* textures, const vec2& bary,
+                            const vec3& toward) {
     const bool front = glm::dot(info.normal, toward) > 0.0f;
     if (!front && !info.two_sided) return vec3(0.0f);
     const Material& m = material_or_default(scene, t.material);
     const float b2 = 1.0f - bary.x - bary.y;
     if (surface && emission_needs_surface(m)) {
         const SurfaceAttributes a = interpolate_surface(*surface, info.normal, bary.x, bary.y, b2);
-        return compute_shading_point(scene, t.material, a, toward).emission;
+        return textures ? compute_shading_point(scene, m, *textures, a, toward).emission
+                        : compute_shading_point(scene, t.material, a, toward).emission;
     }
     const vec2 uv = bary.x * t.uv0 + bary.y * t.uv1 + b2 * t.uv2;
     // eval_emission reads uv_sets[tex_coord]: present the one stored set at that index.
@@ -81,8 +157,8 @@ EmissiveTriangleInfo compute_emissive_info(const Scene& scene, const EmissiveTri
         for (int j = 0; j < kStrata; ++j) {
             const vec2 u((static_cast<float>(i) + 0.5f) / kStrata,
                          (static_cast<float>(j) + 0.5f) / kStrata);
-            sum += eval_triangle_emission(scene, t, info, nullptr, sample_uniform_triangle(u),
-                                          info.normal);
+            sum += eval_triangle_emission(scene, t, info, nullptr, nullptr,
+                                          sample_uniform_triangle(u), info.normal);
         }
     info.average_emission = sum / static_cast<float>(kStrata * kStrata);
     // A texture that is black at all 16 points still may emit elsewhere: keep 1% of the

@@ -5,8 +5,10 @@
 
 #include <array>
 #include <cstdint>
+#include <vector>
 
 #include "glint/math.h"
+#include "geom/render_mesh.h"
 #include "glint/scene.h"
 #include "material/shading_point.h"
 
@@ -28,6 +30,17 @@ struct EmitterSurface {
     std::array<SurfaceAttributes, 3> vertex;
 };
 
+// The EmitterSurfaces of the triangles that need one, and which triangle has which.
+struct EmitterSurfaces {
+    std::vector<int32_t> index;  // empty (none has one), or per triangle its entry or -1
+    std::vector<EmitterSurface> surfaces;
+
+    const EmitterSurface* find(size_t triangle) const {
+        if (triangle >= index.size() || index[triangle] < 0) return nullptr;
+        return &surfaces[static_cast<size_t>(index[triangle])];
+    }
+};
+
 // Derived per-triangle data, computed once by the light sampler.
 struct EmissiveTriangleInfo {
     vec3 normal{0.0f, 0.0f, 1.0f};  // unit, front side (right-hand rule on p0 p1 p2)
@@ -38,14 +51,28 @@ struct EmissiveTriangleInfo {
 
 EmissiveTriangleInfo compute_emissive_info(const Scene& scene, const EmissiveTriangle& t);
 
+// Appends the triangles of `mesh`, placed by `world_from_object` (identity for a mesh
+// already in world space), to `triangles` when its material emits, each as the path loop
+// sees it at a hit: glTF 2.0, 3.7.4, a mirroring placement reverses the winding, so its
+// second and third vertices trade places to keep the front on the normal's side. Those
+// of a material with emission_needs_surface() get their EmitterSurface (and
+// `surfaces.index` stays parallel to `triangles` from then on). False (nothing
+// appended) when the material does not emit.
+bool append_emissive_triangles(const Scene& scene, const RenderMesh& mesh,
+                               const mat4& world_from_object,
+                               std::vector<EmissiveTriangle>& triangles,
+                               EmitterSurfaces& surfaces);
+
 // Radiance leaving the triangle at barycentrics (b0, b1) (b2 = 1 - b0 - b1) in
 // direction `toward` (unit, world), the value compute_shading_point() gives a ray hit
 // there as emission: zero on the back of a single-sided material, and dimmed by a
 // clearcoat, for which `surface` (may be null: no coat is applied) carries the
-// vertices' attributes.
+// vertices' attributes. `textures`: the material's bound textures (may be null: they
+// are resolved here).
 vec3 eval_triangle_emission(const Scene& scene, const EmissiveTriangle& t,
                             const EmissiveTriangleInfo& info, const EmitterSurface* surface,
-                            const vec2& bary, const vec3& toward);
+                            const MaterialTextures* textures, const vec2& bary,
+                            const vec3& toward);
 
 // Whether eval_triangle_emission needs an EmitterSurface for a triangle of `material`.
 bool emission_needs_surface(const Material& material);

@@ -16,14 +16,14 @@ namespace glint {
 void LightSampler::build(const Scene& scene, const Environment* environment,
                          std::vector<PunctualLight> punctual,
                          std::vector<EmissiveTriangle> triangles,
-                         const Bounds3& scene_bounds,
-                         std::vector<EmitterSurface> surfaces) {
+                         const Bounds3& scene_bounds, EmitterSurfaces surfaces,
+                         const std::vector<MaterialTextures>* material_textures) {
     scene_ = &scene;
     environment_ = environment;
     punctual_ = std::move(punctual);
     triangles_ = std::move(triangles);
     surfaces_ = std::move(surfaces);
-    if (!surfaces_.empty()) surfaces_.resize(triangles_.size());
+    material_textures_ = material_textures;
     info_.resize(triangles_.size());
     // A textured emitter's average emission takes 16 texture lookups per triangle (most
     // of the light set-up time); each task writes its own entries only.
@@ -153,8 +153,12 @@ LightSample LightSampler::sample_geometry(const vec3& p, const LightChoice& choi
 }
 
 vec3 LightSampler::emission(uint32_t i, const vec2& bary, const vec3& toward) const {
-    return eval_triangle_emission(*scene_, triangles_[i], info_[i],
-                                  surfaces_.empty() ? nullptr : &surfaces_[i], bary, toward);
+    const EmissiveTriangle& t = triangles_[i];
+    const EmitterSurface* surface = surfaces_.find(i);
+    return eval_triangle_emission(
+        *scene_, t, info_[i], surface,
+        surface && material_textures_ ? &textures_of(*material_textures_, t.material) : nullptr,
+        bary, toward);
 }
 
 vec3 LightSampler::radiance(const LightSample& s) const {

@@ -35,8 +35,8 @@ struct LightSample {
                             // emitter, outside a spot cone, ...)
     LightKind kind = LightKind::Environment;
     uint32_t index = 0;     // punctual or triangle index as given to build()
-    // sample_geometry() of a triangle leaves li for radiance() to compute: the point's
-    // barycentrics and the side of the triangle it is seen from.
+    // sample_geometry() of a triangle leaves li for radiance() to compute from the point's
+    // barycentrics, toward -wi; `front`: the side of the triangle it is seen from.
     bool radiance_deferred = false;
     vec2 bary{0.0f};
     bool front = true;
@@ -59,12 +59,15 @@ public:
     // given: the integrator keeps its own map from a hit (geometry, primitive) to that
     // index for pdf_triangle(). Emissive triangles with zero area or no emission are
     // kept (so indices stay valid) but never chosen. scene_bounds sizes the power
-    // estimate of the environment and directional lights. `surfaces` is empty or holds
-    // one entry per triangle, which those of materials with emission_needs_surface()
-    // must fill (without one their emission is not dimmed by the coat).
+    // estimate of the environment and directional lights. `surfaces` holds the vertex
+    // attributes of the triangles whose materials need them (emission_needs_surface();
+    // without one their emission is not dimmed by the coat). `material_textures`
+    // (optional, bind_scene_materials(scene), must outlive the sampler) saves resolving
+    // their textures at every sample.
     void build(const Scene& scene, const Environment* environment,
                std::vector<PunctualLight> punctual, std::vector<EmissiveTriangle> triangles,
-               const Bounds3& scene_bounds, std::vector<EmitterSurface> surfaces = {});
+               const Bounds3& scene_bounds, EmitterSurfaces surfaces = {},
+               const std::vector<MaterialTextures>* material_textures = nullptr);
 
     bool empty() const { return !(select_.integral() > 0.0f); }
     size_t triangle_count() const { return triangles_.size(); }
@@ -135,7 +138,8 @@ private:
     std::vector<PunctualLight> punctual_;
     std::vector<EmissiveTriangle> triangles_;
     std::vector<EmissiveTriangleInfo> info_;
-    std::vector<EmitterSurface> surfaces_;  // empty, or one per triangle
+    EmitterSurfaces surfaces_;
+    const std::vector<MaterialTextures>* material_textures_ = nullptr;
     Distribution1D select_;  // slots: [environment?] [punctual...] [triangles...]
     uint32_t punctual_offset_ = 0;
     uint32_t triangle_offset_ = 0;

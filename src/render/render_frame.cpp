@@ -138,80 +138,18 @@ Result<RenderCamera> make_camera(const Scene& scene, const FlatScene& flat,
 struct FrameLights {
     std::vector<PunctualLight> punctual;
     std::vector<EmissiveTriangle> triangles;
-    std::vector<EmitterSurface> surfaces;  // empty unless some emitter needs them
+    EmitterSurfaces surfaces;
     EmitterIndex index;
 };
-
-// Vertex `i` of `mesh` in world space as the path loop interpolates it at a hit
-// (integrator.cpp): normals by the inverse transpose, tangents by the placement itself
-// with the handedness reversed by a mirroring one. The geometric normal is left unset.
-SurfaceAttributes world_vertex(const RenderMesh& mesh, uint32_t i, const mat4& world_from_object,
-                               const mat3& normal_from_object, float handedness) {
-    SurfaceAttributes a;
-    if (!mesh.normals.empty()) a.shading_normal = normal_from_object * mesh.normals[i];
-    if (!mesh.tangents.empty()) {
-        const vec4& t = mesh.tangents[i];
-        a.tangent = vec4(mat3(world_from_object) * vec3(t),
-                         (t.w < 0.0f ? -1.0f : 1.0f) * handedness);
-    }
-    a.uv_count = static_cast<int>(std::min<size_t>(mesh.texcoords.size(), kMaxUvSets));
-    for (int s = 0; s < a.uv_count; ++s) {
-        const auto& set = mesh.texcoords[static_cast<size_t>(s)];
-        if (!set.empty()) a.uv[static_cast<size_t>(s)] = set[i];
-    }
-    if (!mesh.colors.empty()) a.color = mesh.colors[i];
-    return a;
-}
 
 // Appends the emissive triangles of one mesh placed by `world_from_object`; returns the
 // index of its first triangle, or -1 when its material does not emit.
 int32_t add_emitters(const Scene& scene, const RenderMesh& mesh, const mat4& world_from_object,
                      FrameLights& out) {
-    const Material& material = material_or_default(scene, mesh.material);
-    if (!material_is_emissive(material) || material.unlit) return -1;
     const int32_t base = static_cast<int32_t>(out.triangles.size());
-    const int set = material.emissive_texture.tex_coord;
-    const bool has_uv = set >= 0 && static_cast<size_t>(set) < mesh.texcoords.size() &&
-                        !mesh.texcoords[static_cast<size_t>(set)].empty();
-    const bool mirrors = glm::determinant(mat3(world_from_object)) < 0.0f;
-    mat3 normal_from_object(1.0f);
-    const bool with_surface =
-        emission_needs_surface(material) && normal_matrix(world_from_object, normal_from_object);
-    // The list is parallel to the triangles once any emitter needs one.
-    if (with_surface) out.surfaces.resize(out.triangles.size());
-    for (size_t t = 0; t < mesh.triangle_count(); ++t) {
-        EmissiveTriangle e;
-        const uint32_t i0 = mesh.indices[3 * t], i1 = mesh.indices[3 * t + 1],
-                       i2 = mesh.indices[3 * t + 2];
-        e.p0 = transform_point(world_from_object, mesh.positions[i0]);
-        e.p1 = transform_point(world_from_object, mesh.positions[i1]);
-        e.p2 = transform_point(world_from_object, mesh.positions[i2]);
-        // glTF 2.0, 3.7.4: a mirroring transform flips the winding; keep the emitter's
-        // front (normal) on the same side as the shading code sees it.
-        if (mirrors) std::swap(e.p1, e.p2);
-        e.material = mesh.material;
-        if (has_uv) {
-            const auto& uv = mesh.texcoords[static_cast<size_t>(set)];
-            e.uv0 = uv[i0];
-            e.uv1 = uv[i1];
-            e.uv2 = uv[i2];
-            if (mirrors) std::swap(e.uv1, e.uv2);
-        }
-        out.triangles.push_back(e);
-        if (with_surface) {
-            EmitterSurface surface;
-            const float handedness = mirrors ? -1.0f : 1.0f;
-            surface.vertex = {
-                world_vertex(mesh, i0, world_from_object, normal_from_object, handedness),
-                world_vertex(mesh, i1, world_from_object, normal_from_object, handedness),
-                world_vertex(mesh, i2, world_from_object, normal_from_object, handedness)};
-            if (mirrors) std::swap(surface.vertex[1], surface.vertex[2]);
-            out.surfaces.push_back(surface);
-        } else if (!out.surfaces.empty()) {
-            out.surfaces.emplace_back();
-        }
-    }
-    return base;
+    return append_emissive_triangles(scene, mesh, world_from_object, out.triangles, out.surfaces)
+               ? base
+               : -1;
 }
 
 FrameLights collect_lights(const Scene& scene, const FlatScene& flat) {
@@ -359,10 +297,11 @@ Result<RenderResult> render_frame(const Scene& scene, const Pose& pose,
         make_environment(settings.environment, diagnostics, &env_error);
     if (!env_error.message.empty()) return env_error;
     FrameLights frame_lights = collect_lights(scene, flat);
+    const std::vector<MaterialTextures> material_textures = bind_scene_materials(scene);
     LightSampler lights;
     lights.build(scene, environment ? &*environment : nullptr, std::move(frame_lights.punctual),
                  std::move(frame_lights.triangles), flat.bounds,
-                 std::move(frame_lights.surfaces));
+                 std::move(frame_lights.surfaces), &material_textures);
     stats.light_setup_s = seconds_since(t0);
 
     // Integrate, tile by tile.
@@ -375,7 +314,6 @@ Result<RenderResult> render_frame(const Scene& scene, const Pose& pose,
     ctx.emitters = &frame_lights.index;
     ctx.camera = &*camera;
     ctx.coverage = &coverage;
-    const std::vector<MaterialTextures> material_textures = bind_scene_materials(scene);
     ctx.material_textures = &material_textures;
     ctx.max_bounces = std::max(0, settings.max_bounces);
     ctx.seed = settings.seed;

@@ -395,16 +395,18 @@ TEST(Mis, MinorLightsBesideAUniformEnvironmentStayUnbiased) {
 
 // KHR_materials_clearcoat dims emission by the coat at the emitting point, seen from the
 // receiver. Light sampling must dim it as the path loop does, or the floor under a coated
-// lamp differs between the two estimators. The coat's normal map tilts it by about 74
-// degrees, so that the dimming varies strongly over the floor (from a few percent to
-// most of the light).
+// lamp differs between the two estimators (z = 19 when light samples are left
+// undimmed). The coat's normal map tilts it by up to 74 degrees in four directions, and
+// the second lamp is placed mirrored and turned. The point-by-point agreement of light
+// samples and hits under such placements is Accel.CoatedEmitterLightSamplesShadeLikeHits.
 TEST(Mis, CoatedEmitterLightsAlikeWithAndWithoutLightSampling) {
     SceneBuilder b;
     b.add_mesh(make_quad(vec3(0.0f), vec3(3, 0, 0), vec3(0, 0, -3),
                          b.add_material(make_material(vec4(0.8f), 0.0f, 1.0f))));
     Image tilt;
-    tilt.width = tilt.height = 1;
-    tilt.pixels = {240, 128, 160, 255};
+    tilt.width = tilt.height = 2;
+    tilt.pixels = {240, 128, 160, 255, 128, 240, 160, 255,  //
+                   30, 128, 200, 255, 128, 20, 200, 255};
     b.scene.images.push_back(tilt);
     Texture map;
     map.image = 0;
@@ -414,8 +416,19 @@ TEST(Mis, CoatedEmitterLightsAlikeWithAndWithoutLightSampling) {
     lamp.emissive_strength = 6.0f;
     lamp.clearcoat_factor = 1.0f;
     lamp.clearcoat_normal_texture.texture = 0;
-    b.add_mesh(make_quad(vec3(0.0f, 1.2f, 0.0f), vec3(0.6f, 0, 0), vec3(0, 0, 0.6f),
-                         b.add_material(lamp)));
+    const int32_t coated = b.add_material(lamp);
+    b.add_mesh(make_quad(vec3(0.0f), vec3(0.5f, 0, 0), vec3(0, 0, 0.5f), coated),
+               vec3(-0.6f, 1.2f, 0.0f));
+    Mesh mirrored;
+    mirrored.primitives.push_back(
+        make_quad(vec3(0.0f), vec3(0.5f, 0, 0), vec3(0, 0, 0.5f), coated));
+    b.scene.meshes.push_back(std::move(mirrored));
+    Node node;
+    node.mesh = static_cast<int32_t>(b.scene.meshes.size()) - 1;
+    node.translation = vec3(0.7f, 1.1f, 0.1f);
+    node.rotation = glm::angleAxis(0.5f, vec3(0.0f, 1.0f, 0.0f));
+    node.scale = vec3(-1.0f, 1.0f, 1.0f);
+    b.add_node(std::move(node));
     RenderSettings s = look_at(48, 512, vec3(0.0f, 2.0f, 4.0f), vec3(0.0f, 0.4f, 0.0f), 45.0f);
     s.environment.mode = EnvironmentMode::None;
     s.max_bounces = 8;

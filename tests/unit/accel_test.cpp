@@ -11,7 +11,11 @@
 #include "accel/embree_handle.h"
 #include "accel/embree_scene.h"
 #include "accel/hit.h"
+#include "core/rng.h"
+#include "core/sampling.h"
 #include "glm/gtc/matrix_transform.hpp"
+#include "light/emissive.h"
+#include "material/shading_point.h"
 #include "render/integrator.h"
 #include "tbb/global_control.h"
 
@@ -616,6 +620,91 @@ TEST(Accel, MirroredPlacementsFlipTheTangentHandedness) {
             const vec3 expected = glm::normalize(mat3(m) * vec3(0, 1, 0));
             EXPECT_GT(glm::dot(glm::normalize(b), expected), 0.999f)
                 << "instance " << i << " flatten " << flatten;
+        }
+    }
+}
+
+// KHR_materials_clearcoat dims emission by the coat at the point. A light sample of a
+// coated emitter (append_emissive_triangles, then eval_triangle_emission) must carry what
+// the path loop shades at a ray hit on the same point, seen from the same side: the same
+// UV sets, normal and tangent frame under mirroring and turning placements, instanced or
+// flattened. The coat's normal map has four different tilts and its strength texture
+// reads a second UV set, so a vertex order, UV set or handedness that differs shows.
+TEST(Accel, CoatedEmitterLightSamplesShadeLikeHits) {
+    Scene scene;
+    Image tilt;
+    tilt.width = tilt.height = 2;
+    tilt.pixels = {240, 128, 160, 255, 128, 240, 160, 255,  //
+                   30, 128, 200, 255, 128, 20, 200, 255};
+    Image strength;
+    strength.width = 2;
+    strength.height = 1;
+    strength.pixels = {255, 0, 0, 255, 60, 0, 0, 255};
+    scene.images = {tilt, strength};
+    scene.textures.resize(2);
+    scene.textures[0].image = 0;
+    scene.textures[1].image = 1;
+    Material m;
+    m.emissive_factor = vec3(1.0f, 0.8f, 0.6f);
+    m.emissive_strength = 5.0f;
+    m.clearcoat_factor = 1.0f;
+    m.clearcoat_normal_texture.texture = 0;
+    m.clearcoat_texture.texture = 1;
+    m.clearcoat_texture.tex_coord = 1;
+    scene.materials = {m};
+    RenderMesh mesh = make_quad(0, false);
+    mesh.tangents.assign(4, vec4(1, 0, 0, 1));
+    mesh.texcoords = {{{0, 0}, {1, 0}, {1, 1}, {0, 1}}, {{0, 0}, {0, 1}, {1, 1}, {1, 0}}};
+    const FlatScene flat = mirrored_and_turned(mesh);
+    AccelOptions instanced_options;
+    instanced_options.flatten_single_instances = false;
+    Pcg32 rng(17);
+    for (const bool flatten : {true, false}) {
+        const AccelScene accel = flatten ? build(flat) : build(flat, instanced_options);
+        for (size_t i = 0; i < flat.instances.size(); ++i) {
+            std::vector<EmissiveTriangle> triangles;
+            EmitterSurfaces surfaces;
+            ASSERT_TRUE(append_emissive_triangles(scene, mesh, flat.instances[i].world_from_object,
+                                                  triangles, surfaces));
+            ASSERT_EQ(triangles.size(), 2u);
+            ASSERT_EQ(surfaces.index.size(), 2u);
+            int compared = 0;
+            float lowest = 1.0f, highest = 0.0f;  // emission / undimmed, over the samples
+            for (int k = 0; k < 400; ++k) {
+                const size_t t = static_cast<size_t>(k % 2);
+                const EmissiveTriangle& e = triangles[t];
+                const EmissiveTriangleInfo info = compute_emissive_info(scene, e);
+                const vec2 bary = sample_uniform_triangle(vec2(rng.next_float(), rng.next_float()));
+                const vec3 q = bary.x * e.p0 + bary.y * e.p1 + (1.0f - bary.x - bary.y) * e.p2;
+                // A receiver in front, in a varying direction.
+                const vec3 side(rng.next_float() - 0.5f, rng.next_float() - 0.5f,
+                                rng.next_float() - 0.5f);
+                const vec3 p = q + 0.5f * info.normal + 0.6f * side;
+                if (!(glm::dot(p - q, info.normal) > 0.05f)) continue;
+                const vec3 toward = glm::normalize(p - q);
+                const vec3 light = eval_triangle_emission(scene, e, info, surfaces.find(t),
+                                                          nullptr, bary, toward);
+                Hit hit;
+                if (!intersect(accel, make_ray(p, q - p), hit) ||
+                    hit.instance != static_cast<int32_t>(i) ||
+                    glm::length(hit_position(accel, hit) - q) > 1e-4f)
+                    continue;  // the other quad is in the way
+                const vec3 seen =
+                    compute_shading_point(scene, 0, interpolate_hit(accel, hit), toward).emission;
+                ASSERT_NEAR(light.x, seen.x, 2e-3f * seen.x)
+                    << "instance " << i << " flatten " << flatten << " sample " << k;
+                ASSERT_NEAR(light.z, seen.z, 2e-3f * seen.z);
+                const vec3 bare = eval_triangle_emission(scene, e, info, nullptr, nullptr, bary,
+                                                         toward);
+                lowest = std::min(lowest, light.x / bare.x);
+                highest = std::max(highest, light.x / bare.x);
+                ++compared;
+            }
+            EXPECT_GT(compared, 100) << "instance " << i;
+            // The coat dims by 4% to over 10% over these points and directions (its
+            // normal is bent so that the view's mirror stays above the surface).
+            EXPECT_LT(lowest, 0.9f) << "instance " << i;
+            EXPECT_GT(highest, 0.95f) << "instance " << i;
         }
     }
 }

@@ -137,14 +137,17 @@ TEST(Emissive, SidednessAndTexturedEmission) {
     EXPECT_NEAR(info.area, 0.5f, 1e-6f);
     EXPECT_NEAR(glm::length(info.normal - vec3(0, -1, 0)), 0.0f, 1e-6f);
     const vec3 down(0, -1, 0);  // toward the front side
-    EXPECT_EQ(eval_triangle_emission(scene, t, info, nullptr, vec2(0.3f), down), vec3(2.0f));
-    EXPECT_EQ(eval_triangle_emission(scene, t, info, nullptr, vec2(0.3f), -down), vec3(0.0f));
+    EXPECT_EQ(eval_triangle_emission(scene, t, info, nullptr, nullptr, vec2(0.3f), down),
+              vec3(2.0f));
+    EXPECT_EQ(eval_triangle_emission(scene, t, info, nullptr, nullptr, vec2(0.3f), -down),
+              vec3(0.0f));
     const EmissiveTriangle t1 = tri(0, 0, 1, 1, 1);
     const EmissiveTriangleInfo i1 = compute_emissive_info(scene, t1);
-    EXPECT_EQ(eval_triangle_emission(scene, t1, i1, nullptr, vec2(0.3f), -down), vec3(2.0f));
+    EXPECT_EQ(eval_triangle_emission(scene, t1, i1, nullptr, nullptr, vec2(0.3f), -down),
+              vec3(2.0f));
     const EmissiveTriangle t2 = tri(0, 0, 1, 1, 2);
     const EmissiveTriangleInfo i2 = compute_emissive_info(scene, t2);
-    const vec3 e = eval_triangle_emission(scene, t2, i2, nullptr, vec2(0.2f), down);
+    const vec3 e = eval_triangle_emission(scene, t2, i2, nullptr, nullptr, vec2(0.2f), down);
     EXPECT_NEAR(e.x, 0.5029f, 2e-4f);  // factor x sRGB-decoded code 188
     EXPECT_NEAR(e.y, 0.5f * 0.5029f, 2e-4f);
     EXPECT_NEAR(i2.average_emission.x, 0.5029f, 2e-4f);
@@ -183,8 +186,15 @@ TEST(LightSampler, CoatedEmitterSamplesCarryTheShadedEmission) {
         a.uv_count = 2;
         a.uv = {uv0[v], vec2(0.5f), vec2(0.0f), vec2(0.0f)};
     }
+    EmitterSurfaces surfaces;
+    surfaces.index = {0};
+    surfaces.surfaces = {surface};
     LightSampler ls;
-    ls.build(scene, nullptr, {}, {t}, Bounds3(), {surface});
+    ls.build(scene, nullptr, {}, {t}, Bounds3(), surfaces);
+    // The renderer's form, with the materials' textures bound once.
+    const std::vector<MaterialTextures> bound = bind_scene_materials(scene);
+    LightSampler fast;
+    fast.build(scene, nullptr, {}, {t}, Bounds3(), surfaces, &bound);
     LightSampler bare;  // the same triangle without its surface: undimmed
     bare.build(scene, nullptr, {}, {t}, Bounds3());
     Pcg32 rng(5);
@@ -210,6 +220,7 @@ TEST(LightSampler, CoatedEmitterSamplesCarryTheShadedEmission) {
         // The integrator's deferred form and eval_triangle agree.
         const LightSample g = ls.sample_geometry(p, ls.choose(u_select, u));
         ASSERT_EQ(ls.radiance(g), s.li);
+        ASSERT_EQ(fast.radiance(fast.sample_geometry(p, fast.choose(u_select, u))), s.li);
         ASSERT_NEAR(ls.eval_triangle(0, s.bary, p).x, s.li.x, 1e-4f * s.li.x);
         // Dimmed by the coat: at least by its strength x 0.04, at most entirely.
         const vec3 undimmed = bare.sample(p, u_select, u).li;
