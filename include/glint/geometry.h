@@ -15,6 +15,8 @@ struct GeometrySummary {
     Bounds3 bounds;              // world bounds of every drawn triangle (empty if none)
     uint64_t triangles = 0;      // drawn triangles, node and GPU instances counted
     uint64_t dropped_triangles = 0;  // non-finite or degenerate, left out by the renderer
+    uint64_t hidden_nodes = 0;   // nodes of the posed scene that KHR_node_visibility hides
+                                 // (by their own `visible` or an ancestor's)
 };
 
 // Poses nothing itself: flattens `pose` of `scene` and measures the result.

@@ -99,9 +99,8 @@ json describe(const Scene& scene, const GeometrySummary& rest, const Diagnostics
     j["materials"] = scene.materials.size();
     j["skins"] = scene.skins.size();
     j["nodes"] = scene.nodes.size();
-    // KHR_node_visibility: nodes hidden at rest (their own `visible`, not inherited).
-    j["hidden_nodes"] = std::count_if(scene.nodes.begin(), scene.nodes.end(),
-                                      [](const Node& n) { return !n.visible; });
+    // KHR_node_visibility: the rendered scene's nodes hidden at rest.
+    j["hidden_nodes"] = rest.hidden_nodes;
     j["textures"] = scene.textures.size();
     j["images"] = scene.images.size();
     j["cameras"] = scene.cameras.size();
@@ -295,8 +294,8 @@ void print_text(const json& j) {
     line(fmt::format("  scenes      {} (rendering scene {})", j["scene_list"].size(),
                      j["scene"].get<int>()));
     if (const auto hidden = j["hidden_nodes"].get<size_t>(); hidden > 0)
-        line(fmt::format("  nodes       {} ({} hidden by KHR_node_visibility at rest, with "
-                         "their descendants)",
+        line(fmt::format("  nodes       {} ({} of the scene's hidden at rest by "
+                         "KHR_node_visibility)",
                          j["nodes"].get<size_t>(), hidden));
     else
         line(fmt::format("  nodes       {}", j["nodes"].get<size_t>()));

@@ -14,6 +14,8 @@ GeometrySummary summarize_geometry(const Scene& scene, const Pose& pose,
     out.bounds = flat.bounds;
     out.triangles = flat.triangle_count;
     out.dropped_triangles = flat.dropped_triangles;
+    for (size_t i = 0; i < pose.in_scene.size() && i < pose.visible.size(); ++i)
+        if (pose.in_scene[i] && !pose.visible[i]) ++out.hidden_nodes;
     return out;
 }
 

@@ -10,7 +10,6 @@
 #include <cctype>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <limits>
@@ -44,19 +43,6 @@ namespace {
 using json = nlohmann::json;
 using gltf::AccessorInfo;
 using gltf::BufferViewData;
-
-// KHR_animation_pointer: parses "/<collection>/N/<property>" (e.g. "/nodes/3/rotation"),
-// the only pointer shapes glint animates; false for any other pointer.
-bool parse_animation_pointer(const std::string& pointer, const char* collection,
-                             unsigned long* index, std::string* property) {
-    char name[16] = {0};
-    char prop[64] = {0};
-    if (std::sscanf(pointer.c_str(), "/%15[a-z]/%lu/%63s", name, index, prop) != 3 ||
-        std::strcmp(name, collection) != 0)
-        return false;
-    *property = prop;
-    return true;
-}
 
 // KHR_animation_pointer's material, light and camera targets: what a pointer animates
 // and the values per key it needs.
@@ -198,6 +184,17 @@ bool split_indexed_pointer(const std::string& pointer, const std::string& prefix
         return false;
     *index = value;
     *rest = pointer.substr(i + 1);
+    return true;
+}
+
+// KHR_animation_pointer: parses "/<collection>/N/<property>" (e.g. "/nodes/3/rotation"),
+// the node and mesh pointer shapes glint animates; false for any other pointer.
+bool parse_animation_pointer(const std::string& pointer, const char* collection,
+                             unsigned long* index, std::string* property) {
+    size_t i = 0;
+    if (!split_indexed_pointer(pointer, std::string("/") + collection + "/", &i, property))
+        return false;
+    *index = i;
     return true;
 }
 
@@ -1999,6 +1996,7 @@ void Importer::read_animations() {
         std::set<size_t> pointed_meshes;  // meshes whose weights this animation drives
         // Material, light and camera properties this animation drives.
         std::set<std::tuple<AnimatedProperty, TextureSlot, int32_t>> pointed_properties;
+        std::set<int32_t> pointed_visibility;  // nodes whose KHR_node_visibility it drives
         const std::string where = index_path("animations", i);
         const json& a = animations[i];
         Animation out;
@@ -2131,6 +2129,12 @@ void Importer::read_animations() {
             else if (path_name == "scale") { path = AnimationPath::Scale; comps = 3; }
             else if (path_name == "extensions/KHR_node_visibility/visible" &&
                      is_pointer_path) {
+                if (pointed_visibility.count(node)) {
+                    warn(cw + ".target.extensions.KHR_animation_pointer.pointer",
+                         fmt::format("node {}'s visibility is animated twice", node),
+                         "channel ignored (glTF 2.0, 3.11)");
+                    continue;
+                }
                 path = AnimationPath::Visibility;
                 comps = 1;
             }
@@ -2245,6 +2249,7 @@ void Importer::read_animations() {
             if (path == AnimationPath::Property)
                 pointed_properties.insert(
                     std::make_tuple(property.property, property.slot, property.target));
+            if (path == AnimationPath::Visibility) pointed_visibility.insert(node);
             for (const int32_t n : also) out.channels.push_back(AnimationChannel{found->second, n, path});
             if (pointed_mesh != SIZE_MAX) {  // counted only once the channel is valid
                 pointed_meshes.insert(pointed_mesh);

@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "geom/render_mesh.h"
+#include "glint/geometry.h"
 #include "glint/gltf_import.h"
 #include "glint/hash.h"
 #include "glint/pose.h"
@@ -2219,6 +2220,62 @@ TEST(ImportReferences, AnimationPointersToExtensionTextureTransforms) {
     EXPECT_FALSE(m.iridescence_texture.transform.present);
 }
 
+// KHR_animation_pointer: the texture transform of every texture slot glint renders, by
+// its pointer, lands on that slot's TextureRef.
+TEST(ImportReferences, AnimationPointersReachEveryTextureSlot) {
+    struct Slot {
+        const char* pointer;  // the textureInfo's path inside the material
+        TextureRef Material::*ref;
+    };
+    const Slot slots[] = {
+        {"pbrMetallicRoughness/baseColorTexture", &Material::base_color_texture},
+        {"pbrMetallicRoughness/metallicRoughnessTexture", &Material::metallic_roughness_texture},
+        {"normalTexture", &Material::normal_texture},
+        {"occlusionTexture", &Material::occlusion_texture},
+        {"emissiveTexture", &Material::emissive_texture},
+        {"extensions/KHR_materials_specular/specularTexture", &Material::specular_texture},
+        {"extensions/KHR_materials_specular/specularColorTexture", &Material::specular_color_texture},
+        {"extensions/KHR_materials_clearcoat/clearcoatTexture", &Material::clearcoat_texture},
+        {"extensions/KHR_materials_clearcoat/clearcoatRoughnessTexture",
+         &Material::clearcoat_roughness_texture},
+        {"extensions/KHR_materials_clearcoat/clearcoatNormalTexture",
+         &Material::clearcoat_normal_texture},
+        {"extensions/KHR_materials_sheen/sheenColorTexture", &Material::sheen_color_texture},
+        {"extensions/KHR_materials_sheen/sheenRoughnessTexture", &Material::sheen_roughness_texture},
+        {"extensions/KHR_materials_anisotropy/anisotropyTexture", &Material::anisotropy_texture},
+        {"extensions/KHR_materials_iridescence/iridescenceTexture", &Material::iridescence_texture},
+        {"extensions/KHR_materials_iridescence/iridescenceThicknessTexture",
+         &Material::iridescence_thickness_texture},
+        {"extensions/KHR_materials_transmission/transmissionTexture",
+         &Material::transmission_texture},
+        {"extensions/KHR_materials_diffuse_transmission/diffuseTransmissionTexture",
+         &Material::diffuse_transmission_texture},
+        {"extensions/KHR_materials_diffuse_transmission/diffuseTransmissionColorTexture",
+         &Material::diffuse_transmission_color_texture},
+    };
+    const fs::path dir = test_dir();
+    GltfFixture f = triangle_fixture();
+    f.doc["materials"] = json::array({json::object()});
+    f.doc["meshes"][0]["primitives"][0]["material"] = 0;
+    const int in = f.add_accessor(f.add_view_of(std::vector<float>{0, 1}), kGlFloat, 2, "SCALAR");
+    const int scalar = f.add_accessor(f.add_view_of(std::vector<float>{0.0f, 2.0f}), kGlFloat, 2, "SCALAR");
+    json channels = json::array();
+    for (const Slot& slot : slots)
+        channels.push_back(pointer_channel(
+            0, std::string("/materials/0/") + slot.pointer + "/extensions/KHR_texture_transform/rotation"));
+    f.push("animations", {{"samplers", {{{"input", in}, {"output", scalar}}}}, {"channels", channels}});
+    f.doc["extensionsUsed"] = {"KHR_animation_pointer"};
+    Imported r = import(f.write_gltf(dir, "every_slot_pointer"));
+    ASSERT_TRUE(r.scene) << r.scene.error().message;
+    ASSERT_EQ(r.scene->animations.at(0).channels.size(), std::size(slots)) << all_warnings(r.diag);
+    Diagnostics pd;
+    const Material m = posed_material(*r.scene, 0.5f, pd);
+    for (const Slot& slot : slots) {
+        EXPECT_TRUE((m.*slot.ref).transform.present) << slot.pointer;
+        EXPECT_FLOAT_EQ((m.*slot.ref).transform.rotation, 1.0f) << slot.pointer;
+    }
+}
+
 // KHR_node_visibility: a hidden node hides its meshes and lights and those of all its
 // descendants, whatever theirs say, but keeps its camera. `visible` can be animated
 // through KHR_animation_pointer (a bool: unsigned bytes, 0 false, STEP only).
@@ -2247,7 +2304,10 @@ TEST(ImportReferences, NodeVisibilityStaticAndAnimated) {
                           {{"input", in}, {"output", flags}}}},
             {"channels",
              {pointer_channel(0, "/nodes/5/extensions/KHR_node_visibility/visible"),
-              pointer_channel(1, "/nodes/6/extensions/KHR_node_visibility/visible")}}});
+              pointer_channel(1, "/nodes/6/extensions/KHR_node_visibility/visible"),
+              pointer_channel(0, "/nodes/5/extensions/KHR_node_visibility/visible"),
+              pointer_channel(0, "/nodes/05/extensions/KHR_node_visibility/visible"),
+              pointer_channel(0, "/nodes/ 4/extensions/KHR_node_visibility/visible")}}});
     f.doc["extensionsUsed"] = {"KHR_animation_pointer", "KHR_lights_punctual", "KHR_node_visibility"};
     Imported r = import(f.write_gltf(dir, "visibility"));
     ASSERT_TRUE(r.scene) << r.scene.error().message;
@@ -2259,6 +2319,12 @@ TEST(ImportReferences, NodeVisibilityStaticAndAnimated) {
                            "is not a boolean; default used");
     EXPECT_WARNING(r.diag, "visibility.gltf: animations[0].samplers[1]: animates "
                            "KHR_node_visibility's bool 'visible' but does not use STEP");
+    EXPECT_WARNING(r.diag, "visibility.gltf: animations[0].channels[2].target.extensions."
+                           "KHR_animation_pointer.pointer: node 5's visibility is animated twice");
+    // JSON pointers write array indices without leading zeros or blanks.
+    for (const char* c : {"3", "4"})
+        EXPECT_WARNING(r.diag, std::string("visibility.gltf: animations[0].channels[") + c +
+                                   "].target.extensions.KHR_animation_pointer.pointer: '/nodes/");
     ASSERT_EQ(scene.animations.at(0).channels.size(), 1u) << all_warnings(r.diag);
     EXPECT_EQ(scene.animations[0].channels[0].path, AnimationPath::Visibility);
     EXPECT_EQ(scene.animations[0].channels[0].node, 5);
@@ -2287,6 +2353,8 @@ TEST(ImportReferences, NodeVisibilityStaticAndAnimated) {
     };
     const auto [p0, flat0] = flat_at(0.0f);
     EXPECT_TRUE(p0.visible.at(5));  // STEP key 0: 1
+    Diagnostics sd;
+    EXPECT_EQ(summarize_geometry(scene, p0, sd).hidden_nodes, 3u);  // what inspect reports
     EXPECT_EQ(drawn_at(flat0), 4u);
     EXPECT_TRUE(flat0.lights.empty());       // the light's node is under the hidden one
     ASSERT_EQ(flat0.cameras.size(), 1u);     // cameras are unaffected
